@@ -1,0 +1,25 @@
+# The two commands of the README: `make demo` (the main job) and `make test` (the whole suite).
+# Both depend on `make setup`, which is idempotent and takes seconds when nothing is missing.
+.PHONY: setup demo test test-unit test-ros bench clean
+SHELL := /bin/bash
+
+setup:
+	@bash scripts/setup.sh
+
+demo: setup
+	@bin/ws-env bash scripts/run-demo.sh
+
+test: setup
+	@bin/ws-env bash scripts/run-tests.sh
+
+test-unit: setup
+	@bin/ws-env bash scripts/run-tests.sh --unit
+
+test-ros: setup
+	@bin/ws-env bash scripts/run-tests.sh --ros
+
+bench: setup
+	@bin/ws-env bash scripts/run-benchmarks.sh
+
+clean:
+	rm -rf build devel .setup out

@@ -1,0 +1,5 @@
+# Lets catkin put src/bi_intent on the Python path of the devel space (catkin_python_setup).
+from setuptools import setup
+from catkin_pkg.python_setup import generate_distutils_setup
+
+setup(**generate_distutils_setup(packages=["bi_intent"], package_dir={"": "src"}))

@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>chomp_lite</name>
+  <version>0.1.0</version>
+  <description>UR5 kinematics from URDF, an FCL collision world and a CHOMP trajectory optimiser, with the planner node.</description>
+  <maintainer email="maintainers@bi-intent.org">BI maintainers</maintainer>
+  <license>BSD</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>bi_msgs</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>trajectory_msgs</exec_depend>
+  <exec_depend>ur5_description</exec_depend>
+</package>

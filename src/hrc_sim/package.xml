@@ -1,0 +1,15 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hrc_sim</name>
+  <version>0.1.0</version>
+  <description>pybullet simulator of the UR5, the table, the objects and the replayed person for the demo.</description>
+  <maintainer email="maintainers@bi-intent.org">BI maintainers</maintainer>
+  <license>BSD</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>bi_msgs</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>trajectory_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>ur5_description</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+</package>
