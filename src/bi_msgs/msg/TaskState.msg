@@ -1,6 +1,6 @@
 # The robot's task sequence S = (s_1 .. s_k) and what happened to each subtask (paper III-C).
 # A subtask is named by the object it moves to the drop location ("milk", "banana", ...).
-Header header
+Header header                  # stamp: when the state changed; frame_id: unused (no geometry), ""
 string[] sequence              # the full sequence as configured, in order
 string[] pending               # still to be done by the robot, in execution order
 string[] done                  # completed by the robot
