@@ -1,0 +1,172 @@
+"""Conversions between bi_msgs / geometry_msgs messages and the library's plain types.
+
+Quaternions are ROS's (x, y, z, w) and go through bi_intent.transforms, the library's one place
+for them. Nothing in this module needs a ROS master.
+"""
+import numpy as np
+from geometry_msgs.msg import Point, Pose, Quaternion, Transform, TransformStamped, Vector3
+
+from bi_msgs.msg import (IntentHypothesis, IntentPosterior, Keypoint, ModalityEvidence,
+                         PersonKeypoints, SceneObject as SceneObjectMsg, SceneObjects)
+
+from bi_intent.dataset import KEYPOINT_NAMES, SceneObject
+from bi_intent.transforms import matrix_to_quat_xyzw, quat_xyzw_to_matrix
+
+HANDS = (PersonKeypoints.HAND_RIGHT, PersonKeypoints.HAND_LEFT)
+AFFORDANCES = (SceneObjectMsg.AFFORDANCE_FLEXION, SceneObjectMsg.AFFORDANCE_NEUTRAL,
+               SceneObjectMsg.AFFORDANCE_BOTH)
+
+
+# --- rotations and transforms -------------------------------------------------------------
+
+def transform_to_matrix(tf):
+    """4x4 homogeneous matrix of a geometry_msgs/Transform (or TransformStamped)."""
+    if isinstance(tf, TransformStamped):
+        tf = tf.transform
+    T = np.eye(4)
+    r = tf.rotation
+    T[:3, :3] = quat_xyzw_to_matrix((r.x, r.y, r.z, r.w))
+    T[:3, 3] = (tf.translation.x, tf.translation.y, tf.translation.z)
+    return T
+
+
+def matrix_to_transform(T):
+    """geometry_msgs/Transform of a 4x4 homogeneous matrix."""
+    T = np.asarray(T, dtype=float)
+    q = matrix_to_quat_xyzw(T[:3, :3])
+    return Transform(translation=Vector3(*T[:3, 3]), rotation=Quaternion(*q))
+
+
+def transform_stamped(T, parent, child, stamp):
+    """TransformStamped parent <- child (the pose of child in parent) from a 4x4 matrix."""
+    msg = TransformStamped()
+    msg.header.frame_id = parent
+    msg.header.stamp = stamp
+    msg.child_frame_id = child
+    msg.transform = matrix_to_transform(T)
+    return msg
+
+
+def pose_to_matrix(pose):
+    T = np.eye(4)
+    o = pose.orientation
+    if o.x == 0 and o.y == 0 and o.z == 0 and o.w == 0:
+        pass  # an unset orientation means identity, as rviz assumes
+    else:
+        T[:3, :3] = quat_xyzw_to_matrix((o.x, o.y, o.z, o.w))
+    T[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
+    return T
+
+
+def transform_points(points, T):
+    """Apply 4x4 T to every point of a {name: xyz or None} dict (None stays None)."""
+    R, t = T[:3, :3], T[:3, 3]
+    return {name: (None if p is None else R @ p + t) for name, p in points.items()}
+
+
+# --- keypoints ---------------------------------------------------------------------------
+
+def keypoints_from_msg(msg):
+    """PersonKeypoints -> ({name: np.ndarray(3) or None}, [problems]).
+
+    Every name of KEYPOINT_NAMES is in the dict; a point that is missing, flagged invalid or not
+    finite is None (that modality then goes unobserved in the filter). Unknown names and
+    non-finite points flagged valid are reported in the problems list (for a throttled warning).
+    """
+    points = {name: None for name in KEYPOINT_NAMES}
+    problems = []
+    for kp in msg.points:
+        if kp.name not in points:
+            problems.append(f"unknown keypoint name {kp.name!r}")
+            continue
+        if not kp.valid:
+            continue
+        p = np.array((kp.position.x, kp.position.y, kp.position.z), dtype=float)
+        if not np.all(np.isfinite(p)):
+            problems.append(f"keypoint {kp.name} flagged valid but not finite")
+            continue
+        points[kp.name] = p
+    return points, problems
+
+
+def keypoints_to_msg(points, stamp, frame_id, hand=PersonKeypoints.HAND_RIGHT, person_id=""):
+    """{name: xyz (NaN/None = unobserved)} in frame_id -> PersonKeypoints (every name listed,
+    unobserved ones with valid=False and a zero position)."""
+    msg = PersonKeypoints()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.person_id = person_id
+    msg.hand = hand
+    for name in KEYPOINT_NAMES:
+        p = points.get(name)
+        ok = p is not None and bool(np.all(np.isfinite(p)))
+        pos = Point(*(float(v) for v in p)) if ok else Point()
+        msg.points.append(Keypoint(name=name, position=pos, valid=ok))
+    return msg
+
+
+# --- scene objects -----------------------------------------------------------------------
+
+def scene_objects_from_msg(msg, base_T_frame=None):
+    """SceneObjects -> list[SceneObject] with positions in the base frame.
+
+    base_T_frame: 4x4 from the message's header frame to the base frame (None = already base).
+    Raises ValueError naming the object and field for an empty/duplicate name, a non-finite
+    position or an unknown affordance.
+    """
+    out, seen = [], set()
+    for i, o in enumerate(msg.objects):
+        if not o.name:
+            raise ValueError(f"SceneObjects.objects[{i}].name is empty")
+        if o.name in seen:
+            raise ValueError(f"SceneObjects.objects[{i}].name {o.name!r} is a duplicate")
+        seen.add(o.name)
+        if o.affordance not in AFFORDANCES:
+            raise ValueError(f"SceneObjects object {o.name!r}: affordance {o.affordance!r} is not "
+                             f"one of {AFFORDANCES}")
+        p = np.array((o.pose.position.x, o.pose.position.y, o.pose.position.z), dtype=float)
+        if not np.all(np.isfinite(p)):
+            raise ValueError(f"SceneObjects object {o.name!r}: pose.position is not finite")
+        if base_T_frame is not None:
+            p = base_T_frame[:3, :3] @ p + base_T_frame[:3, 3]
+        size = np.array((o.size.x, o.size.y, o.size.z), dtype=float)
+        out.append(SceneObject(name=o.name, position=p, affordance=o.affordance, size=size))
+    return out
+
+
+def scene_objects_to_msg(objects, frame_id, stamp):
+    msg = SceneObjects()
+    msg.header.frame_id = frame_id
+    msg.header.stamp = stamp
+    for o in objects:
+        pose = Pose(position=Point(*(float(v) for v in o.position)),
+                    orientation=Quaternion(0.0, 0.0, 0.0, 1.0))
+        size = Vector3(*(float(v) for v in o.size)) if o.size is not None else Vector3()
+        msg.objects.append(SceneObjectMsg(name=o.name, pose=pose, affordance=o.affordance,
+                                          size=size))
+    return msg
+
+
+# --- posterior ---------------------------------------------------------------------------
+
+def _floats(values):
+    return [float(v) for v in (values if values is not None else ())]
+
+
+def posterior_to_msg(posterior, stamp, frame_id):
+    """Library Posterior -> bi_msgs/IntentPosterior (stamp = the keypoints' stamp)."""
+    msg = IntentPosterior()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.model = posterior.model
+    msg.hypotheses = [IntentHypothesis(object_name=n, probability=float(p))
+                      for n, p in zip(posterior.names, posterior.probabilities)]
+    msg.predicted_target = posterior.predicted
+    msg.predicted_probability = float(posterior.predicted_probability)
+    msg.entropy = float(posterior.entropy_bits)
+    for ev in posterior.evidence:
+        msg.evidence.append(ModalityEvidence(
+            modality=ev.modality, observed=bool(ev.observed), reason=ev.reason or "",
+            angles=_floats(ev.angles), palm_angle=float(ev.palm_angle),
+            hand_state=ev.hand_state or "", likelihood=_floats(ev.likelihood)))
+    return msg

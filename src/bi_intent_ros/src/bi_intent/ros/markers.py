@@ -1,0 +1,129 @@
+"""rviz markers of the intent posterior: the objects coloured by their probability, a text with
+each probability above its object, and arrows for the head ray, the palm normal and the hand
+velocity. Everything is in the base frame.
+
+Namespaces and ids are fixed (object markers use the object's index in the current list), so a
+new array replaces the previous one in rviz. When the object set changes, or the node clears
+its display, the array starts with a DELETEALL marker (empty ns, valid frame_id: rviz 1 clears
+the whole display with it). An arrow whose modality was unobserved this frame is DELETEd, so no
+stale arrow lingers.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+from geometry_msgs.msg import Point, Quaternion, Vector3
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+NS_OBJECTS = "objects"
+NS_PROBABILITY = "probability"
+ARROW_NS = {"head": "head_ray", "hand_orientation": "palm_normal", "hand_velocity": "velocity"}
+ARROW_COLOURS = {"head": (0.9, 0.2, 0.2), "hand_orientation": (0.9, 0.2, 0.9),
+                 "hand_velocity": (0.1, 0.8, 0.9)}
+
+
+@dataclass
+class MarkerStyle:
+    head_ray_length: float = 0.8        # m
+    palm_normal_length: float = 0.15    # m
+    velocity_length: float = 0.3        # m, the arrow shows the direction only
+    text_height: float = 0.05           # m
+    default_object_size: float = 0.08   # m, used where an object's size is zero or missing
+
+
+def _colour(rgb, a=1.0):
+    return ColorRGBA(float(rgb[0]), float(rgb[1]), float(rgb[2]), float(a))
+
+
+def probability_colour(p, predicted):
+    """Grey (p=0) to green (p=1); the predicted object is opaque, others half transparent."""
+    p = float(np.clip(p, 0.0, 1.0)) if np.isfinite(p) else 0.0
+    return _colour((0.6 * (1 - p), 0.6 + 0.4 * p, 0.6 * (1 - p)), 0.95 if predicted else 0.5)
+
+
+class MarkerBuilder:
+    """Builds the MarkerArray of one posterior; remembers the last object set to clear stale
+    object markers when it changes."""
+
+    def __init__(self, frame_id, style=None):
+        if not frame_id:
+            raise ValueError("MarkerBuilder needs a non-empty frame_id (rviz drops markers without one)")
+        self.frame_id = frame_id
+        self.style = style or MarkerStyle()
+        self._last_names = None
+
+    def _marker(self, ns, mid, mtype, stamp, action=Marker.ADD):
+        m = Marker()
+        m.header.frame_id = self.frame_id
+        m.header.stamp = stamp
+        m.ns, m.id, m.type, m.action = ns, mid, mtype, action
+        m.pose.orientation = Quaternion(0.0, 0.0, 0.0, 1.0)
+        m.scale = Vector3(1.0, 1.0, 1.0)
+        m.color = _colour((1, 1, 1))
+        return m
+
+    def delete_all(self, stamp):
+        return self._marker("", 0, Marker.ARROW, stamp, Marker.DELETEALL)
+
+    def clear(self, stamp):
+        """A MarkerArray that removes everything this builder drew."""
+        self._last_names = None
+        return MarkerArray(markers=[self.delete_all(stamp)])
+
+    def objects(self, objects, stamp, probabilities=None, predicted=""):
+        """Object bodies and probability texts (probabilities None: names only, grey)."""
+        out = []
+        names = [o.name for o in objects]
+        if names != self._last_names:
+            out.append(self.delete_all(stamp))
+            self._last_names = names
+        s = self.style
+        for i, o in enumerate(objects):
+            p = None if probabilities is None else float(probabilities[i])
+            size = np.asarray(o.size if o.size is not None else np.zeros(3), dtype=float)
+            size = np.where((size > 0) & np.isfinite(size), size, s.default_object_size)
+            body = self._marker(NS_OBJECTS, i, Marker.CUBE, stamp)
+            body.pose.position = Point(*(float(v) for v in o.position))
+            body.scale = Vector3(*(float(v) for v in size))
+            body.color = probability_colour(0.0 if p is None else p, o.name == predicted)
+            out.append(body)
+            text = self._marker(NS_PROBABILITY, i, Marker.TEXT_VIEW_FACING, stamp)
+            top = np.asarray(o.position, dtype=float) + (0, 0, size[2] / 2 + 1.5 * s.text_height)
+            text.pose.position = Point(*(float(v) for v in top))
+            # rviz reads only scale.z of a text; x, y non-zero keep its zero-scale check quiet
+            text.scale = Vector3(s.text_height, s.text_height, s.text_height)
+            text.color = _colour((1, 1, 1))
+            text.text = o.name if p is None else f"{o.name} {p:.2f}"
+            out.append(text)
+        return out
+
+    def arrow(self, modality, origin, vector, stamp):
+        """An arrow from origin along vector's direction, or a DELETE when either is missing."""
+        ns = ARROW_NS[modality]
+        ok = (origin is not None and vector is not None and np.all(np.isfinite(origin))
+              and np.all(np.isfinite(vector)) and np.linalg.norm(vector) > 1e-12)
+        if not ok:
+            return self._marker(ns, 0, Marker.ARROW, stamp, Marker.DELETE)
+        length = {"head": self.style.head_ray_length,
+                  "hand_orientation": self.style.palm_normal_length,
+                  "hand_velocity": self.style.velocity_length}[modality]
+        o = np.asarray(origin, dtype=float)
+        d = np.asarray(vector, dtype=float)
+        tip = o + length * d / np.linalg.norm(d)
+        m = self._marker(ns, 0, Marker.ARROW, stamp)
+        m.points = [Point(*(float(v) for v in o)), Point(*(float(v) for v in tip))]
+        m.scale = Vector3(0.015, 0.03, 0.04)  # shaft diameter, head diameter, head length
+        m.color = _colour(ARROW_COLOURS[modality])
+        return m
+
+    def build(self, posterior, objects, stamp):
+        """MarkerArray for one posterior over `objects` (same order as posterior.names)."""
+        markers = self.objects(objects, stamp, posterior.probabilities, posterior.predicted)
+        by_modality = {ev.modality: ev for ev in posterior.evidence}
+        for modality in ARROW_NS:
+            ev = by_modality.get(modality)
+            if ev is None or not ev.observed:
+                markers.append(self.arrow(modality, None, None, stamp))
+            else:
+                markers.append(self.arrow(modality, ev.origin, ev.vector, stamp))
+        return MarkerArray(markers=markers)
