@@ -9,6 +9,8 @@ Hands: MediaPipe Hands' 21 points; wrist 0, index MCP 5, pinky MCP 17. Its hande
 assumes a mirrored (selfie) image; a RealSense image is not mirrored, so by default the label is
 swapped to give the person's own hand (`mirrored=False`).
 """
+import time
+
 import numpy as np
 
 FACE_INDICES = {
@@ -64,6 +66,7 @@ class LandmarkDetector:
                 model_complexity=1, min_detection_confidence=min_detection_confidence,
                 min_tracking_confidence=min_tracking_confidence)
         self.mirrored = mirrored
+        self.last_timings_ms = {}  # {"face": ms, "hands": ms} of the latest detect()
 
     def detect(self, rgb):
         """RGB uint8 (H, W, 3) -> Landmarks in pixel coordinates of that image."""
@@ -73,10 +76,12 @@ class LandmarkDetector:
         h, w = rgb.shape[:2]
         rgb = np.ascontiguousarray(rgb)
         face = None
+        t0 = time.perf_counter()
         res = self._face.process(rgb)
         if res.multi_face_landmarks:
             lm = res.multi_face_landmarks[0].landmark
             face = {n: (lm[i].x * w, lm[i].y * h) for n, i in FACE_INDICES.items()}
+        t1 = time.perf_counter()
         hands = []
         if self._hands is not None:
             res = self._hands.process(rgb)
@@ -89,6 +94,7 @@ class LandmarkDetector:
                     px = {n: (hl.landmark[i].x * w, hl.landmark[i].y * h)
                           for n, i in HAND_INDICES.items()}
                     hands.append(HandDetection(label, cls.score, px))
+        self.last_timings_ms = {"face": (t1 - t0) * 1e3, "hands": (time.perf_counter() - t1) * 1e3}
         return Landmarks(face, hands)
 
     def close(self):

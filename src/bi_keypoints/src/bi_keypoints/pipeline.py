@@ -98,6 +98,8 @@ class KeypointPipeline:
         t3 = time.perf_counter()
         timings = {"landmarks": (t1 - t0) * 1e3, "deprojection": (t2 - t1) * 1e3,
                    "head_pose": (t3 - t2) * 1e3}
+        for k, v in getattr(self.detector, "last_timings_ms", {}).items():
+            timings["landmarks_" + k] = v  # face / hands split, when the detector reports it
         return FrameResult(points, pixels, label, pose, timings, len(lm.hands))
 
 

@@ -4,7 +4,9 @@ Stamps are integer nanoseconds. A pair is emitted when a colour and a depth mess
 `slop_ns` of each other (slop 0 = exact match); the closest partner wins. Each stream must be
 monotonic: a message older than or equal to the newest one already seen on its stream is
 dropped and counted in `dropped_out_of_order`. Messages that
-never find a partner fall out of the bounded queues (`dropped_unmatched`).
+never find a partner fall out of the bounded queues (`dropped_unmatched`). A jump back in
+time larger than `reset_after_ns` (a looping bag, a restarted camera) is not "out of order":
+the matcher starts afresh and counts it in `resets`.
 """
 import collections
 
@@ -12,9 +14,11 @@ import collections
 class StampMatcher:
     STREAMS = ("colour", "depth")
 
-    def __init__(self, slop_ns=0, queue_size=10):
+    def __init__(self, slop_ns=0, queue_size=10, reset_after_ns=3 * 10**9):
         self.slop_ns = int(slop_ns)
         self.queue_size = int(queue_size)
+        self.reset_after_ns = reset_after_ns
+        self.resets = 0
         self._queues = {s: collections.deque() for s in self.STREAMS}
         self._last_seen = {s: None for s in self.STREAMS}
         self.dropped_out_of_order = 0
@@ -27,6 +31,13 @@ class StampMatcher:
             raise ValueError("stream must be one of %s, not %r" % (self.STREAMS, stream))
         stamp_ns = int(stamp_ns)
         last = self._last_seen[stream]
+        if last is not None and self.reset_after_ns is not None and \
+                last - stamp_ns > self.reset_after_ns:
+            self.resets += 1
+            for q in self._queues.values():
+                q.clear()
+            self._last_seen = {s: None for s in self.STREAMS}
+            last = None
         if last is not None and stamp_ns <= last:
             self.dropped_out_of_order += 1
             return None
