@@ -63,7 +63,7 @@ class StampMatcher:
         for s, used in (("colour", colour), ("depth", depth)):
             q = self._queues[s]
             while q and q[0][0] <= used[0]:
-                if q[0] is not used:
+                if q[0][0] != used[0]:  # stamps are unique within a stream
                     self.dropped_unmatched += 1
                 q.popleft()
         self.pairs += 1
