@@ -1,0 +1,163 @@
+"""`bi-intent` command line: generate, train, evaluate (DESIGN.md contract).
+
+Subcommands are registered in COMMANDS as name -> (add_arguments, run); a module adds one with
+`register(name, help, add_arguments, run)`. bi_intent.bag_score, when present, is imported and
+may call register() itself.
+"""
+import argparse
+import importlib
+import json
+import sys
+import time
+from pathlib import Path
+
+COMMANDS = {}
+
+
+def register(name, help, add_arguments, run):
+    """add_arguments(parser) fills the subparser; run(args) -> exit code."""
+    COMMANDS[name] = (help, add_arguments, run)
+
+
+class Progress:
+    """Progress lines on stderr with the elapsed time."""
+
+    def __init__(self, quiet=False):
+        self.t0 = time.monotonic()
+        self.quiet = quiet
+
+    def __call__(self, msg):
+        if not self.quiet:
+            print(f"[{time.monotonic() - self.t0:6.1f}s] {msg}", file=sys.stderr, flush=True)
+
+
+def _refuse_existing(path, force, what):
+    p = Path(path)
+    if p.exists() and not force and (p.is_file() or any(p.iterdir())):
+        raise SystemExit(f"bi-intent: {what} {p} already exists; pass --force to overwrite it")
+
+
+# ----------------------------------------------------------------------------- generate
+
+def _gen_args(p):
+    p.add_argument("out", help="output dataset directory")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--per-object", type=int, default=None, help="trajectories per object (default 10)")
+    p.add_argument("--switches", action="store_true", help="every trajectory changes intent once (p_switch=1)")
+    p.add_argument("--set", action="append", default=[], metavar="KNOB=VALUE",
+                   help="override a generator knob (see docs/LIBRARY.md); repeatable")
+    p.add_argument("--force", action="store_true", help="write into a non-empty directory")
+
+
+def _gen_run(a):
+    from .generator import GeneratorConfig, generate_dataset
+    _refuse_existing(a.out, a.force, "output directory")
+    cfg = GeneratorConfig()
+    if a.per_object is not None:
+        a.set.append(f"per_object={a.per_object}")
+    try:
+        cfg = cfg.with_overrides(a.set)
+    except ValueError as e:
+        raise SystemExit(f"bi-intent generate: {e}")
+    root = generate_dataset(a.out, seed=a.seed, cfg=cfg, switches=a.switches)
+    print(f"wrote {root} ({cfg.per_object} trajectories per object, seed {a.seed})")
+    return 0
+
+
+# ----------------------------------------------------------------------------- train
+
+def _train_args(p):
+    p.add_argument("data", help="mrl-1 dataset directory")
+    p.add_argument("--out", required=True, help="model file to write (YAML)")
+    p.add_argument("--modalities", default=None, help="comma list of head,hand,velocity (default all)")
+    p.add_argument("--method", default="bayesian_intention",
+                   help="bayesian_intention (default), head_baseline, hand_orientation_baseline, "
+                        "hand_velocity_baseline or switching_intention")
+    p.add_argument("--force", action="store_true", help="overwrite an existing model file")
+
+
+def _train_run(a):
+    from .dataset import load_dataset
+    from .model_io import save_model
+    from .models import parse_modalities
+    from .pipeline import train
+    _refuse_existing(a.out, a.force, "model file")
+    say = Progress()
+    ds = load_dataset(a.data)
+    say(f"loaded {len(ds.trajectories)} trajectories, training {a.method} on {len(ds.splits['train'])}")
+    model = train(ds, a.method, parse_modalities(a.modalities), progress=say)
+    save_model(model, a.out)
+    print(f"wrote {a.out} ({model.name}, modalities {','.join(model.modalities)})")
+    return 0
+
+
+# ----------------------------------------------------------------------------- evaluate
+
+def _eval_args(p):
+    p.add_argument("data", help="mrl-1 dataset directory")
+    p.add_argument("--json", required=True, help="results file to write")
+    p.add_argument("--modalities", default=None, help="comma list of head,hand,velocity (default all)")
+    p.add_argument("--plots", default=None, metavar="DIR", help="write confusion and posterior PNGs here")
+    p.add_argument("--force", action="store_true", help="overwrite an existing results file / plots")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+
+
+def _eval_run(a):
+    from .dataset import load_dataset
+    from .models import parse_modalities
+    from .pipeline import evaluate
+    _refuse_existing(a.json, a.force, "results file")
+    if a.plots:
+        _refuse_existing(a.plots, a.force, "plots directory")
+    say = Progress(a.quiet)
+    ds = load_dataset(a.data)
+    say(f"loaded {a.data}: {len(ds.trajectories)} trajectories")
+    result, runs = evaluate(ds, parse_modalities(a.modalities), progress=say)
+    if a.plots:
+        from .plots import write_plots
+        for f in write_plots(ds, result, runs, a.plots):
+            say(f"wrote {f}")
+    Path(a.json).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
+    print(format_table(result))
+    print(f"wrote {a.json}")
+    return 0
+
+
+def format_table(result):
+    rows = ["| method | accuracy % | precision % | F1 % | latency us (median) | early fraction (median) |",
+            "| --- | --- | --- | --- | --- | --- |"]
+    for name, m in result["methods"].items():
+        rows.append(f"| {name} | {m['accuracy']:.2f} | {m['precision']:.2f} | {m['f1']:.2f} | "
+                    f"{m['latency_us_median']:.1f} | {m['early_fraction_median']:.3f} |")
+    return "\n".join(rows)
+
+
+register("generate", "write a synthetic mrl-1 dataset", _gen_args, _gen_run)
+register("train", "learn a model from a dataset's train split", _train_args, _train_run)
+register("evaluate", "train every method and score it on the test split (Table I)", _eval_args, _eval_run)
+
+try:                                   # issue 4's score-bag, if present, registers itself
+    importlib.import_module("bi_intent.bag_score")
+except ImportError as e:
+    if getattr(e, "name", None) != "bi_intent.bag_score":
+        raise
+
+
+def main(argv=None):
+    from .dataset import DatasetError
+    from .model_io import ModelFileError
+    parser = argparse.ArgumentParser(prog="bi-intent", description="Bayesian Intention tools")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, (help, add, _) in COMMANDS.items():
+        add(sub.add_parser(name, help=help))
+    args = parser.parse_args(argv)
+    try:
+        return COMMANDS[args.command][2](args)
+    except (DatasetError, ModelFileError) as e:
+        print(f"bi-intent {args.command}: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,348 @@
+"""The mrl-1 dataset format (DESIGN.md): scene.yaml, optional splits.yaml, trajectories/ID.csv.
+
+Reading validates everything and raises DatasetError naming the file, line and field; writing
+is deterministic (fixed number formatting, sorted order) so a seeded generator gives identical
+bytes.
+"""
+import csv
+import io
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import numpy as np
+import yaml
+
+from .transforms import make_transform, matrix_to_quat_xyzw
+
+FORMAT = "mrl-1"
+FACE_POINTS = ("nose", "chin", "left_eye", "right_eye", "left_mouth", "right_mouth")
+HAND_POINTS = ("wrist", "index_mcp", "pinky_mcp")
+KEYPOINT_NAMES = FACE_POINTS + HAND_POINTS
+AFFORDANCES = ("flexion", "neutral", "both")
+CAMERA_KEYS = ("width", "height", "fx", "fy", "cx", "cy")
+DEFAULT_OBJECT_SIZE = (0.1, 0.1, 0.1)
+
+
+class DatasetError(ValueError):
+    """Bad dataset content; the message names the file, line and/or field."""
+
+
+@dataclass
+class SceneObject:
+    name: str
+    position: np.ndarray          # (3,) base frame, metres
+    affordance: str               # flexion | neutral | both
+    size: np.ndarray = field(default_factory=lambda: np.array(DEFAULT_OBJECT_SIZE))
+
+
+@dataclass
+class Scene:
+    fps: float
+    frame: str
+    base_frame: str
+    base_T_camera: np.ndarray     # (4, 4): camera pose in the base frame
+    camera: Optional[dict]        # width, height, fx, fy, cx, cy or None
+    objects: List[SceneObject]
+
+    def object(self, name):
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+
+@dataclass
+class Trajectory:
+    id: str
+    t: np.ndarray                 # (N,) seconds, strictly increasing
+    target: List[str]             # per frame, "" = no target
+    points: Dict[str, np.ndarray]  # name -> (N, 3) camera frame; NaN rows = unobserved
+
+    def __len__(self):
+        return len(self.t)
+
+    @property
+    def main_target(self):
+        """The first non-empty target (the trajectory's class for the default split)."""
+        for x in self.target:
+            if x:
+                return x
+        return ""
+
+
+@dataclass
+class Dataset:
+    root: Path
+    scene: Scene
+    trajectories: Dict[str, Trajectory]
+    splits: Dict[str, List[str]]
+
+    def split(self, name):
+        return [self.trajectories[i] for i in self.splits[name]]
+
+
+# ----------------------------------------------------------------------------- scene.yaml
+
+def _vec(value, n, where):
+    try:
+        arr = np.array([float(v) for v in value], dtype=float)
+    except (TypeError, ValueError):
+        raise DatasetError(f"{where}: expected a list of {n} numbers, got {value!r}") from None
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+        raise DatasetError(f"{where}: expected a list of {n} finite numbers, got {value!r}")
+    return arr
+
+
+def _number(value, where, positive=False):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise DatasetError(f"{where}: expected a number, got {value!r}") from None
+    if not math.isfinite(x) or (positive and x <= 0):
+        raise DatasetError(f"{where}: expected a {'positive ' if positive else ''}finite number, got {value!r}")
+    return x
+
+
+def parse_scene(doc, path="scene.yaml"):
+    """Scene from a parsed scene.yaml mapping; errors name `path` and the field."""
+    if not isinstance(doc, dict):
+        raise DatasetError(f"{path}: expected a mapping at the top level")
+    fmt = doc.get("format")
+    if fmt != FORMAT:
+        raise DatasetError(f"{path}: field 'format' is {fmt!r}, this reader supports {FORMAT!r} only")
+    for key in ("fps", "frame", "base_frame", "base_T_camera", "objects"):
+        if key not in doc:
+            raise DatasetError(f"{path}: missing required field '{key}'")
+    fps = _number(doc["fps"], f"{path}: field 'fps'", positive=True)
+    btc = doc["base_T_camera"]
+    if not isinstance(btc, dict) or "translation" not in btc or "rotation_xyzw" not in btc:
+        raise DatasetError(f"{path}: field 'base_T_camera' needs 'translation' and 'rotation_xyzw'")
+    tr = _vec(btc["translation"], 3, f"{path}: field 'base_T_camera.translation'")
+    q = _vec(btc["rotation_xyzw"], 4, f"{path}: field 'base_T_camera.rotation_xyzw'")
+    if np.linalg.norm(q) < 1e-9:
+        raise DatasetError(f"{path}: field 'base_T_camera.rotation_xyzw' has zero norm")
+    camera = doc.get("camera")
+    if camera is not None:
+        if not isinstance(camera, dict):
+            raise DatasetError(f"{path}: field 'camera' must be a mapping of {', '.join(CAMERA_KEYS)}")
+        missing = [k for k in CAMERA_KEYS if k not in camera]
+        if missing:
+            raise DatasetError(f"{path}: field 'camera' lacks {', '.join(missing)}")
+        camera = {k: _number(camera[k], f"{path}: field 'camera.{k}'", positive=True) for k in CAMERA_KEYS}
+    objs = doc["objects"]
+    if not isinstance(objs, list) or not objs:
+        raise DatasetError(f"{path}: field 'objects' must be a non-empty list")
+    objects, seen = [], set()
+    for i, o in enumerate(objs):
+        where = f"{path}: objects[{i}]"
+        if not isinstance(o, dict) or "name" not in o or "position" not in o or "affordance" not in o:
+            raise DatasetError(f"{where}: needs 'name', 'position' and 'affordance'")
+        name = str(o["name"])
+        if not name or name in seen:
+            raise DatasetError(f"{where}: field 'name' {name!r} is empty or repeated")
+        seen.add(name)
+        aff = o["affordance"]
+        if aff not in AFFORDANCES:
+            raise DatasetError(f"{where}: field 'affordance' is {aff!r}, expected one of {', '.join(AFFORDANCES)}")
+        size = _vec(o.get("size", DEFAULT_OBJECT_SIZE), 3, f"{where}.size")
+        objects.append(SceneObject(name, _vec(o["position"], 3, f"{where}.position"), aff, size))
+    return Scene(fps=fps, frame=str(doc["frame"]), base_frame=str(doc["base_frame"]),
+                 base_T_camera=make_transform(tr, q), camera=camera, objects=objects)
+
+
+def load_scene(path):
+    """Read and validate a scene.yaml."""
+    path = Path(path)
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except OSError as e:
+        raise DatasetError(f"{path}: cannot read ({e.strerror})") from None
+    except yaml.YAMLError as e:
+        raise DatasetError(f"{path}: not valid YAML ({e})") from None
+    return parse_scene(doc, path)
+
+
+def scene_to_dict(scene):
+    q = matrix_to_quat_xyzw(scene.base_T_camera[:3, :3])
+    doc = {
+        "format": FORMAT,
+        "fps": _clean(scene.fps),
+        "frame": scene.frame,
+        "base_frame": scene.base_frame,
+        "base_T_camera": {"translation": [_clean(v) for v in scene.base_T_camera[:3, 3]],
+                          "rotation_xyzw": [_clean(v) for v in q]},
+    }
+    if scene.camera is not None:
+        doc["camera"] = {k: _clean(scene.camera[k]) for k in CAMERA_KEYS}
+    doc["objects"] = [{"name": o.name, "position": [_clean(v) for v in o.position],
+                       "affordance": o.affordance, "size": [_clean(v) for v in o.size]}
+                      for o in scene.objects]
+    return doc
+
+
+def _clean(v, digits=6):
+    x = round(float(v), digits)
+    return int(x) if x == int(x) and abs(x) < 1e9 else x
+
+
+# ----------------------------------------------------------------------------- trajectories
+
+def _columns():
+    cols = ["t", "target"]
+    for n in KEYPOINT_NAMES:
+        cols += [f"{n}_x", f"{n}_y", f"{n}_z"]
+    return cols
+
+
+def parse_trajectory_csv(text, path, object_names, traj_id=None):
+    """Trajectory from CSV text; errors name `path`, the line and the column."""
+    traj_id = traj_id or Path(path).stem
+    reader = csv.reader(io.StringIO(text))
+    try:
+        header = next(reader)
+    except StopIteration:
+        raise DatasetError(f"{path}: empty file, expected a header row") from None
+    header = [h.strip() for h in header]
+    index = {h: i for i, h in enumerate(header)}
+    for req in ("t", "target"):
+        if req not in index:
+            raise DatasetError(f"{path}: line 1: missing required column '{req}'")
+    present = []
+    for n in KEYPOINT_NAMES:
+        have = [f"{n}_{a}" in index for a in "xyz"]
+        if all(have):
+            present.append(n)
+        elif any(have):
+            lacking = [f"{n}_{a}" for a, h in zip("xyz", have) if not h]
+            raise DatasetError(f"{path}: line 1: keypoint '{n}' lacks column(s) {', '.join(lacking)}")
+    names = set(object_names)
+    ts, targets, rows = [], [], {n: [] for n in KEYPOINT_NAMES}
+    it, ix = index["t"], index["target"]
+    for lineno, row in enumerate(reader, start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) < len(header):
+            row = row + [""] * (len(header) - len(row))
+        cell = row[it].strip()
+        try:
+            t = float(cell)
+        except ValueError:
+            raise DatasetError(f"{path}: line {lineno}: column 't': malformed number {cell!r}") from None
+        if not math.isfinite(t):
+            raise DatasetError(f"{path}: line {lineno}: column 't': not finite ({cell!r})")
+        if ts and not t > ts[-1]:
+            raise DatasetError(f"{path}: line {lineno}: column 't': {t} does not increase (previous {ts[-1]})")
+        target = row[ix].strip()
+        if target and target not in names:
+            raise DatasetError(f"{path}: line {lineno}: column 'target': unknown target {target!r} "
+                               f"(scene objects: {', '.join(sorted(names))})")
+        ts.append(t)
+        targets.append(target)
+        for n in KEYPOINT_NAMES:
+            if n not in present:
+                rows[n].append((math.nan,) * 3)
+                continue
+            xyz = []
+            for a in "xyz":
+                c = row[index[f"{n}_{a}"]].strip()
+                if c == "" or c.lower() == "nan":
+                    xyz.append(math.nan)
+                    continue
+                try:
+                    xyz.append(float(c))
+                except ValueError:
+                    raise DatasetError(f"{path}: line {lineno}: column '{n}_{a}': malformed number {c!r}") from None
+            if not all(math.isfinite(v) for v in xyz):
+                xyz = [math.nan] * 3          # a partly missing point is unobserved
+            rows[n].append(tuple(xyz))
+    if not ts:
+        raise DatasetError(f"{path}: no data rows")
+    points = {n: np.array(rows[n], dtype=float).reshape(-1, 3) for n in KEYPOINT_NAMES}
+    return Trajectory(id=traj_id, t=np.array(ts), target=targets, points=points)
+
+
+def trajectory_to_csv(traj):
+    out = io.StringIO()
+    out.write(",".join(_columns()) + "\n")
+    for k in range(len(traj.t)):
+        cells = [f"{traj.t[k]:.6f}", traj.target[k]]
+        for n in KEYPOINT_NAMES:
+            p = traj.points.get(n)
+            if p is None or not np.all(np.isfinite(p[k])):
+                cells += ["", "", ""]
+            else:
+                cells += [f"{v:.4f}" for v in p[k]]
+        out.write(",".join(cells) + "\n")
+    return out.getvalue()
+
+
+# ----------------------------------------------------------------------------- dataset
+
+def default_splits(trajectories, train_fraction=2.0 / 3.0):
+    """Per target (first non-empty label), the first round(2/3) by sorted ID train, the rest test."""
+    by_target = {}
+    for tid in sorted(trajectories):
+        by_target.setdefault(trajectories[tid].main_target, []).append(tid)
+    train, test = [], []
+    for target in sorted(by_target):
+        ids = by_target[target]
+        k = int(round(train_fraction * len(ids)))
+        train += ids[:k]
+        test += ids[k:]
+    return {"train": sorted(train), "test": sorted(test)}
+
+
+def load_dataset(root):
+    """Read and validate a whole mrl-1 dataset directory."""
+    root = Path(root)
+    if not root.is_dir():
+        raise DatasetError(f"{root}: not a dataset directory")
+    scene = load_scene(root / "scene.yaml")
+    names = [o.name for o in scene.objects]
+    tdir = root / "trajectories"
+    files = sorted(tdir.glob("*.csv")) if tdir.is_dir() else []
+    if not files:
+        raise DatasetError(f"{tdir}: no trajectory CSV files")
+    trajs = {}
+    for f in files:
+        trajs[f.stem] = parse_trajectory_csv(f.read_text(), f, names)
+    spath = root / "splits.yaml"
+    if spath.exists():
+        try:
+            doc = yaml.safe_load(spath.read_text())
+        except yaml.YAMLError as e:
+            raise DatasetError(f"{spath}: not valid YAML ({e})") from None
+        if not isinstance(doc, dict):
+            raise DatasetError(f"{spath}: expected a mapping with 'train' and 'test'")
+        splits = {}
+        for key in ("train", "test"):
+            ids = doc.get(key)
+            if not isinstance(ids, list):
+                raise DatasetError(f"{spath}: field '{key}' must be a list of trajectory ids")
+            ids = [str(i) for i in ids]
+            unknown = [i for i in ids if i not in trajs]
+            if unknown:
+                raise DatasetError(f"{spath}: field '{key}' names unknown trajectories {', '.join(unknown)}")
+            splits[key] = ids
+    else:
+        splits = default_splits(trajs)
+    return Dataset(root=root, scene=scene, trajectories=trajs, splits=splits)
+
+
+def write_dataset(root, scene, trajectories, splits=None):
+    """Write an mrl-1 dataset. `trajectories` is a dict id -> Trajectory or a list of them."""
+    root = Path(root)
+    if isinstance(trajectories, dict):
+        trajectories = list(trajectories.values())
+    (root / "trajectories").mkdir(parents=True, exist_ok=True)
+    (root / "scene.yaml").write_text(yaml.safe_dump(scene_to_dict(scene), sort_keys=False,
+                                                    default_flow_style=None, width=120))
+    for traj in sorted(trajectories, key=lambda x: x.id):
+        (root / "trajectories" / f"{traj.id}.csv").write_text(trajectory_to_csv(traj))
+    if splits is not None:
+        (root / "splits.yaml").write_text(yaml.safe_dump({"train": list(splits["train"]),
+                                                          "test": list(splits["test"])},
+                                                         default_flow_style=None, width=120))
+    return root

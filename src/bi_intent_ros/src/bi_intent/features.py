@@ -1,0 +1,257 @@
+"""Per-frame features of paper section III-A, in the robot base frame.
+
+- head: the face's forward axis from the six face points, by cv2.solvePnP against FACE_MODEL
+  (camera-frame points projected to pixels with the scene intrinsics), or, without intrinsics or
+  without base_T_camera, by a least-squares rigid fit (Kabsch) of FACE_MODEL to the 3-D points;
+  theta_i = angle(head direction, nose -> object i).
+- hand orientation: palm normal n from wrist, index MCP and pinky MCP by a cross product (the
+  back-of-hand normal, so a palm-down hand has n ~ +z), gamma = angle(n, base z); state flexion if
+  gamma < gamma_h, neutral if gamma_h <= gamma < gamma_v, otherwise other.
+- hand velocity: (w_t - w_{t-k}) / dt over a window of k frames of observed wrist positions;
+  under `min_speed` the hand counts as not moving and velocity is unobserved;
+  beta_i = angle(v, wrist -> object i).
+A missing or NaN keypoint makes its modality unobserved for that frame.
+"""
+import math
+from collections import deque
+
+import cv2
+import numpy as np
+
+from .dataset import FACE_POINTS
+
+# Face frame: origin at the nose tip, x toward the person's left, y up, z out of the face
+# (the head direction). Rounded adult means (outer eye corners ~90 mm apart, mouth ~52 mm wide,
+# nose tip to chin ~80 mm, nose tip ~35 mm in front of the eye corners); metres.
+FACE_MODEL = {
+    "nose": (0.0, 0.0, 0.0),
+    "chin": (0.0, -0.075, -0.025),
+    "left_eye": (0.045, 0.035, -0.035),
+    "right_eye": (-0.045, 0.035, -0.035),
+    "left_mouth": (0.026, -0.032, -0.022),
+    "right_mouth": (-0.026, -0.032, -0.022),
+}
+FACE_MODEL_ARRAY = np.array([FACE_MODEL[n] for n in FACE_POINTS], dtype=np.float64)
+
+HAND_STATES = ("flexion", "neutral", "other")
+DEFAULT_FEATURE_PARAMS = {
+    "gamma_h": math.radians(50.0),   # flexion below, see LIBRARY.md
+    "gamma_v": math.radians(130.0),  # neutral below, other above
+    "velocity_window": 4,            # frames between the two wrist samples (0.133 s at 30 FPS)
+    "min_speed": 0.15,               # m/s; slower = not moving, velocity unobserved
+    "hand": "right",                 # working hand (sign of the palm-normal cross product)
+    "head_method": "auto",           # auto (pnp with intrinsics, else fit), pnp, fit
+}
+
+
+def check_feature_params(params):
+    p = dict(DEFAULT_FEATURE_PARAMS)
+    for k, v in params.items():
+        if k not in p:
+            raise ValueError(f"unknown feature parameter {k!r} (known: {', '.join(p)})")
+        p[k] = v
+    p["gamma_h"], p["gamma_v"] = float(p["gamma_h"]), float(p["gamma_v"])
+    if not 0 < p["gamma_h"] < p["gamma_v"] < math.pi:
+        raise ValueError(f"need 0 < gamma_h < gamma_v < pi, got {p['gamma_h']}, {p['gamma_v']}")
+    p["velocity_window"] = int(p["velocity_window"])
+    if p["velocity_window"] < 1:
+        raise ValueError("velocity_window must be >= 1 frame")
+    p["min_speed"] = float(p["min_speed"])
+    if p["hand"] not in ("right", "left"):
+        raise ValueError(f"hand must be 'right' or 'left', got {p['hand']!r}")
+    if p["head_method"] not in ("auto", "pnp", "fit"):
+        raise ValueError(f"head_method must be auto, pnp or fit, got {p['head_method']!r}")
+    return p
+
+
+def _valid(p):
+    """A keypoint as a 3-tuple of floats, or None when missing/NaN."""
+    if p is None:
+        return None
+    try:
+        x, y, z = float(p[0]), float(p[1]), float(p[2])
+    except (TypeError, IndexError, ValueError):
+        return None
+    if x != x or y != y or z != z or math.isinf(x) or math.isinf(y) or math.isinf(z):
+        return None
+    return (x, y, z)
+
+
+def kabsch_rotation(model, points):
+    """Rotation R minimising |R model_c - points_c| (both (k,3), centred internally)."""
+    a = model - model.mean(axis=0)
+    b = points - points.mean(axis=0)
+    u, _, vt = np.linalg.svd(a.T @ b)
+    d = np.sign(np.linalg.det(vt.T @ u.T)) or 1.0
+    return vt.T @ np.diag([1.0, 1.0, d]) @ u.T
+
+
+class HeadPose:
+    """Head direction (unit, base frame) from the six face points."""
+
+    def __init__(self, camera=None, method="auto"):
+        self.camera = camera
+        self.method = method
+        if camera is not None:
+            self.K = np.array([[camera["fx"], 0, camera["cx"]], [0, camera["fy"], camera["cy"]], [0, 0, 1.0]])
+        self._T = None
+        self._camera_T_base = None
+        self._img = np.zeros((len(FACE_POINTS), 2))
+        self._pts = np.zeros((len(FACE_POINTS), 3))
+
+    def uses_pnp(self, base_T_camera):
+        if self.method == "fit":
+            return False
+        ok = self.camera is not None and base_T_camera is not None
+        if self.method == "pnp" and not ok:
+            raise ValueError("head_method 'pnp' needs camera intrinsics and base_T_camera")
+        return ok
+
+    def direction(self, face, base_T_camera=None):
+        """face: list of 6 (x,y,z) base-frame tuples in FACE_POINTS order -> unit 3-tuple or None."""
+        pts = self._pts
+        pts[:] = face
+        if self.uses_pnp(base_T_camera):
+            if self._T is not base_T_camera:
+                self._T = base_T_camera
+                self._camera_T_base = np.linalg.inv(base_T_camera)
+            cTb = self._camera_T_base
+            pc = pts @ cTb[:3, :3].T + cTb[:3, 3]
+            if np.any(pc[:, 2] <= 1e-6):
+                return None
+            img = self._img
+            img[:, 0] = self.K[0, 0] * pc[:, 0] / pc[:, 2] + self.K[0, 2]
+            img[:, 1] = self.K[1, 1] * pc[:, 1] / pc[:, 2] + self.K[1, 2]
+            ok, rvec, _ = cv2.solvePnP(FACE_MODEL_ARRAY, img, self.K, None, flags=cv2.SOLVEPNP_SQPNP)
+            if not ok:
+                return None
+            R, _ = cv2.Rodrigues(rvec)
+            d = base_T_camera[:3, :3] @ R[:, 2]
+        else:
+            R = kabsch_rotation(FACE_MODEL_ARRAY, pts)
+            d = R[:, 2]
+        n = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        return (d[0] / n, d[1] / n, d[2] / n)
+
+
+def angles_to(origin, vec, positions, positions_np=None):
+    """Angles (rad) between vec and origin->position for every object position."""
+    ox, oy, oz = origin
+    vx, vy, vz = vec
+    vn = math.sqrt(vx * vx + vy * vy + vz * vz)
+    if positions_np is not None and len(positions) > 16:
+        d = positions_np - np.array(origin)
+        c = (d @ np.array(vec)) / (np.sqrt(np.einsum("ij,ij->i", d, d)) * vn + 1e-300)
+        return np.arccos(np.clip(c, -1.0, 1.0)).tolist()
+    out = []
+    for px, py, pz in positions:
+        dx, dy, dz = px - ox, py - oy, pz - oz
+        dn = math.sqrt(dx * dx + dy * dy + dz * dz) * vn
+        c = (dx * vx + dy * vy + dz * vz) / dn if dn > 0 else 1.0
+        out.append(math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)))
+    return out
+
+
+class Frame:
+    """The features of one frame (plain attributes, cheap to build)."""
+    __slots__ = ("t", "head_ok", "head_reason", "head_dir", "nose", "theta",
+                 "hand_ok", "hand_reason", "gamma", "state", "normal", "wrist",
+                 "vel_ok", "vel_reason", "velocity", "speed", "beta")
+
+    def __init__(self, t):
+        self.t = t
+        self.head_ok = self.hand_ok = self.vel_ok = False
+        self.head_reason = self.hand_reason = self.vel_reason = ""
+        self.head_dir = self.nose = self.normal = self.wrist = self.velocity = None
+        self.theta = self.beta = None
+        self.gamma = math.nan
+        self.state = -1
+        self.speed = math.nan
+
+
+class FeatureExtractor:
+    """Stateful (velocity history) per-frame feature computation for a fixed object list."""
+
+    def __init__(self, objects, camera=None, **params):
+        self.params = check_feature_params(params)
+        p = self.params
+        self.gamma_h, self.gamma_v = p["gamma_h"], p["gamma_v"]
+        self.window, self.min_speed = p["velocity_window"], p["min_speed"]
+        self.palm_sign = 1.0 if p["hand"] == "right" else -1.0
+        self.head = HeadPose(camera, p["head_method"])
+        self.set_objects(objects)
+        self.reset()
+
+    def set_objects(self, objects):
+        self.positions = [tuple(float(v) for v in o.position) for o in objects]
+        self.positions_np = np.array(self.positions, dtype=float).reshape(-1, 3)
+
+    def reset(self):
+        self._hist = deque(maxlen=self.window + 1)
+
+    def hand_state(self, gamma):
+        return 0 if gamma < self.gamma_h else (1 if gamma < self.gamma_v else 2)
+
+    def extract(self, t, points_base, base_T_camera=None):
+        f = Frame(t)
+        get = points_base.get
+        # head
+        face = []
+        for name in FACE_POINTS:
+            p = _valid(get(name))
+            if p is None:
+                f.head_reason = f"{name} missing"
+                break
+            face.append(p)
+        if not f.head_reason:
+            d = self.head.direction(face, base_T_camera)
+            if d is None:
+                f.head_reason = "head pose failed"
+            else:
+                f.head_ok, f.head_dir, f.nose = True, d, face[0]
+                f.theta = angles_to(face[0], d, self.positions, self.positions_np)
+        # hand orientation
+        w = _valid(get("wrist"))
+        i = _valid(get("index_mcp"))
+        k = _valid(get("pinky_mcp"))
+        f.wrist = w
+        if w is None or i is None or k is None:
+            f.hand_reason = "wrist missing" if w is None else ("index_mcp missing" if i is None else "pinky_mcp missing")
+        else:
+            ax, ay, az = k[0] - w[0], k[1] - w[1], k[2] - w[2]
+            bx, by, bz = i[0] - w[0], i[1] - w[1], i[2] - w[2]
+            s = self.palm_sign
+            nx, ny, nz = s * (ay * bz - az * by), s * (az * bx - ax * bz), s * (ax * by - ay * bx)
+            nn = math.sqrt(nx * nx + ny * ny + nz * nz)
+            if nn < 1e-9:
+                f.hand_reason = "hand points collinear"
+            else:
+                f.hand_ok = True
+                f.normal = (nx / nn, ny / nn, nz / nn)
+                c = nz / nn
+                f.gamma = math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c))
+                f.state = self.hand_state(f.gamma)
+        # hand velocity
+        hist = self._hist
+        if w is None:
+            f.vel_reason = "wrist missing"
+            hist.clear()                      # a gap restarts the window (no stale samples)
+        else:
+            hist.append((t, w))
+            if len(hist) < 2:
+                f.vel_reason = "no wrist history"
+            else:
+                t0, w0 = hist[0]
+                dt = t - t0
+                if dt <= 0:
+                    f.vel_reason = "time did not advance"
+                else:
+                    vx, vy, vz = (w[0] - w0[0]) / dt, (w[1] - w0[1]) / dt, (w[2] - w0[2]) / dt
+                    sp = math.sqrt(vx * vx + vy * vy + vz * vz)
+                    f.speed, f.velocity = sp, (vx, vy, vz)
+                    if sp < self.min_speed:
+                        f.vel_reason = "hand not moving"
+                    else:
+                        f.vel_ok = True
+                        f.beta = angles_to(w, f.velocity, self.positions, self.positions_np)
+        return f

@@ -1,0 +1,142 @@
+"""IntentFilter: per-frame features -> posterior over the scene's objects, for any model
+(bayesian_intention, the three baselines, switching_intention)."""
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional
+
+import numpy as np
+
+from .features import FeatureExtractor, HAND_STATES
+from .models import EVIDENCE_NAMES, MODALITIES
+
+
+@dataclass
+class Evidence:
+    modality: str                       # head | hand_orientation | hand_velocity
+    observed: bool
+    reason: str                         # why unobserved ("" when observed)
+    angles: np.ndarray                  # per object, rad (theta or beta); empty for hand orientation
+    palm_angle: float                   # gamma, rad (hand orientation), else nan
+    hand_state: str                     # flexion | neutral | other | ""
+    likelihood: np.ndarray              # per object, sums to 1 (uniform when unobserved)
+    vector: Optional[np.ndarray]        # head direction / palm normal / velocity, base frame
+    origin: Optional[np.ndarray]        # nose / wrist, base frame
+
+
+@dataclass
+class Posterior:
+    names: List[str]
+    probabilities: np.ndarray
+    predicted: str
+    predicted_probability: float
+    entropy_bits: float
+    evidence: List[Evidence] = field(default_factory=list)
+    model: str = ""
+
+
+def entropy_bits(p):
+    if len(p) > 16:
+        q = np.asarray(p, float)
+        q = q[q > 0]
+        return float(-(q * np.log2(q)).sum())
+    return -sum(x * math.log2(x) for x in p if x > 0)
+
+
+class IntentFilter:
+    """Recursive intent posterior. **params override the model's feature parameters
+    (gamma_h, gamma_v, velocity_window, min_speed, hand, head_method)."""
+
+    def __init__(self, model, objects, camera=None, **params):
+        fp = dict(model.feature_params)
+        fp.update(params)
+        self.model = model
+        self.camera = camera
+        self.extractor = FeatureExtractor(objects, camera, **fp)
+        self._bind(objects)
+        self.reset()
+
+    def _bind(self, objects):
+        if not objects:
+            raise ValueError("IntentFilter needs at least one object")
+        names = [o.name for o in objects]
+        if len(set(names)) != len(names):
+            raise ValueError(f"object names must be unique, got {names}")
+        self.bound = self.model.bind(objects)
+        self.objects = list(objects)
+        self.names = names
+        self.n = len(names)
+        self.extractor.set_objects(objects)
+
+    @property
+    def probabilities(self):
+        return np.asarray(self.post, dtype=float)
+
+    def reset(self):
+        """Back to the uniform prior; forgets the velocity history."""
+        self.post = [1.0 / self.n] * self.n
+        self.extractor.reset()
+
+    def set_objects(self, objects):
+        """Change the candidate objects. Each new object gets the uniform share 1/n_new; kept
+        objects share the rest in proportion to their previous probabilities (all uniform when
+        nothing is kept or the kept mass is zero)."""
+        old = dict(zip(self.names, [float(p) for p in self.post]))
+        self._bind(objects)
+        kept = [x for x in self.names if x in old]
+        fresh = self.n - len(kept)
+        kept_mass = sum(old[x] for x in kept)
+        if not kept or kept_mass <= 0:
+            self.post = [1.0 / self.n] * self.n
+            return
+        share = 1.0 - fresh / self.n
+        self.post = [share * old[x] / kept_mass if x in old else 1.0 / self.n for x in self.names]
+
+    def features(self, t, points_base, base_T_camera=None):
+        return self.extractor.extract(t, points_base, base_T_camera)
+
+    def step(self, frame):
+        """The posterior update proper: prior (model transition of the last posterior) times the
+        frame's likelihood, normalised. Returns the probabilities (list or ndarray)."""
+        self.post = self.bound.step(self.post, frame)
+        return self.post
+
+    def update(self, t, points_base, base_T_camera=None):
+        """One camera frame: keypoints in the base frame (None/NaN = unobserved) -> Posterior."""
+        frame = self.extractor.extract(t, points_base, base_T_camera)
+        self.post = self.bound.step(self.post, frame)
+        return self.posterior(frame)
+
+    def posterior(self, frame=None):
+        p = self.post
+        best = max(range(self.n), key=p.__getitem__)
+        probs = np.array(p, dtype=float)
+        ev = self.evidence(frame) if frame is not None else []
+        return Posterior(names=list(self.names), probabilities=probs, predicted=self.names[best],
+                         predicted_probability=float(probs[best]), entropy_bits=entropy_bits(p),
+                         evidence=ev, model=self.model.name)
+
+    def evidence(self, f):
+        liks = self.bound.modality_likelihoods(f)
+        uni = np.full(self.n, 1.0 / self.n)
+        out = []
+        for m in MODALITIES:
+            if m not in self.bound.modalities:
+                continue
+            lik = liks.get(m)
+            lik = uni if lik is None else np.asarray(lik, float)
+            if m == "head":
+                out.append(Evidence(EVIDENCE_NAMES[m], f.head_ok, f.head_reason,
+                                    np.asarray(f.theta if f.head_ok else [], float), math.nan, "", lik,
+                                    np.array(f.head_dir) if f.head_ok else None,
+                                    np.array(f.nose) if f.nose is not None else None))
+            elif m == "hand":
+                out.append(Evidence(EVIDENCE_NAMES[m], f.hand_ok, f.hand_reason, np.zeros(0), f.gamma,
+                                    HAND_STATES[f.state] if f.hand_ok else "", lik,
+                                    np.array(f.normal) if f.hand_ok else None,
+                                    np.array(f.wrist) if f.wrist is not None else None))
+            else:
+                out.append(Evidence(EVIDENCE_NAMES[m], f.vel_ok, f.vel_reason,
+                                    np.asarray(f.beta if f.vel_ok else [], float), math.nan, "", lik,
+                                    np.array(f.velocity) if f.velocity is not None else None,
+                                    np.array(f.wrist) if f.wrist is not None else None))
+        return out

@@ -1,0 +1,388 @@
+"""Synthetic mrl-1 datasets in the paper's setting (section IV): a UR5 at the end of a table, a
+cereal box (affordance both), a banana (flexion) and a milk jug (neutral) 12 inches apart, a
+D455-like camera facing the person, 30 FPS, K trajectories per object.
+
+The human-motion model (every effect has a knob in GeneratorConfig; defaults and their sources
+are listed in docs/LIBRARY.md):
+- the head turns toward the intended object `head_lead_s` before the hand moves (min-jerk head
+  rotation, partial head contribution `head_gain` to the gaze shift, aiming scatter);
+- reaches are minimum-jerk (Flash & Hogan 1985) with a lateral bow; with `p_arc` the bow is a
+  pronounced clockwise arc (seen from above), the paper's milk-read-as-banana case;
+- the palm rolls from its resting state to the grasp orientation of the object's affordance,
+  done at `preshape_end` of the reach; the cereal box is grasped either way (`p_both_flexion`);
+- inattentive glances at the robot or another object (`p_glance`);
+- with `p_from_object` the hand starts at another object (direct moves from one to the next);
+- intent switches (`p_switch`): mid-reach redirection, superposed min-jerk (Flash & Henis 1991),
+  or two grasps in a row; the label changes when the new intent starts (head onset);
+- keypoint noise in the camera: pixel jitter plus depth noise growing with depth squared
+  (stereo), and dropped face / hand detections in bursts.
+The same seed and config give byte-identical files.
+"""
+import math
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+
+from .dataset import FACE_POINTS, KEYPOINT_NAMES, Scene, SceneObject, Trajectory, write_dataset
+from .features import FACE_MODEL_ARRAY
+from .transforms import apply, invert_transform
+
+INCH = 0.0254
+
+
+@dataclass(frozen=True)
+class GeneratorConfig:
+    fps: float = 30.0                      # paper IV-B: 30 FPS
+    per_object: int = 10                   # paper IV-B: 10 trajectories per object
+    spacing_m: float = 12 * INCH           # paper IV-B: objects 12 inches apart
+    # timing
+    idle_s: tuple = (0.3, 0.6)             # still time before the intent starts (uniform)
+    head_lead_s: float = 0.5               # head onset -> hand onset (mean), s
+    head_lead_sd_s: float = 0.15
+    head_turn_s: tuple = (0.3, 0.5)        # head rotation duration (uniform)
+    head_gain: float = 0.8                 # fraction of the gaze shift done by the head
+    head_aim_sd_deg: float = 4.0           # scatter of where the head ends up pointing
+    reach_s: float = 0.85                  # reach duration mean, s
+    reach_sd_s: float = 0.12
+    hold_s: tuple = (0.2, 0.4)             # time at the object after arrival (uniform)
+    correction_latency_s: float = 0.2      # new target -> hand redirection (switches)
+    # path shape
+    bow_sd: float = 0.06                   # lateral bow, max deviation / path length (sd)
+    p_arc: float = 0.2                     # pronounced clockwise arc
+    arc_ratio: float = 0.2                 # its max deviation / path length
+    lift_m: float = 0.05                   # mid-reach lift of the wrist
+    # hand orientation
+    rest_roll_deg: tuple = (5.0, 35.0)     # palm-normal angle to z at rest (palm down)
+    flexion_roll_deg: float = 15.0         # grasp from above
+    neutral_roll_deg: float = 90.0         # side grasp, thumb up
+    roll_sd_deg: float = 10.0
+    preshape_end: float = 0.7              # fraction of the reach when the palm is set
+    p_both_flexion: float = 0.5            # cereal box grasped from above
+    # distractions and sequences
+    p_glance: float = 0.3                  # a trajectory has one inattentive glance
+    glance_s: tuple = (0.2, 0.5)
+    p_from_object: float = 0.3             # hand starts at another object
+    p_switch: float = 0.0                  # a trajectory changes intent once (--switches: 1.0)
+    # sensing
+    pixel_sd: float = 1.5                  # keypoint jitter, px
+    depth_rms_frac_4m: float = 0.02        # D455 depth RMS error <= 2 % at 4 m, scales with z^2
+    p_drop: float = 0.03                   # per-frame start probability of a dropped detection
+    drop_len_frames: float = 3.0           # mean length of a dropout burst
+    face_scale_sd: float = 0.05            # person-to-person face size variation
+    face_shape_sd_m: float = 0.003         # per-point face-shape variation (vs FACE_MODEL)
+
+    @classmethod
+    def knob_names(cls):
+        return [f.name for f in fields(cls)]
+
+    def with_overrides(self, pairs):
+        """Apply 'name=value' strings (CLI --set)."""
+        kw = {}
+        types = {f.name: f.type for f in fields(self)}
+        for item in pairs:
+            if "=" not in item:
+                raise ValueError(f"--set {item!r}: expected NAME=VALUE")
+            k, v = item.split("=", 1)
+            k = k.strip()
+            if k not in types:
+                raise ValueError(f"--set: unknown knob {k!r}; knobs: {', '.join(types)}")
+            cur = getattr(self, k)
+            try:
+                if isinstance(cur, tuple):
+                    kw[k] = tuple(float(x) for x in v.split(","))
+                elif isinstance(cur, int):
+                    kw[k] = int(v)
+                else:
+                    kw[k] = float(v)
+            except ValueError:
+                raise ValueError(f"--set {k}: malformed value {v!r}") from None
+        return replace(self, **kw)
+
+
+# ---------------------------------------------------------------------------- the scene
+
+def default_scene(cfg=GeneratorConfig()):
+    """Base frame: origin at the UR5 base on the table top, x toward the person, y to the
+    person's right, z up. Camera beyond the robot, facing the person, pitched 10 deg down."""
+    s = cfg.spacing_m
+    objects = [
+        SceneObject("milk", np.array([0.50, s, 0.125]), "neutral", np.array([0.10, 0.10, 0.25])),
+        SceneObject("banana", np.array([0.50, 0.0, 0.02]), "flexion", np.array([0.18, 0.04, 0.04])),
+        SceneObject("cereal", np.array([0.50, -s, 0.14]), "both", np.array([0.07, 0.19, 0.28])),
+    ]
+    pitch = math.radians(10.0)
+    z_c = np.array([math.cos(pitch), 0.0, -math.sin(pitch)])
+    x_c = np.array([0.0, -1.0, 0.0])
+    y_c = np.cross(z_c, x_c)
+    T = np.eye(4)
+    T[:3, :3] = np.column_stack([x_c, y_c, z_c])
+    T[:3, 3] = [-0.35, 0.0, 0.65]
+    camera = {"width": 1280, "height": 800, "fx": 640.0, "fy": 640.0, "cx": 640.0, "cy": 400.0}
+    return Scene(fps=cfg.fps, frame="camera_color_optical_frame", base_frame="base_link",
+                 base_T_camera=T, camera=camera, objects=objects)
+
+
+PERSON_NECK = np.array([1.10, 0.0, 0.52])    # head pivot, ~0.8 m above the table top
+NOSE_FROM_PIVOT = 0.10
+SHOULDER = np.array([1.00, 0.20, 0.35])
+REST_WRIST = np.array([0.85, 0.10, 0.06])
+ROBOT_GLANCE = np.array([0.0, 0.0, 0.35])
+
+
+def _mj(s):
+    """Minimum-jerk position profile on [0, 1] (clipped outside)."""
+    s = np.clip(s, 0.0, 1.0)
+    return s ** 3 * (10 - 15 * s + 6 * s * s)
+
+
+def _unit(v):
+    v = np.asarray(v, float)
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _grasp(obj, roll_deg):
+    """Wrist goal for grasping obj: short of it toward the shoulder, above it when from above."""
+    toward = SHOULDER - obj.position
+    toward[2] = 0.0
+    toward = _unit(toward)
+    top = obj.position[2] + obj.size[2] / 2
+    if roll_deg < 50:
+        return obj.position + 0.06 * toward + np.array([0, 0, top - obj.position[2] + 0.06])
+    return obj.position + 0.09 * toward + np.array([0, 0, 0.02])
+
+
+def _roll_for(obj, rng, cfg):
+    if obj.affordance == "flexion" or (obj.affordance == "both" and rng.random() < cfg.p_both_flexion):
+        base = cfg.flexion_roll_deg
+    else:
+        base = cfg.neutral_roll_deg
+    return float(np.clip(base + rng.normal(0, cfg.roll_sd_deg), 0.0, 175.0))
+
+
+class _Plan:
+    """Events of one trajectory: head fixations, hand movements, label changes."""
+
+    def __init__(self):
+        self.head = []      # (t_start, duration, aim point)
+        self.hand = []      # (t_start, duration, wrist goal, roll goal deg, bow vector)
+        self.labels = []    # (t_from, target)
+
+
+def _bow(rng, cfg, p0, p1):
+    d = p1 - p0
+    horiz = np.array([d[0], d[1], 0.0])
+    L = float(np.linalg.norm(d))
+    if np.linalg.norm(horiz) < 1e-6:
+        return np.zeros(3)
+    # clockwise seen from above (z up): the path bulges to the right of the travel direction
+    right = _unit(np.cross(horiz, [0.0, 0.0, 1.0]))
+    if rng.random() < cfg.p_arc:
+        ratio = cfg.arc_ratio
+    else:
+        ratio = rng.normal(0.0, cfg.bow_sd)
+    return ratio * L * right + np.array([0.0, 0.0, cfg.lift_m])
+
+
+def _plan_reach(plan, rng, cfg, t_intent, obj, roll, lead=None):
+    lead = max(0.15, rng.normal(cfg.head_lead_s, cfg.head_lead_sd_s)) if lead is None else lead
+    plan.labels.append((t_intent, obj.name))
+    plan.head.append((t_intent, rng.uniform(*cfg.head_turn_s), obj.position))
+    dur = float(np.clip(rng.normal(cfg.reach_s, cfg.reach_sd_s), 0.5, 1.4))
+    t_hand = t_intent + lead
+    plan.hand.append([t_hand, dur, _grasp(obj, roll), roll, None])
+    return t_hand + dur
+
+
+def make_plan(rng, cfg, scene, target, switch):
+    objs = {o.name: o for o in scene.objects}
+    others = [o for o in scene.objects if o.name != target]
+    plan = _Plan()
+    start_obj = None
+    if others and rng.random() < cfg.p_from_object:
+        start_obj = others[int(rng.integers(len(others)))]
+    if start_obj is not None:
+        r0 = _roll_for(start_obj, rng, cfg)
+        p0, aim0 = _grasp(start_obj, r0), start_obj.position
+    else:
+        r0 = rng.uniform(*cfg.rest_roll_deg)
+        p0, aim0 = REST_WRIST + rng.normal(0, 0.02, 3) * [1, 1, 0.3], REST_WRIST + [-0.1, 0, -0.06]
+    t0 = rng.uniform(*cfg.idle_s)
+    t_end = _plan_reach(plan, rng, cfg, t0, objs[target], _roll_for(objs[target], rng, cfg))
+    if switch and others:
+        second = others[int(rng.integers(len(others)))]
+        while start_obj is not None and second.name == start_obj.name and len(others) > 1:
+            second = others[int(rng.integers(len(others)))]
+        roll2 = _roll_for(second, rng, cfg)
+        h0 = plan.hand[0]
+        if rng.random() < 0.5:        # change of mind mid-reach: superposed redirection
+            ts = h0[0] + rng.uniform(0.3, 0.6) * h0[1]
+            plan.labels.append((ts, second.name))
+            plan.head.append((ts, rng.uniform(*cfg.head_turn_s), second.position))
+            dur = float(np.clip(rng.normal(cfg.reach_s, cfg.reach_sd_s), 0.5, 1.4))
+            plan.hand.append([ts + cfg.correction_latency_s, dur, _grasp(second, roll2), roll2, None])
+            t_end = ts + cfg.correction_latency_s + dur
+        else:                         # two grasps in a row
+            t2 = t_end + rng.uniform(*cfg.hold_s)
+            t_end = _plan_reach(plan, rng, cfg, t2, second, roll2)
+    t_end += rng.uniform(*cfg.hold_s)
+    if rng.random() < cfg.p_glance:
+        tg = rng.uniform(t0, max(t0 + 0.1, t_end - 0.6))
+        look = ROBOT_GLANCE if rng.random() < 0.5 or not others else others[int(rng.integers(len(others)))].position
+        stay = rng.uniform(*cfg.glance_s)
+        plan.head.append((tg, 0.2, look))
+        plan.head.append((tg + 0.2 + stay, 0.25, None))     # None = back to the current target
+    plan.head.sort(key=lambda e: e[0])
+    # bows from each hand movement's own start (superposition: relative to the previous goal)
+    prev = p0
+    for h in plan.hand:
+        h[4] = _bow(rng, cfg, prev, h[2])
+        prev = h[2]
+    return plan, p0, r0, aim0, t_end
+
+
+def _slerp(a, b, s):
+    c = float(np.clip(np.dot(a, b), -1.0, 1.0))
+    om = math.acos(c)
+    if om < 1e-6:
+        return b
+    return (math.sin((1 - s) * om) * a + math.sin(s * om) * b) / math.sin(om)
+
+
+def render(plan, p0, r0, aim0, t_end, rng, cfg, scene):
+    """Noise-free base-frame keypoints on the frame grid: t, labels, dict name -> (N,3)."""
+    dt = 1.0 / cfg.fps
+    N = int(math.floor(t_end / dt)) + 1
+    t = np.arange(N) * dt
+    # labels
+    labels = [""] * N
+    for t_from, name in plan.labels:
+        for k in range(N):
+            if t[k] >= t_from - 1e-9:
+                labels[k] = name
+    # wrist: superposition of min-jerk displacement steps plus bows
+    wrist = np.tile(p0, (N, 1))
+    roll = np.full(N, r0)
+    prev_goal, prev_roll = p0, r0
+    for ts, dur, goal, rgoal, bow in plan.hand:
+        s = (t - ts) / dur
+        wrist += np.outer(_mj(s), goal - prev_goal)
+        bump = np.where((s > 0) & (s < 1), np.sin(np.pi * np.clip(s, 0, 1)), 0.0)
+        wrist += np.outer(bump, bow)
+        roll += _mj(s / cfg.preshape_end) * (rgoal - prev_roll)
+        prev_goal, prev_roll = goal, rgoal
+    # head direction: sequential moves from wherever it is toward the aim (partial gain)
+    neck = PERSON_NECK + rng.normal(0, [0.03, 0.03, 0.02])
+    d = _unit(aim0 - (neck + [-NOSE_FROM_PIVOT, 0, 0]))
+    dirs = np.zeros((N, 3))
+    events = list(plan.head)
+    active = None
+    ei = 0
+    for k in range(N):
+        while ei < len(events) and t[k] >= events[ei][0]:
+            ts, dur, aim = events[ei]
+            if aim is None:
+                cur = [name for tf, name in plan.labels if tf <= ts]
+                aim = scene.object(cur[-1]).position if cur else aim0
+            want = _unit(aim - (neck + d * NOSE_FROM_PIVOT))
+            want = _slerp(d, want, cfg.head_gain)
+            jit = rng.normal(0, math.radians(cfg.head_aim_sd_deg), 3)
+            want = _unit(want + jit - np.dot(jit, want) * want)
+            active = (ts, dur, d.copy(), want)
+            ei += 1
+        if active is not None:
+            ts, dur, a, b = active
+            d = _unit(_slerp(a, b, float(_mj((t[k] - ts) / dur))))
+        dirs[k] = d
+    # face points: frame with z = head direction, y = up (orthogonalised), x = y cross z (left)
+    scale = 1.0 + rng.normal(0, cfg.face_scale_sd)
+    shape = FACE_MODEL_ARRAY * scale + rng.normal(0, cfg.face_shape_sd_m, FACE_MODEL_ARRAY.shape)
+    up = np.array([0.0, 0.0, 1.0])
+    pts = {}
+    y_ax = _unit(up - (dirs @ up)[:, None] * dirs)
+    x_ax = np.cross(y_ax, dirs)
+    nose = neck + NOSE_FROM_PIVOT * dirs
+    for j, name in enumerate(FACE_POINTS):
+        m = shape[j]
+        pts[name] = nose + m[0] * x_ax + m[1] * y_ax + m[2] * dirs
+    # hand points: fingers along shoulder->wrist (horizontal), dorsal normal rolled from +z
+    a = wrist - SHOULDER
+    a[:, 2] = 0.0
+    a = _unit(a)
+    side0 = np.cross(a, up)                      # the person's right of the finger direction
+    rr = np.radians(roll)[:, None]
+    n = np.cos(rr) * up + np.sin(rr) * side0     # back-of-hand normal
+    thumb = np.cross(n, a)                       # right hand: thumb side
+    pts["wrist"] = wrist
+    pts["index_mcp"] = wrist + 0.085 * a + 0.025 * thumb
+    pts["pinky_mcp"] = wrist + 0.075 * a - 0.035 * thumb
+    return t, labels, pts
+
+
+def _dropouts(rng, N, cfg):
+    """Boolean mask of dropped frames: bursts starting with p_drop, mean length drop_len_frames."""
+    out = np.zeros(N, bool)
+    stay = 1.0 - 1.0 / max(cfg.drop_len_frames, 1.0)
+    on = False
+    for k in range(N):
+        on = (rng.random() < stay) if on else (rng.random() < cfg.p_drop)
+        out[k] = on
+    return out
+
+
+def sense(pts_base, rng, cfg, scene):
+    """Camera-frame keypoints with pixel jitter, depth noise ~ z^2 and dropped detections."""
+    cTb = invert_transform(scene.base_T_camera)
+    fx = scene.camera["fx"]
+    N = len(next(iter(pts_base.values())))
+    face_drop = _dropouts(rng, N, cfg)
+    hand_drop = _dropouts(rng, N, cfg)
+    sd_coef = cfg.depth_rms_frac_4m * 4.0 / 16.0    # sigma_z = coef * z^2
+    out = {}
+    for name in KEYPOINT_NAMES:
+        pc = apply(cTb, pts_base[name])
+        z = pc[:, 2]
+        # lateral: pixel jitter back-projected at depth z; depth: stereo error ~ z^2
+        lat = rng.normal(0, cfg.pixel_sd, (N, 2)) * (z / fx)[:, None]
+        dz = rng.normal(0, 1.0, N) * sd_coef * z * z
+        zn = z + dz
+        p = np.empty_like(pc)
+        p[:, 0] = (pc[:, 0] / z) * zn + lat[:, 0]
+        p[:, 1] = (pc[:, 1] / z) * zn + lat[:, 1]
+        p[:, 2] = zn
+        drop = face_drop if name in FACE_POINTS else hand_drop
+        p[drop] = np.nan
+        out[name] = p
+    return out
+
+
+def generate(seed=0, cfg=GeneratorConfig(), switches=None):
+    """(scene, trajectories, splits) for a seed; switches=True forces p_switch=1."""
+    if switches:
+        cfg = replace(cfg, p_switch=1.0)
+    scene = default_scene(cfg)
+    rng = np.random.default_rng(seed)
+    trajs = []
+    for obj in scene.objects:
+        for k in range(cfg.per_object):
+            tr = np.random.default_rng(rng.integers(2 ** 63))
+            switch = tr.random() < cfg.p_switch
+            plan, p0, r0, aim0, t_end = make_plan(tr, cfg, scene, obj.name, switch)
+            t, labels, pts = render(plan, p0, r0, aim0, t_end, tr, cfg, scene)
+            cam = sense(pts, tr, cfg, scene)
+            trajs.append(Trajectory(id=f"{obj.name}_{k:02d}", t=t, target=labels, points=cam))
+    # 2/3 of all trajectories for training (the paper's 20 of 30), spread evenly over objects
+    ids = {o.name: sorted(x.id for x in trajs if x.id.startswith(o.name + "_")) for o in scene.objects}
+    n_train = int(round(2 * len(trajs) / 3))
+    names = sorted(ids)
+    base, extra = divmod(n_train, len(names))
+    train, test = [], []
+    for i, nm in enumerate(names):
+        k = base + (1 if i < extra else 0)
+        train += ids[nm][:k]
+        test += ids[nm][k:]
+    return scene, trajs, {"train": sorted(train), "test": sorted(test)}
+
+
+def generate_dataset(out, seed=0, cfg=GeneratorConfig(), switches=None):
+    scene, trajs, splits = generate(seed, cfg, switches)
+    return write_dataset(out, scene, trajs, splits)

@@ -1,0 +1,443 @@
+"""Intent models. Each has `fit`, `to_dict`/`from_dict` and `bind(objects)`; the bound model's
+`step(post, frame)` turns the previous posterior and one Frame of features into the new posterior.
+
+- DiscreteBN: the paper's network (section III-B). Each modality gives a discrete parent node
+  T(M): head -> argmin_i theta_i, hand -> hand state, velocity -> argmin_i beta_i. The joint
+  table N(T, T(head), T(hand), T(velocity)) is counted on the train split with additive smoothing
+  `alpha`; the likelihood of the observed parents is P(obs | T) = sum over unobserved parents of
+  N / sum of N(T, .) (unobserved parents are marginalised); the prior is the previous posterior.
+  Tied to the objects it was trained on (any subset of them can be bound).
+- SwitchingModel (switching_intention, ours): per-object continuous evidence, object-agnostic.
+  For each object i, the learned log density ratio (target vs not target) of theta_i and of beta_i
+  (beta in speed bands), and P(hand state | affordance of i); the prior is a sticky transition
+  (1 - eps) post + eps / n, so an old target is let go when the evidence turns. Weights kappa per
+  modality (likelihood tempering for frame-to-frame correlated evidence) and eps are chosen on the
+  train split by maximising the mean log posterior of the true target.
+"""
+import math
+
+import numpy as np
+
+from .features import HAND_STATES, check_feature_params
+from .dataset import AFFORDANCES
+
+MODALITIES = ("head", "hand", "velocity")
+EVIDENCE_NAMES = {"head": "head", "hand": "hand_orientation", "velocity": "hand_velocity"}
+METHODS = {
+    "bayesian_intention": ("head", "hand", "velocity"),
+    "head_baseline": ("head",),
+    "hand_orientation_baseline": ("hand",),
+    "hand_velocity_baseline": ("velocity",),
+}
+OWN_METHOD = "switching_intention"
+N_STATES = len(HAND_STATES)
+
+
+def parse_modalities(text):
+    """'head,hand,velocity' (any subset, any order) -> tuple in canonical order."""
+    if text is None:
+        return MODALITIES
+    items = [s.strip() for s in (text.split(",") if isinstance(text, str) else text) if s.strip()]
+    bad = [s for s in items if s not in MODALITIES]
+    if bad or not items:
+        raise ValueError(f"--modalities: unknown or empty {bad or text!r}; choose from {','.join(MODALITIES)}")
+    return tuple(m for m in MODALITIES if m in items)
+
+
+def _argmin(values):
+    best, bi = values[0], 0
+    for i in range(1, len(values)):
+        if values[i] < best:
+            best, bi = values[i], i
+    return bi
+
+
+def discrete_codes(frame):
+    """(head, hand, velocity) parent values of a Frame; -1 = unobserved."""
+    h = _argmin(frame.theta) if frame.head_ok else -1
+    o = frame.state if frame.hand_ok else -1
+    v = _argmin(frame.beta) if frame.vel_ok else -1
+    return h, o, v
+
+
+def _normalised(x):
+    s = float(sum(x))
+    return tuple(float(v) / s for v in x)
+
+
+def _uniform(n):
+    return tuple([1.0 / n] * n)
+
+
+# ============================================================================ the paper's BN
+
+class DiscreteBN:
+    kind = "discrete_bn"
+
+    def __init__(self, name, modalities, objects, counts, alpha=1.0, feature_params=None):
+        self.name = name
+        self.modalities = tuple(modalities)
+        self.objects = list(objects)
+        self.counts = np.asarray(counts, dtype=float)   # raw counts, smoothing added at bind time
+        self.alpha = float(alpha)
+        self.feature_params = check_feature_params(feature_params or {})
+        n = len(self.objects)
+        want = (n, n if "head" in self.modalities else 1, N_STATES if "hand" in self.modalities else 1,
+                n if "velocity" in self.modalities else 1)
+        if self.counts.shape != want:
+            raise ValueError(f"counts: shape {self.counts.shape}, expected {want} for {n} objects and {self.modalities}")
+
+    @classmethod
+    def fit(cls, name, modalities, objects, sequences, alpha=1.0, feature_params=None):
+        """sequences: iterable of (frames, labels); counts frames whose used parents are all observed."""
+        modalities = parse_modalities(modalities)
+        index = {o: i for i, o in enumerate(objects)}
+        n = len(objects)
+        shape = (n, n if "head" in modalities else 1, N_STATES if "hand" in modalities else 1,
+                 n if "velocity" in modalities else 1)
+        counts = np.zeros(shape)
+        for frames, labels in sequences:
+            for f, y in zip(frames, labels):
+                if not y:
+                    continue
+                h, o, v = discrete_codes(f)
+                cell = [index[y]]
+                for m, c in zip(MODALITIES, (h, o, v)):
+                    if m in modalities:
+                        if c < 0:
+                            break
+                        cell.append(c)
+                    else:
+                        cell.append(0)
+                else:
+                    counts[tuple(cell)] += 1
+        return cls(name, modalities, objects, counts, alpha, feature_params)
+
+    def to_dict(self):
+        return {"kind": self.kind, "name": self.name, "modalities": list(self.modalities),
+                "objects": list(self.objects), "alpha": self.alpha,
+                "feature_params": dict(self.feature_params),
+                "counts_shape": list(self.counts.shape),
+                "counts": [float(v) for v in self.counts.ravel()]}
+
+    @classmethod
+    def from_dict(cls, d):
+        counts = np.array(d["counts"], dtype=float).reshape([int(s) for s in d["counts_shape"]])
+        return cls(d["name"], d["modalities"], d["objects"], counts, d["alpha"], d["feature_params"])
+
+    def bind(self, objects):
+        return BoundDiscreteBN(self, objects)
+
+
+class BoundDiscreteBN:
+    """DiscreteBN restricted to a scene's objects, with every likelihood precomputed."""
+
+    def __init__(self, model, objects):
+        names = [o.name for o in objects]
+        unknown = [x for x in names if x not in model.objects]
+        if unknown:
+            raise ValueError(f"model {model.name!r} is tied to the objects it was trained on "
+                             f"({', '.join(model.objects)}); cannot use {', '.join(unknown)} "
+                             f"(use {OWN_METHOD} for new objects)")
+        self.model, self.n = model, len(names)
+        self.modalities = model.modalities
+        idx = [model.objects.index(x) for x in names]
+        c = model.counts[idx]
+        if "head" in model.modalities:
+            c = c[:, idx]
+        if "velocity" in model.modalities:
+            c = c[:, :, :, idx]
+        joint = c + model.alpha                           # N(T, h, o, v) smoothed
+        total = joint.sum(axis=(1, 2, 3))                 # N(T)
+        n = self.n
+        dims = joint.shape[1:]
+        # table[(h, o, v)] with -1 = unobserved (and for unused modalities) -> normalised likelihood
+        self.table = {}
+        self.single = {}
+        used = [m in model.modalities for m in MODALITIES]
+        ranges = [list(range(-1, d)) if u else [-1] for d, u in zip(dims, used)]
+        for h in ranges[0]:
+            for o in ranges[1]:
+                for v in ranges[2]:
+                    sl = tuple(slice(None) if c_ < 0 else c_ for c_ in (h, o, v))
+                    num = joint[(slice(None),) + sl]
+                    lik = num.reshape(n, -1).sum(axis=1) / total
+                    self.table[(h, o, v)] = _normalised(lik)
+        for ax, m in enumerate(MODALITIES):
+            if not used[ax]:
+                continue
+            marg = joint.sum(axis=tuple(a for a in (1, 2, 3) if a != ax + 1))   # (n, d)
+            self.single[m] = [_normalised(marg[:, k] / total) for k in range(dims[ax])]
+        self.uniform = _uniform(n)
+
+    def predict(self, post):
+        return post                                       # the paper: prior = previous posterior
+
+    def step(self, post, frame):
+        h, o, v = discrete_codes(frame)
+        lik = self.table.get((h if "head" in self.modalities else -1,
+                              o if "hand" in self.modalities else -1,
+                              v if "velocity" in self.modalities else -1))
+        out = [p * l for p, l in zip(post, lik)]
+        s = sum(out)
+        if not s > 0:                                     # total underflow: restart from the evidence
+            return list(lik)
+        inv = 1.0 / s
+        return [x * inv for x in out]
+
+    def modality_likelihoods(self, frame):
+        """{modality: likelihood tuple or None when unobserved} for the Evidence messages."""
+        codes = dict(zip(MODALITIES, discrete_codes(frame)))
+        return {m: (self.single[m][codes[m]] if codes[m] >= 0 else None) for m in self.modalities}
+
+
+# ============================================================================ ours
+
+ANGLE_BINS = 18                 # 10 degree bins of theta / beta
+SPEED_EDGES = (0.3, 0.6)        # m/s: slow, medium, fast bands for beta
+_GRID_KAPPA = (0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0)
+_GRID_EPS = (0.0, 0.002, 0.005, 0.01, 0.02, 0.04, 0.08)
+
+
+def _bin(angle):
+    b = int(angle * (ANGLE_BINS / math.pi))
+    return b if b < ANGLE_BINS else ANGLE_BINS - 1
+
+
+def _speed_band(speed):
+    return 0 if speed < SPEED_EDGES[0] else (1 if speed < SPEED_EDGES[1] else 2)
+
+
+def _log_ratio(pos, neg, smooth=1.0):
+    pos = np.asarray(pos, float) + smooth
+    neg = np.asarray(neg, float) + smooth
+    return np.log(pos / pos.sum(axis=-1, keepdims=True)) - np.log(neg / neg.sum(axis=-1, keepdims=True))
+
+
+class SwitchingModel:
+    kind = "switching"
+
+    def __init__(self, name, modalities, head_lr, vel_lr, hand_lp, weights, epsilon, feature_params=None):
+        self.name = name
+        self.modalities = tuple(modalities)
+        self.head_lr = np.asarray(head_lr, float).reshape(ANGLE_BINS)
+        self.vel_lr = np.asarray(vel_lr, float).reshape(len(SPEED_EDGES) + 1, ANGLE_BINS)
+        self.hand_lp = {a: np.asarray(hand_lp[a], float).reshape(N_STATES) for a in AFFORDANCES}
+        self.weights = {m: float(weights[m]) for m in MODALITIES}
+        self.epsilon = float(epsilon)
+        if not 0.0 <= self.epsilon < 1.0:
+            raise ValueError(f"epsilon must be in [0, 1), got {self.epsilon}")
+        self.feature_params = check_feature_params(feature_params or {})
+
+    # ---- learning
+    @staticmethod
+    def _encode(frames, labels, objects):
+        """Per frame: head bins (n) or None, state or -1, (speed band, velocity bins) or None, label index."""
+        index = {o.name: i for i, o in enumerate(objects)}
+        out = []
+        for f, y in zip(frames, labels):
+            hb = [_bin(a) for a in f.theta] if f.head_ok else None
+            vb = (_speed_band(f.speed), [_bin(a) for a in f.beta]) if f.vel_ok else None
+            out.append((hb, f.state if f.hand_ok else -1, vb, index.get(y, -1) if y else -1))
+        return out
+
+    @classmethod
+    def fit(cls, objects, sequences, modalities=MODALITIES, feature_params=None, name=OWN_METHOD,
+            progress=None):
+        """objects: SceneObjects of the training scene; sequences: (frames, labels)."""
+        modalities = parse_modalities(modalities)
+        aff = [o.affordance for o in objects]
+        enc = [cls._encode(fr, lb, objects) for fr, lb in sequences]
+        hp, hn = np.zeros(ANGLE_BINS), np.zeros(ANGLE_BINS)
+        vp, vn = np.zeros((3, ANGLE_BINS)), np.zeros((3, ANGLE_BINS))
+        sc = {a: np.zeros(N_STATES) for a in AFFORDANCES}
+        for seq in enc:
+            for hb, st, vb, y in seq:
+                if y < 0:
+                    continue
+                if hb is not None:
+                    for i, b in enumerate(hb):
+                        (hp if i == y else hn)[b] += 1
+                if vb is not None:
+                    band, bins = vb
+                    for i, b in enumerate(bins):
+                        (vp if i == y else vn)[band, b] += 1
+                if st >= 0:
+                    sc[aff[y]][st] += 1
+        head_lr = _log_ratio(hp, hn)
+        vel_lr = _log_ratio(vp, vn)
+        marg = sum(sc.values()) + 1.0
+        hand_lp = {}
+        for a in AFFORDANCES:
+            c = sc[a] if sc[a].sum() > 0 else marg     # affordance unseen in training: uninformative
+            hand_lp[a] = np.log((c + 1.0) / (c + 1.0).sum())
+        model = cls(name, modalities, head_lr, vel_lr, hand_lp, {m: 1.0 for m in MODALITIES}, 0.0, feature_params)
+        model._tune(objects, enc, progress)
+        return model
+
+    def _tune(self, objects, enc, progress=None):
+        """Coordinate ascent of kappa per modality and eps on the mean log P(true target)."""
+        aff_idx = [AFFORDANCES.index(o.affordance) for o in objects]
+        hand = np.array([self.hand_lp[a] for a in AFFORDANCES])            # (3 aff, 3 states)
+        seqs = []
+        for seq in enc:
+            F, n = len(seq), len(objects)
+            lh, lo, lv, y = np.zeros((F, n)), np.zeros((F, n)), np.zeros((F, n)), np.full(F, -1)
+            for k, (hb, st, vb, yy) in enumerate(seq):
+                if hb is not None and "head" in self.modalities:
+                    lh[k] = self.head_lr[hb]
+                if st >= 0 and "hand" in self.modalities:
+                    lo[k] = hand[aff_idx, st]
+                if vb is not None and "velocity" in self.modalities:
+                    lv[k] = self.vel_lr[vb[0], vb[1]]
+                y[k] = yy
+            seqs.append((lh, lo, lv, y))
+
+        def objective(w, eps):
+            total, count = 0.0, 0
+            for lh, lo, lv, y in seqs:
+                L = w["head"] * lh + w["hand"] * lo + w["velocity"] * lv
+                L = np.exp(L - L.max(axis=1, keepdims=True))
+                n = L.shape[1]
+                post = np.full(n, 1.0 / n)
+                for k in range(len(y)):
+                    post = ((1 - eps) * post + eps / n) * L[k]
+                    post /= post.sum()
+                    if y[k] >= 0:
+                        total += math.log(max(post[y[k]], 1e-300))
+                        count += 1
+            return total / max(count, 1)
+
+        w = {m: (0.5 if m in self.modalities else 0.0) for m in MODALITIES}
+        eps = 0.01
+        best = objective(w, eps)
+        for sweep in range(3):
+            changed = False
+            for m in self.modalities:
+                for k in _GRID_KAPPA:
+                    trial = dict(w, **{m: k})
+                    val = objective(trial, eps)
+                    if val > best + 1e-12:
+                        best, w, changed = val, trial, True
+            for e in _GRID_EPS:
+                val = objective(w, e)
+                if val > best + 1e-12:
+                    best, eps, changed = val, e, True
+            if progress:
+                progress(f"tuning {self.name}: sweep {sweep + 1}, mean log P(true) {best:.4f}")
+            if not changed:
+                break
+        self.weights, self.epsilon = w, eps
+        self.train_objective = best
+
+    # ---- io
+    def to_dict(self):
+        return {"kind": self.kind, "name": self.name, "modalities": list(self.modalities),
+                "angle_bins": ANGLE_BINS, "speed_edges": list(SPEED_EDGES),
+                "head_lr": [float(v) for v in self.head_lr],
+                "vel_lr": [[float(v) for v in row] for row in self.vel_lr],
+                "hand_lp": {a: [float(v) for v in self.hand_lp[a]] for a in AFFORDANCES},
+                "weights": dict(self.weights), "epsilon": self.epsilon,
+                "feature_params": dict(self.feature_params)}
+
+    @classmethod
+    def from_dict(cls, d):
+        if int(d["angle_bins"]) != ANGLE_BINS or [float(x) for x in d["speed_edges"]] != list(SPEED_EDGES):
+            raise ValueError(f"field 'angle_bins'/'speed_edges': this library uses {ANGLE_BINS} bins and {SPEED_EDGES}")
+        return cls(d["name"], d["modalities"], d["head_lr"], d["vel_lr"], d["hand_lp"], d["weights"],
+                   d["epsilon"], d["feature_params"])
+
+    def bind(self, objects):
+        return BoundSwitching(self, objects)
+
+
+class BoundSwitching:
+    """SwitchingModel on a concrete object list; per-bin factors exp(kappa * log ratio) precomputed."""
+
+    def __init__(self, model, objects):
+        self.model, self.n = model, len(objects)
+        self.modalities = model.modalities
+        w = model.weights
+        use = {m: m in model.modalities for m in MODALITIES}
+        self.eh = [math.exp(w["head"] * v) for v in model.head_lr] if use["head"] else None
+        self.ev = [[math.exp(w["velocity"] * v) for v in row] for row in model.vel_lr] if use["velocity"] else None
+        # hand: per state, the per-object factor tuple (depends on each object's affordance)
+        if use["hand"]:
+            fac = {a: [math.exp(w["hand"] * v) for v in model.hand_lp[a]] for a in AFFORDANCES}
+            self.eo = [tuple(fac[o.affordance][s] for o in objects) for s in range(N_STATES)]
+            self.eo_np = [np.array(x) for x in self.eo]
+        else:
+            self.eo = None
+        self.eh_np = np.array(self.eh) if self.eh else None
+        self.ev_np = np.array(self.ev) if self.ev else None
+        self.keep = 1.0 - model.epsilon
+        self.spread = model.epsilon / self.n
+        self.small = self.n <= 16
+
+    def predict(self, post):
+        k, s = self.keep, self.spread
+        return [p * k + s for p in post]
+
+    def likelihood(self, frame):
+        """Unnormalised per-object likelihood of this frame (list), or None when nothing observed."""
+        if self.small:
+            lik = None
+            if self.eh is not None and frame.head_ok:
+                eh = self.eh
+                lik = [eh[_bin(a)] for a in frame.theta]
+            if self.eo is not None and frame.hand_ok:
+                eo = self.eo[frame.state]
+                lik = list(eo) if lik is None else [a * b for a, b in zip(lik, eo)]
+            if self.ev is not None and frame.vel_ok:
+                ev = self.ev[_speed_band(frame.speed)]
+                lv = [ev[_bin(a)] for a in frame.beta]
+                lik = lv if lik is None else [a * b for a, b in zip(lik, lv)]
+            return lik
+        lik = None
+        scale = ANGLE_BINS / math.pi
+        if self.eh is not None and frame.head_ok:
+            b = np.minimum((np.asarray(frame.theta) * scale).astype(np.intp), ANGLE_BINS - 1)
+            lik = self.eh_np[b]
+        if self.eo is not None and frame.hand_ok:
+            lik = self.eo_np[frame.state] if lik is None else lik * self.eo_np[frame.state]
+        if self.ev is not None and frame.vel_ok:
+            b = np.minimum((np.asarray(frame.beta) * scale).astype(np.intp), ANGLE_BINS - 1)
+            lv = self.ev_np[_speed_band(frame.speed)][b]
+            lik = lv if lik is None else lik * lv
+        return lik
+
+    def step(self, post, frame):
+        lik = self.likelihood(frame)
+        k, sp = self.keep, self.spread
+        if self.small:
+            if lik is None:
+                out = [p * k + sp for p in post]
+            else:
+                out = [(p * k + sp) * l for p, l in zip(post, lik)]
+            s = sum(out)
+            if not s > 0:
+                return [1.0 / self.n] * self.n
+            inv = 1.0 / s
+            return [x * inv for x in out]
+        p = np.asarray(post) * k + sp
+        if lik is not None:
+            p = p * lik
+        s = p.sum()
+        return (p / s) if s > 0 else np.full(self.n, 1.0 / self.n)
+
+    def modality_likelihoods(self, frame):
+        out = {}
+        scale = ANGLE_BINS / math.pi
+        for m in self.modalities:
+            if m == "head":
+                out[m] = (_normalised(self.eh_np[np.minimum((np.asarray(frame.theta) * scale).astype(np.intp), ANGLE_BINS - 1)])
+                          if frame.head_ok else None)
+            elif m == "hand":
+                out[m] = _normalised(self.eo[frame.state]) if frame.hand_ok else None
+            else:
+                out[m] = (_normalised(self.ev_np[_speed_band(frame.speed)][np.minimum((np.asarray(frame.beta) * scale).astype(np.intp), ANGLE_BINS - 1)])
+                          if frame.vel_ok else None)
+        return out
+
+
+MODEL_KINDS = {DiscreteBN.kind: DiscreteBN, SwitchingModel.kind: SwitchingModel}

@@ -1,0 +1,118 @@
+"""Training and Table I evaluation on an mrl-1 dataset (used by the CLI)."""
+import time
+
+import numpy as np
+
+from .dataset import KEYPOINT_NAMES
+from .features import FeatureExtractor, DEFAULT_FEATURE_PARAMS
+from .filter import IntentFilter
+from .metrics import early_fraction, score
+from .models import METHODS, MODALITIES, OWN_METHOD, DiscreteBN, SwitchingModel, parse_modalities
+from .transforms import apply
+
+
+def base_points(scene, traj):
+    """Per frame, dict name -> base-frame point (3,) or None."""
+    T = scene.base_T_camera
+    pb = {n: apply(T, traj.points[n]) for n in KEYPOINT_NAMES}
+    frames = []
+    for k in range(len(traj.t)):
+        d = {}
+        for n in KEYPOINT_NAMES:
+            p = pb[n][k]
+            d[n] = None if np.isnan(p).any() else p
+        frames.append(d)
+    return frames
+
+
+def trajectory_features(scene, traj, feature_params=None):
+    ex = FeatureExtractor(scene.objects, scene.camera, **(feature_params or {}))
+    pts = base_points(scene, traj)
+    return [ex.extract(float(t), p, scene.base_T_camera) for t, p in zip(traj.t, pts)]
+
+
+def methods_for(modalities):
+    """The paper's methods whose modalities are all in `modalities`, plus ours."""
+    mods = set(modalities)
+    names = {}
+    for name, need in METHODS.items():
+        if name == "bayesian_intention":
+            names[name] = tuple(m for m in MODALITIES if m in mods)
+        elif set(need) <= mods:
+            names[name] = need
+    names[OWN_METHOD] = tuple(m for m in MODALITIES if m in mods)
+    return names
+
+
+def train(ds, method="bayesian_intention", modalities=MODALITIES, feature_params=None, progress=None,
+          features=None):
+    """Fit one method on the train split. `features`: optional cache id -> frames."""
+    modalities = parse_modalities(modalities)
+    fp = dict(DEFAULT_FEATURE_PARAMS, **(feature_params or {}))
+    seqs = []
+    for tr in ds.split("train"):
+        frames = features[tr.id] if features is not None else trajectory_features(ds.scene, tr, fp)
+        seqs.append((frames, tr.target))
+    if method == OWN_METHOD:
+        return SwitchingModel.fit(ds.scene.objects, seqs, modalities, fp, progress=progress)
+    mods = METHODS.get(method)
+    if mods is None:
+        raise ValueError(f"unknown method {method!r}; known: {', '.join(list(METHODS) + [OWN_METHOD])}")
+    if method == "bayesian_intention":
+        mods = modalities
+    elif not set(mods) <= set(modalities):
+        raise ValueError(f"method {method} needs modalities {mods}, restricted to {modalities}")
+    return DiscreteBN.fit(method, mods, [o.name for o in ds.scene.objects], seqs, feature_params=fp)
+
+
+def run(model, scene, traj):
+    """Replay a trajectory through IntentFilter: predictions, probabilities, per-update us."""
+    filt = IntentFilter(model, scene.objects, scene.camera)
+    pts = base_points(scene, traj)
+    preds, probs, lat = [], [], []
+    clock = time.perf_counter
+    for t, p in zip(traj.t, pts):
+        t0 = clock()
+        post = filt.update(float(t), p, scene.base_T_camera)
+        lat.append((clock() - t0) * 1e6)
+        preds.append(post.predicted)
+        probs.append(post.probabilities)
+    return preds, np.array(probs), lat
+
+
+def evaluate(ds, modalities=MODALITIES, progress=None):
+    """Train every method on the train split, score on the test split (Table I)."""
+    modalities = parse_modalities(modalities)
+    say = progress or (lambda msg: None)
+    labels = [o.name for o in ds.scene.objects]
+    say(f"features of {len(ds.splits['train'])} train trajectories")
+    cache = {tr.id: trajectory_features(ds.scene, tr) for tr in ds.split("train")}
+    result = {"dataset": str(ds.root), "modalities": list(modalities), "labels": labels,
+              "train": list(ds.splits["train"]), "test": list(ds.splits["test"]),
+              "methods": {}, "confusion": {}}
+    runs = {}
+    for name, mods in methods_for(modalities).items():
+        say(f"training {name} ({','.join(mods)})")
+        model = train(ds, name, mods, progress=say, features=cache)
+        y_true, y_pred, lats, early = [], [], [], []
+        tests = ds.split("test")
+        for i, tr in enumerate(tests):
+            preds, probs, lat = run(model, ds.scene, tr)
+            y_true += tr.target
+            y_pred += preds
+            lats += lat
+            early.append(early_fraction(tr.target, preds))
+            runs.setdefault(name, {})[tr.id] = probs
+        say(f"scored {name} on {len(tests)} test trajectories")
+        s = score(y_true, y_pred, labels)
+        result["methods"][name] = {
+            "modalities": list(mods), "accuracy": s["accuracy"], "precision": s["precision"], "f1": s["f1"],
+            "frames": s["frames"], "latency_us_median": float(np.median(lats)),
+            "latency_us_p99": float(np.percentile(lats, 99)),
+            "early_fraction_median": float(np.median(early)),
+        }
+        if name == OWN_METHOD:
+            result["methods"][name]["epsilon"] = model.epsilon
+            result["methods"][name]["weights"] = model.weights
+        result["confusion"][name] = s["confusion"]
+    return result, runs
