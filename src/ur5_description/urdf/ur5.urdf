@@ -86,8 +86,8 @@
       <inertia ixx="0.1339" ixy="0" ixz="0" iyy="0.1339" iyz="0" izz="0.0151"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.13" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.13"/></geometry>
+      <origin xyz="0 0 0.1425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.115"/></geometry>
       <material name="ur_blue"/>
     </visual>
     <visual>
@@ -96,8 +96,8 @@
       <material name="ur_grey"/>
     </visual>
     <collision>
-      <origin xyz="0 0 0.13" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.06" length="0.13"/></geometry>
+      <origin xyz="0 0 0.1425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.06" length="0.115"/></geometry>
     </collision>
     <collision>
       <origin xyz="-0.2125 0 0.136" rpy="0 1.5707963267948966 0"/>
