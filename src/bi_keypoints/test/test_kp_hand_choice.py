@@ -35,3 +35,12 @@ def test_bad_policy_names():
         choose_hand([], "both")
     with pytest.raises(ValueError, match="fallback hand"):
         choose_hand([], "nearest", fallback="nearest")
+
+
+def test_mediapipe_handedness_to_the_persons_hand():
+    from bi_keypoints.landmarks import person_hand_label
+    # MediaPipe labels as if the image were mirrored; a RealSense image is not
+    assert person_hand_label("Left") == "right" and person_hand_label("Right") == "left"
+    assert person_hand_label("Left", mirrored=True) == "left"
+    with pytest.raises(ValueError, match="handedness"):
+        person_hand_label("Both")

@@ -62,3 +62,12 @@ def test_quaternion_round_trip_ros_order():
     # 90 deg about z: (x, y, z, w) = (0, 0, sin 45, cos 45)
     np.testing.assert_allclose(matrix_to_quaternion_xyzw(rot([0, 0, 1], 90)),
                                [0, 0, math.sqrt(0.5), math.sqrt(0.5)], atol=1e-12)
+
+
+def test_transform_points_matches_matrix_form():
+    from bi_keypoints.rotations import transform_points
+    q = matrix_to_quaternion_xyzw(rot([1, 2, 3], 70))
+    pts = [(0.1, 0.2, 0.3), (-1, 0, 2)]
+    got = transform_points(q, (0.5, -0.2, 1.0), pts)
+    want = [tuple(rot([1, 2, 3], 70) @ np.array(p) + [0.5, -0.2, 1.0]) for p in pts]
+    np.testing.assert_allclose(got, want, atol=1e-12)

@@ -26,6 +26,17 @@ HAND_INDICES = {"wrist": 0, "index_mcp": 5, "pinky_mcp": 17}
 HAND_NAMES = tuple(HAND_INDICES)
 
 
+def person_hand_label(mediapipe_label, mirrored=False):
+    """MediaPipe's 'Left'/'Right' (which assumes a mirrored image) -> the person's own hand,
+    'left' or 'right', for an image that is `mirrored` or not."""
+    label = mediapipe_label.lower()
+    if label not in ("left", "right"):
+        raise ValueError("unexpected MediaPipe handedness %r" % mediapipe_label)
+    if mirrored:
+        return label
+    return "left" if label == "right" else "right"
+
+
 class HandDetection:
     """One detected hand: `label` 'right'/'left' (the person's hand), `score`, `pixels`
     {name: (u, v)} for the three hand points."""
@@ -53,6 +64,10 @@ class LandmarkDetector:
 
     def __init__(self, static_image_mode=False, max_num_hands=2, mirrored=False,
                  min_detection_confidence=0.5, min_tracking_confidence=0.5, hands=True):
+        import warnings
+
+        # protobuf's deprecation notice, raised by mediapipe's own graph code on every process()
+        warnings.filterwarnings("ignore", message="SymbolDatabase.GetPrototype")
         import mediapipe as mp  # imported here: a second of start-up, only when needed
 
         self._face = mp.solutions.face_mesh.FaceMesh(
@@ -88,9 +103,7 @@ class LandmarkDetector:
             if res.multi_hand_landmarks:
                 for hl, hn in zip(res.multi_hand_landmarks, res.multi_handedness):
                     cls = hn.classification[0]
-                    label = cls.label.lower()  # 'left' / 'right' as MediaPipe sees it
-                    if not self.mirrored:
-                        label = "left" if label == "right" else "right"
+                    label = person_hand_label(cls.label, self.mirrored)
                     px = {n: (hl.landmark[i].x * w, hl.landmark[i].y * h)
                           for n, i in HAND_INDICES.items()}
                     hands.append(HandDetection(label, cls.score, px))

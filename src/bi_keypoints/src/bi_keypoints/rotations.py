@@ -43,3 +43,11 @@ def rotation_angle(Ra, Rb):
     """Angle (rad) of the rotation taking Ra to Rb."""
     c = (np.trace(np.asarray(Ra).T @ np.asarray(Rb)) - 1.0) / 2.0
     return math.acos(max(-1.0, min(1.0, c)))
+
+
+def transform_points(q_xyzw, translation, points):
+    """Apply the transform (rotation q (x, y, z, w), translation) to points (N, 3) -> list of
+    (x, y, z) tuples: p' = R p + t (tf2's lookup_transform(target, source) convention)."""
+    pts = np.asarray(points, float).reshape(-1, 3)
+    out = pts @ quaternion_xyzw_to_matrix(q_xyzw).T + np.asarray(translation, float)
+    return [tuple(p) for p in out]
