@@ -54,6 +54,9 @@ class TopDownIK:
                 maxNumIterations=200, residualThreshold=1e-6, physicsClientId=self.cid)
             q = np.array(sol[:6])
         q = self._refine((q + np.pi) % (2 * np.pi) - np.pi, position, orientation_xyzw)
+        # each joint to the turn nearest the seed (same pose, no needless full wrist turns)
+        ref = self.rest if seed is None else np.asarray(seed, dtype=float)
+        q = ref + (q - ref + np.pi) % (2 * np.pi) - np.pi
         p, o = self.fk(q)
         err_p = np.linalg.norm(p - position)
         err_o = 1 - abs(float(np.dot(o, orientation_xyzw)))

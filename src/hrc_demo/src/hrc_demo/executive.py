@@ -1,0 +1,190 @@
+"""The robot executive: pick each subtask's object and drop it in the bowl, safely.
+
+A plain state machine, no ROS: the node (nodes/executive) and the in-process benchmark
+(hrc_demo.bench) drive the same class through three small ports:
+
+- planner: plan(start, goal, obstacles, ignore) -> Plan, and valid(path, t_from, obstacles,
+  ignore) -> bool (is the rest of a path still collision-free?). Only plans the planner verified
+  (Plan.success) are ever sent to the robot: the executive never moves along an unchecked path.
+- robot: joint_positions(), follow(path) -> token, hold(), motion_done(), elapsed(),
+  grasp(name) -> name or "", release() -> name or "".
+- the task sequence: tick() is given the subtask to work on (from task_node's TaskState or the
+  benchmark's adapter) and reports progress through the `report(event, subtask)` callback:
+  "started", "done", "abandoned" (the person took it), "failed" (it could not be grasped).
+
+Each subtask is APPROACH (to 12 cm above the grasp point) -> DESCEND -> GRASP -> LIFT ->
+TRANSPORT (above the bowl) -> RELEASE. While a motion runs, every new obstacle set is checked
+against the rest of the motion; when it cuts it, the executive replans from where the robot is to
+the same goal. When planning fails the robot holds its position and retries every
+`retry_period` seconds (planner failures are logged as events, never followed). When the
+subtask being approached is taken by the person, the executive abandons it at once and moves on
+(paper, panels 1c and 2a); once the object is in the gripper the subtask is finished anyway.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+APPROACH, DESCEND, GRASP, LIFT, TRANSPORT, RELEASE, HOME, IDLE = (
+    "approach", "descend", "grasp", "lift", "transport", "release", "home", "idle")
+
+
+@dataclass
+class Plan:
+    success: bool
+    path: object = None          # hrc_sim.trajectory.JointPath when success
+    reason: str = ""
+    planning_time: float = 0.0   # s
+    min_clearance: float = float("nan")
+
+
+@dataclass
+class Poses:
+    """Joint configurations of the task: per object (pre-grasp, grasp) and the drop pose above
+    the bowl (higher for a taller object), and home."""
+    grasp: dict                  # name -> (q_pre, q_grasp)
+    drop: dict                   # name -> q above the bowl, the object's bottom over the rim
+    home: np.ndarray
+
+
+@dataclass
+class Event:
+    t: float
+    kind: str                    # plan, replan, plan_failed, hold, started, done, abandoned, ...
+    subtask: str = ""
+    detail: dict = field(default_factory=dict)
+
+
+class Executive:
+    def __init__(self, planner, robot, poses: Poses, report=None, retry_period=0.25,
+                 log=None):
+        self.planner, self.robot, self.poses = planner, robot, poses
+        self.report = report or (lambda event, subtask: None)
+        self.log = log or (lambda event: None)
+        self.retry_period = float(retry_period)
+        self.subtask = ""
+        self.phase = IDLE
+        self.goal = None
+        self.path = None
+        self.obstacles = []
+        self.obstacle_cause = None      # opaque tag of the obstacle set (e.g. its stamp)
+        self.next_retry = -1.0
+        self.holding_for_failure = False
+        self.events = []
+        self.finished = False
+        self._last_subtask = ""
+        self.closed = set()             # subtasks done or failed: never started again
+
+    # ------------------------------------------------------------------ inputs
+    def set_obstacles(self, obstacles, cause=None, now=0.0):
+        """New obstacle set (list of spheres (center(3), radius)). Replans when it cuts the
+        motion in progress."""
+        self.obstacles = list(obstacles)
+        self.obstacle_cause = cause
+        if self.path is not None and not self.robot.motion_done():
+            if not self.planner.valid(self.path, self.robot.elapsed(), self.obstacles,
+                                      self._ignore()):
+                self._plan_and_go(now, replan=True)
+
+    def tick(self, now, subtask, sequence_finished=False):
+        """Advance the state machine. `subtask`: what the task sequence wants done now ("" when
+        nothing); `sequence_finished`: nothing is pending any more."""
+        if self.holding_for_failure:
+            if now >= self.next_retry:
+                self._plan_and_go(now, replan=self.phase not in (IDLE,))
+            return
+        holding_object = self.phase in (LIFT, TRANSPORT, RELEASE)
+        if self.subtask and subtask != self.subtask and not holding_object \
+                and self.phase not in (IDLE, HOME):
+            self._emit(now, "abandoned", self.subtask)
+            self.report("abandoned", self.subtask)
+            self.subtask, self.phase = "", IDLE
+        if self.phase in (IDLE, HOME) and subtask and subtask in self.poses.grasp \
+                and subtask not in self.closed:
+            self.subtask = subtask
+            self.report("started", subtask)
+            self._emit(now, "started", subtask)
+            self._start_phase(now, APPROACH)
+            return
+        if self.phase == IDLE and sequence_finished and not self.finished:
+            self._start_phase(now, HOME)
+            return
+        if self.phase == IDLE or not self.robot.motion_done():
+            return
+        # the current motion has ended
+        if self.phase == APPROACH:
+            self._start_phase(now, DESCEND)
+        elif self.phase == DESCEND:
+            got = self.robot.grasp(self.subtask)
+            if got:
+                self._emit(now, "grasped", self.subtask)
+                self._start_phase(now, LIFT)
+            else:
+                self._emit(now, "grasp_failed", self.subtask)
+                self.report("failed", self.subtask)
+                self.closed.add(self.subtask)
+                self.subtask = ""
+                self._start_phase(now, LIFT)      # back up to the pre-grasp, then idle
+        elif self.phase == LIFT:
+            if self.subtask:
+                self._start_phase(now, TRANSPORT)
+            else:
+                self.phase, self.path = IDLE, None
+        elif self.phase == TRANSPORT:
+            released = self.robot.release()
+            self._emit(now, "released", self.subtask, object=released)
+            self.report("done", self.subtask)
+            self.closed.add(self.subtask)
+            self.subtask, self.phase, self.path = "", IDLE, None
+        elif self.phase == HOME:
+            self.finished = True
+            self.phase, self.path = IDLE, None
+            self._emit(now, "home")
+
+    # ------------------------------------------------------------------ internals
+    def _ignore(self):
+        """Objects the planner must not treat as obstacles: the one being grasped/carried."""
+        return [self.subtask] if self.subtask else []
+
+    def _goal_of(self, phase):
+        if phase == APPROACH:
+            return self.poses.grasp[self.subtask][0]
+        if phase == DESCEND:
+            return self.poses.grasp[self.subtask][1]
+        if phase == LIFT:
+            name = self.subtask or self._last_subtask
+            return self.poses.grasp[name][0]
+        if phase == TRANSPORT:
+            return self.poses.drop[self.subtask]
+        return self.poses.home
+
+    def _start_phase(self, now, phase):
+        if self.subtask:
+            self._last_subtask = self.subtask
+        self.phase = phase
+        self.goal = np.asarray(self._goal_of(phase), dtype=float)
+        self._plan_and_go(now, replan=False)
+
+    def _plan_and_go(self, now, replan):
+        start = self.robot.joint_positions()
+        ignore = self._ignore() or ([self._last_subtask] if self.phase == LIFT else [])
+        plan = self.planner.plan(start, self.goal, self.obstacles, ignore)
+        if not plan.success:
+            if not self.holding_for_failure:
+                self.robot.hold()
+            self.holding_for_failure = True
+            self.next_retry = now + self.retry_period
+            self._emit(now, "plan_failed", self.subtask, phase=self.phase, reason=plan.reason,
+                       planning_time=plan.planning_time)
+            return False
+        self.holding_for_failure = False
+        self.path = plan.path
+        token = self.robot.follow(plan.path)
+        self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.phase,
+                   planning_time=plan.planning_time, min_clearance=plan.min_clearance,
+                   cause=self.obstacle_cause if replan else None, token=token)
+        return True
+
+    def _emit(self, now, kind, subtask="", **detail):
+        ev = Event(now, kind, subtask, detail)
+        self.events.append(ev)
+        self.log(ev)

@@ -1,0 +1,40 @@
+"""The task's joint configurations from the tabletop layout, by top-down IK (hrc_sim.ik).
+
+Per object: the pre-grasp (tcp APPROACH_HEIGHT above its top, chomp_lite.tabletop's
+pregrasp_pose), the grasp (the simulator's grasp point: GRASP_DEPTH below the top) and the drop
+pose (tcp above the bowl so that the object's bottom clears the rim by DROP_MARGIN). Each IK
+solution is seeded from the previous one along the same vertical, so the arm keeps one branch
+(elbow up, wrist down) and a descent is a short joint-space move.
+"""
+import numpy as np
+
+from chomp_lite import tabletop as tt
+from hrc_sim.ik import TopDownIK
+
+from hrc_demo.executive import Poses
+
+GRASP_DEPTH = 0.03
+DROP_MARGIN = 0.05
+
+
+def task_poses(objects=tt.OBJECT_NAMES, ik=None):
+    ik = ik or TopDownIK(rest=tt.HOME_Q)
+    home = np.array(tt.HOME_Q, float)
+    bowl = np.array(tt.BOWL_POSITION, float)
+    bowl_top = bowl[2] + tt.BOWL_SIZE[2] / 2
+    grasp, drop = {}, {}
+    for name in objects:
+        pre_T = tt.pregrasp_pose(name)
+        pos = np.array(tt.OBJECT_POSITIONS[name], float)
+        size = np.array(tt.OBJECT_SIZES[name], float)
+        top = pos[2] + size[2] / 2
+        depth = min(GRASP_DEPTH, size[2] / 2)
+        q_pre = ik.solve(pre_T[:3, 3], seed=home)
+        q_grasp = ik.solve([pos[0], pos[1], top - depth], seed=q_pre)
+        hang = size[2] - depth                     # object below the tcp when held
+        q_drop = ik.solve([bowl[0], bowl[1], bowl_top + hang + DROP_MARGIN], seed=home)
+        # yaw is free above the bowl: keep the wrist_3 angle of the grasp (no turn in transit)
+        q_drop[5] = q_grasp[5]
+        grasp[name] = (q_pre, q_grasp)
+        drop[name] = q_drop
+    return Poses(grasp=grasp, drop=drop, home=home)

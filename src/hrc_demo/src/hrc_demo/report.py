@@ -1,0 +1,274 @@
+"""The episode's record and its report (out/demo/report.json, report.md, posterior plot).
+
+`EpisodeRecord` collects, per case of the scenario, what the recorder saw; no ROS here, so the
+ROS episode node and tests feed it the same way. Definitions:
+
+- robot_person_collisions: number of contact onsets, i.e. times the simulator's contact count
+  (pybullet getClosestPoints <= 0 between the arm, or the object it holds, and the person's
+  capsules) went from 0 to > 0; contact_samples counts the status samples with contact.
+- min_clearance_m: smallest simulator clearance seen while the person was present.
+- intent_accuracy_pct: per posterior message, predicted target == the ground truth of that
+  frame, over frames whose ground truth is not empty.
+- reaction time: for each replan (the executive replanned because an obstacle cut its motion, or
+  moved on because the task sequence dropped its subtask), the ROS time the simulator started
+  following the new trajectory minus the stamp of the keypoints message behind the obstacle or
+  posterior that caused it. The headline figures use the replans caused by the keypoints message
+  that changed the prediction (`reaction_time_*`); all replans are in
+  `reaction_time_all_replans_*`.
+"""
+import json
+import math
+import pathlib
+from dataclasses import dataclass, field
+
+import numpy as np
+
+REPORT_KEYS = ("task_completed", "objects_moved_by_robot", "objects_moved_by_person",
+               "robot_person_collisions", "min_clearance_m", "replans",
+               "planning_time_median_ms", "intent_accuracy_pct", "reaction_time_median_ms",
+               "reaction_time_p99_ms", "wall_time_s")
+
+
+def _pct(values, q):
+    return float(np.percentile(values, q)) if len(values) else None
+
+
+@dataclass
+class CaseRecord:
+    name: str
+    person_target: str
+    sequence: list
+    t_start: float = 0.0
+    t_end: float = 0.0
+    posterior_t: list = field(default_factory=list)
+    posterior_p: list = field(default_factory=list)     # rows aligned with names
+    names: list = field(default_factory=list)
+    predicted: list = field(default_factory=list)
+    truth: list = field(default_factory=list)
+    change_stamps: list = field(default_factory=list)   # keypoint stamps that changed the prediction
+    clearances: list = field(default_factory=list)
+    contact_samples: int = 0
+    contact_onsets: int = 0
+    contact_parts: set = field(default_factory=set)
+    _in_contact: bool = False
+    replans: list = field(default_factory=list)         # (t, cause stamp, traj stamp)
+    planning_times: list = field(default_factory=list)
+    plan_failures: int = 0
+    received: dict = field(default_factory=dict)        # traj stamp -> received time
+    moved_by_robot: list = field(default_factory=list)
+    moved_by_person: list = field(default_factory=list)
+    taken_by_person: list = field(default_factory=list)
+    done_by_robot: list = field(default_factory=list)
+    finished: bool = False
+    snapshots: list = field(default_factory=list)
+
+
+class EpisodeRecord:
+    def __init__(self, scenario="", seed=0):
+        self.scenario, self.seed = scenario, seed
+        self.cases = []
+        self.wall_start = None
+        self.wall_end = None
+        self.notes = []
+
+    @property
+    def case(self):
+        return self.cases[-1] if self.cases else None
+
+    def start_case(self, name, person_target, sequence, t):
+        self.cases.append(CaseRecord(name, person_target, list(sequence), t_start=t))
+
+    def end_case(self, t, finished):
+        if self.case:
+            self.case.t_end, self.case.finished = t, bool(finished)
+
+    # -- inputs -------------------------------------------------------------------------
+    def posterior(self, stamp, names, probs, predicted, truth):
+        c = self.case
+        if c is None:
+            return
+        if c.names and list(names) != c.names:
+            c.names = list(names)      # object set changed: restart the series' columns
+            c.posterior_t, c.posterior_p = [], []
+        c.names = list(names)
+        if c.predicted and predicted != c.predicted[-1]:
+            c.change_stamps.append(stamp)
+        c.posterior_t.append(stamp)
+        c.posterior_p.append([float(p) for p in probs])
+        c.predicted.append(predicted)
+        c.truth.append(truth or "")
+
+    def status(self, t, person_present, clearance, contacts, parts, moved_by_robot,
+               moved_by_person, traj_stamp=None, traj_received=None):
+        c = self.case
+        if c is None:
+            return
+        if person_present and math.isfinite(clearance):
+            c.clearances.append(float(clearance))
+        if contacts > 0:
+            c.contact_samples += 1
+            c.contact_parts.update(parts)
+            if not c._in_contact:
+                c.contact_onsets += 1
+        c._in_contact = contacts > 0
+        c.moved_by_robot, c.moved_by_person = list(moved_by_robot), list(moved_by_person)
+        if traj_stamp:
+            c.received.setdefault(traj_stamp, traj_received)
+
+    def replan(self, t, cause_stamp, traj_stamp, planning_time):
+        if self.case is not None:
+            self.case.replans.append((t, cause_stamp, traj_stamp))
+            self.case.planning_times.append(planning_time)
+
+    def plan(self, planning_time):
+        if self.case is not None:
+            self.case.planning_times.append(planning_time)
+
+    def plan_failed(self):
+        if self.case is not None:
+            self.case.plan_failures += 1
+
+    def task(self, done, taken, finished):
+        if self.case is not None:
+            self.case.done_by_robot, self.case.taken_by_person = list(done), list(taken)
+            self.case.finished = self.case.finished or finished
+
+    # -- report ---------------------------------------------------------------------------
+    def case_summary(self, c):
+        acc_frames = [(p, t) for p, t in zip(c.predicted, c.truth) if t]
+        accuracy = 100.0 * sum(p == t for p, t in acc_frames) / len(acc_frames) if acc_frames else None
+        reactions, reactions_change = [], []
+        changes = set(round(s, 6) for s in c.change_stamps)
+        for _, cause, traj in c.replans:
+            got = c.received.get(traj)
+            if cause is None or got is None:
+                continue
+            r = 1000.0 * (got - cause)
+            reactions.append(r)
+            if round(cause, 6) in changes:
+                reactions_change.append(r)
+        objects = set(c.sequence)
+        handled = set(c.moved_by_robot) | set(c.moved_by_person)
+        return {
+            "case": c.name,
+            "person_target": c.person_target,
+            "task_completed": bool(objects and objects <= handled),
+            "objects_moved_by_robot": c.moved_by_robot,
+            "objects_moved_by_person": c.moved_by_person,
+            "subtasks_done_by_robot": c.done_by_robot,
+            "subtasks_taken_by_person": c.taken_by_person,
+            "robot_person_collisions": c.contact_onsets,
+            "contact_samples": c.contact_samples,
+            "contact_parts": sorted(c.contact_parts),
+            "min_clearance_m": min(c.clearances) if c.clearances else None,
+            "replans": len(c.replans),
+            "plan_failures": c.plan_failures,
+            "planning_time_median_ms": (1000 * float(np.median(c.planning_times))
+                                        if c.planning_times else None),
+            "intent_accuracy_pct": accuracy,
+            "intent_frames": len(acc_frames),
+            "reaction_times_ms": [round(r, 2) for r in reactions_change],
+            "reaction_times_all_replans_ms": [round(r, 2) for r in reactions],
+            "duration_s": c.t_end - c.t_start,
+        }
+
+    def summary(self):
+        cases = [self.case_summary(c) for c in self.cases]
+        allc = self.cases
+        clear = [x for c in allc for x in c.clearances]
+        plans = [x for c in allc for x in c.planning_times]
+        react = [r for s in cases for r in s["reaction_times_ms"]]
+        react_all = [r for s in cases for r in s["reaction_times_all_replans_ms"]]
+        frames = [(p, t) for c in allc for p, t in zip(c.predicted, c.truth) if t]
+        out = {
+            "scenario": self.scenario,
+            "seed": self.seed,
+            "task_completed": bool(cases) and all(s["task_completed"] for s in cases),
+            "objects_moved_by_robot": {s["case"]: s["objects_moved_by_robot"] for s in cases},
+            "objects_moved_by_person": {s["case"]: s["objects_moved_by_person"] for s in cases},
+            "robot_person_collisions": sum(s["robot_person_collisions"] for s in cases),
+            "min_clearance_m": min(clear) if clear else None,
+            "replans": sum(s["replans"] for s in cases),
+            "plan_failures": sum(s["plan_failures"] for s in cases),
+            "planning_time_median_ms": 1000 * float(np.median(plans)) if plans else None,
+            "intent_accuracy_pct": (100.0 * sum(p == t for p, t in frames) / len(frames)
+                                    if frames else None),
+            "reaction_time_median_ms": _pct(react, 50),
+            "reaction_time_p99_ms": _pct(react, 99),
+            "reaction_time_samples": len(react),
+            "reaction_time_all_replans_median_ms": _pct(react_all, 50),
+            "reaction_time_all_replans_p99_ms": _pct(react_all, 99),
+            "wall_time_s": ((self.wall_end or 0) - (self.wall_start or 0)
+                            if self.wall_start is not None else None),
+            "cases": cases,
+            "notes": self.notes,
+        }
+        return out
+
+
+def _fmt(v, digits=3):
+    if v is None:
+        return "n/a"
+    if isinstance(v, float):
+        return f"{v:.{digits}g}" if abs(v) < 1000 else f"{v:.0f}"
+    if isinstance(v, (list, tuple)):
+        return ", ".join(str(x) for x in v) or "none"
+    if isinstance(v, dict):
+        return "; ".join(f"{k}: {_fmt(x)}" for k, x in v.items())
+    return str(v)
+
+
+def write_report(summary, outdir, images=()):
+    """report.json and report.md in outdir; returns their paths."""
+    outdir = pathlib.Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    js = outdir / "report.json"
+    js.write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    lines = ["# Demo episode report", "",
+             f"Scenario `{summary.get('scenario')}`, seed {summary.get('seed')}.", "",
+             "| key | value |", "| --- | --- |"]
+    for k in REPORT_KEYS + ("plan_failures", "reaction_time_samples",
+                            "reaction_time_all_replans_median_ms",
+                            "reaction_time_all_replans_p99_ms"):
+        lines.append(f"| {k} | {_fmt(summary.get(k))} |")
+    for c in summary.get("cases", []):
+        lines += ["", f"## Case `{c['case']}` (person reaches for {c['person_target']})", "",
+                  "| key | value |", "| --- | --- |"]
+        for k, v in c.items():
+            if k != "case":
+                lines.append(f"| {k} | {_fmt(v)} |")
+    if summary.get("notes"):
+        lines += ["", "## Notes", ""] + [f"- {n}" for n in summary["notes"]]
+    if images:
+        lines += ["", "## Images", ""] + [f"![{pathlib.Path(i).stem}]({pathlib.Path(i).name})"
+                                          for i in images]
+    md = outdir / "report.md"
+    md.write_text("\n".join(lines) + "\n")
+    return js, md
+
+
+def plot_posterior(record, path):
+    """Posterior over time, one panel per case, with the replan moments marked."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cases = [c for c in record.cases if c.posterior_t]
+    fig, axes = plt.subplots(max(len(cases), 1), 1, figsize=(9, 3.2 * max(len(cases), 1)),
+                             squeeze=False)
+    for ax, c in zip(axes[:, 0], cases):
+        t0 = c.t_start
+        t = np.asarray(c.posterior_t) - t0
+        P = np.asarray(c.posterior_p)
+        for k, name in enumerate(c.names):
+            ax.plot(t, P[:, k], label=f"P({name})")
+        for i, (tr, _, _) in enumerate(c.replans):
+            ax.axvline(tr - t0, color="k", ls="--", lw=0.8, label="replan" if i == 0 else None)
+        ax.set_ylim(0, 1.02)
+        ax.set_ylabel("posterior")
+        ax.set_title(f"{c.name}: person reaches for {c.person_target}")
+        ax.legend(loc="upper left", fontsize=8)
+    axes[-1, 0].set_xlabel("time since case start (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
