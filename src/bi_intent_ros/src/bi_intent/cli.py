@@ -137,6 +137,8 @@ register("generate", "write a synthetic mrl-1 dataset", _gen_args, _gen_run)
 register("train", "learn a model from a dataset's train split", _train_args, _train_run)
 register("evaluate", "train every method and score it on the test split (Table I)", _eval_args, _eval_run)
 
+if __name__ == "__main__":             # run as `python -m bi_intent.cli`: plug-ins importing
+    sys.modules.setdefault("bi_intent.cli", sys.modules[__name__])  # bi_intent.cli register here
 try:                                   # issue 4's score-bag, if present, registers itself
     importlib.import_module("bi_intent.bag_score")
 except ImportError as e:

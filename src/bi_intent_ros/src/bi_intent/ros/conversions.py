@@ -9,12 +9,11 @@ from geometry_msgs.msg import Point, Pose, Quaternion, Transform, TransformStamp
 from bi_msgs.msg import (IntentHypothesis, IntentPosterior, Keypoint, ModalityEvidence,
                          PersonKeypoints, SceneObject as SceneObjectMsg, SceneObjects)
 
-from bi_intent.dataset import KEYPOINT_NAMES, SceneObject
+from bi_intent.dataset import AFFORDANCES, KEYPOINT_NAMES, SceneObject
 from bi_intent.transforms import matrix_to_quat_xyzw, quat_xyzw_to_matrix
 
-HANDS = (PersonKeypoints.HAND_RIGHT, PersonKeypoints.HAND_LEFT)
-AFFORDANCES = (SceneObjectMsg.AFFORDANCE_FLEXION, SceneObjectMsg.AFFORDANCE_NEUTRAL,
-               SceneObjectMsg.AFFORDANCE_BOTH)
+# The library's names, not the bi_msgs string constants: a msg string constant runs to the end
+# of its line, so SceneObject.AFFORDANCE_* and some PersonKeypoints names carry their comments.
 
 
 # --- rotations and transforms -------------------------------------------------------------

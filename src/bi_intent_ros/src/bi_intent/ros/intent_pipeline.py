@@ -16,6 +16,8 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Optional
 
+import numpy as np
+
 from .conversions import transform_points
 
 
@@ -33,12 +35,24 @@ TOO_OLD = "too old"
 FILTER_ERROR = "filter error"
 
 
+def same_objects(a, b):
+    """Same names, positions and affordances, in the same order."""
+    return len(a) == len(b) and all(
+        x.name == y.name and x.affordance == y.affordance
+        and np.array_equal(np.asarray(x.position, float), np.asarray(y.position, float))
+        for x, y in zip(a, b))
+
+
 class IntentPipeline:
-    def __init__(self, model, objects, filter_factory, camera=None, max_age=1.0,
+    def __init__(self, model, objects, filter_factory, camera=None, camera_frame="", max_age=1.0,
                  reset_on_person_change=True, filter_params=None):
-        """filter_factory(model, objects, camera, **filter_params) -> IntentFilter."""
+        """filter_factory(model, objects, camera, **filter_params) -> IntentFilter. `camera` (the
+        intrinsics) belongs to `camera_frame`: the filter gets base_T_camera for its solvePnP
+        head pose only for keypoints in that frame (others, e.g. REP-155 points already in the
+        base frame, use its 3-D fit)."""
         self.model = model
         self.camera = camera
+        self.camera_frame = camera_frame
         self.max_age = float(max_age)
         self.reset_on_person_change = reset_on_person_change
         self._factory = filter_factory
@@ -58,9 +72,7 @@ class IntentPipeline:
         if objects:
             if self.filter is None:
                 self.filter = self._factory(self.model, objects, self.camera, **self._filter_params)
-            elif [o.name for o in objects] != [o.name for o in self.objects] or any(
-                    (a.position != b.position).any() or a.affordance != b.affordance
-                    for a, b in zip(objects, self.objects)):
+            elif not same_objects(objects, self.objects):
                 self.filter.set_objects(objects)
         self.objects = objects
         return self.objects
@@ -82,9 +94,9 @@ class IntentPipeline:
             return TOO_OLD
         return ""
 
-    def step(self, stamp, now, points_camera, base_T_camera, person_id=""):
-        """One keypoints message: stamp/now in seconds, points in the camera frame ({name: xyz or
-        None}), base_T_camera a 4x4 or None when the transform is not available yet."""
+    def step(self, stamp, now, points_camera, base_T_camera, person_id="", frame_id=""):
+        """One keypoints message: stamp/now in seconds, points in frame_id ({name: xyz or None}),
+        base_T_camera the 4x4 base <- frame_id, or None when it is not available yet."""
         self.counts["received"] += 1
         if not self.objects:
             self.counts[NO_OBJECTS] += 1
@@ -101,7 +113,8 @@ class IntentPipeline:
         self.last_stamp = stamp
         points_base = transform_points(points_camera, base_T_camera)
         try:
-            posterior = self.filter.update(stamp, points_base, base_T_camera)
+            pnp_T = base_T_camera if (self.camera is not None and frame_id == self.camera_frame) else None
+            posterior = self.filter.update(stamp, points_base, pnp_T)
         except Exception as e:  # the node never dies on a message; the reason is reported
             self.counts[FILTER_ERROR] += 1
             return StepResult(None, f"{FILTER_ERROR}: {type(e).__name__}: {e}")

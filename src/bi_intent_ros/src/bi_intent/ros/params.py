@@ -50,7 +50,9 @@ class ReplayParams:
     rate_scale: float = 1.0          # 1 = the dataset's fps, 10 = ten times faster
     hand: str = "right"              # PersonKeypoints.hand
     start_delay: float = 0.0         # s to wait before the first frame (after subscribers)
-    wait_for_subscribers: List[str] = field(default_factory=lambda: ["keypoints"])
+    # {topic key: subscribers to wait for} before the first frame (keys: keypoints,
+    # ground_truth, objects); a recorder adds one to keypoints and ground_truth
+    wait_for_subscribers: Dict[str, int] = field(default_factory=lambda: {"keypoints": 1})
     subscriber_timeout: float = 10.0  # s, then start anyway with a warning
     loop: bool = False               # start over after the last trajectory
 
@@ -68,10 +70,11 @@ class ReplayParams:
         for name in ("start_delay", "subscriber_timeout"):
             if not getattr(self, name) >= 0:
                 w.append((name, f"~{name} = {getattr(self, name)} must be >= 0"))
-        bad = [t for t in self.wait_for_subscribers if t not in ("keypoints", "ground_truth", "objects")]
+        bad = [t for t, n in self.wait_for_subscribers.items()
+               if t not in ("keypoints", "ground_truth", "objects") or not isinstance(n, int)]
         if bad:
-            w.append(("wait_for_subscribers", f"~wait_for_subscribers: unknown topic keys {bad} "
-                      "(known: keypoints, ground_truth, objects)"))
+            w.append(("wait_for_subscribers", f"~wait_for_subscribers: bad entries {bad} (keys keypoints, "
+                      "ground_truth, objects; integer counts)"))
         return w
 
 
