@@ -57,3 +57,22 @@ def test_header_frames_are_documented():
         text = path.read_text()
         if re.search(r"^Header header", text, re.M):
             assert "frame" in text, f"{path.name} has a header but does not say its frame"
+
+
+def test_string_constants_hold_only_their_value():
+    # ROS keeps everything after '=' in a string constant, comments included
+    for path in MSGS:
+        cls = getattr(importlib.import_module("bi_msgs.msg"), path.stem)
+        for name in fields_of(path.read_text())[1]:
+            value = getattr(cls, name)
+            if isinstance(value, str):
+                assert value and " " not in value and "#" not in value, f"{path.name}:{name}={value!r}"
+
+
+def test_keypoint_names_agree_with_the_dataset_format():
+    from bi_msgs.msg import PersonKeypoints
+    names = {PersonKeypoints.NOSE, PersonKeypoints.CHIN, PersonKeypoints.LEFT_EYE,
+             PersonKeypoints.RIGHT_EYE, PersonKeypoints.LEFT_MOUTH, PersonKeypoints.RIGHT_MOUTH,
+             PersonKeypoints.WRIST, PersonKeypoints.INDEX_MCP, PersonKeypoints.PINKY_MCP}
+    from bi_intent.dataset import KEYPOINT_NAMES
+    assert names == set(KEYPOINT_NAMES)

@@ -12,10 +12,14 @@ string HAND_LEFT=left
 # Face points (head orientation, paper III-A.1)
 string NOSE=nose
 string CHIN=chin
-string LEFT_EYE=left_eye         # outer corner of the left eye
-string RIGHT_EYE=right_eye       # outer corner of the right eye
-string LEFT_MOUTH=left_mouth     # left mouth corner
-string RIGHT_MOUTH=right_mouth   # right mouth corner
+# outer corner of the left eye
+string LEFT_EYE=left_eye
+# outer corner of the right eye
+string RIGHT_EYE=right_eye
+# left mouth corner
+string LEFT_MOUTH=left_mouth
+# right mouth corner
+string RIGHT_MOUTH=right_mouth
 # Hand points (palm orientation and velocity, paper III-A.2-3)
 string WRIST=wrist
 string INDEX_MCP=index_mcp

@@ -4,6 +4,9 @@ geometry_msgs/Pose pose        # in the header frame of the enclosing SceneObjec
 string affordance              # grasp the object invites: one of the AFFORDANCE_ constants
 geometry_msgs/Vector3 size     # bounding-box extents along the pose axes, metres
 
-string AFFORDANCE_FLEXION=flexion   # palm roughly horizontal, grasp from above (banana)
-string AFFORDANCE_NEUTRAL=neutral   # palm roughly vertical, side grasp (milk jug)
-string AFFORDANCE_BOTH=both         # either grasp (cereal box)
+# palm roughly horizontal, grasp from above (banana)
+string AFFORDANCE_FLEXION=flexion
+# palm roughly vertical, side grasp (milk jug)
+string AFFORDANCE_NEUTRAL=neutral
+# either grasp (cereal box)
+string AFFORDANCE_BOTH=both
