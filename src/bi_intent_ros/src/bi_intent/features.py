@@ -38,7 +38,7 @@ DEFAULT_FEATURE_PARAMS = {
     "gamma_h": math.radians(50.0),   # flexion below, see LIBRARY.md
     "gamma_v": math.radians(130.0),  # neutral below, other above
     "velocity_window": 4,            # frames between the two wrist samples (0.133 s at 30 FPS)
-    "min_speed": 0.15,               # m/s; slower = not moving, velocity unobserved
+    "min_speed": 0.25,               # m/s; ~3 sd of the at-rest speed noise at 1.2 m (LIBRARY.md)
     "hand": "right",                 # working hand (sign of the palm-normal cross product)
     "head_method": "auto",           # auto (pnp with intrinsics, else fit), pnp, fit
 }

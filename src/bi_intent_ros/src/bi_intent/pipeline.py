@@ -80,6 +80,14 @@ def run(model, scene, traj):
     return preds, np.array(probs), lat
 
 
+def run_memoryless(model, scene, frames):
+    """Diagnostic: argmax of the frame's own likelihood (uniform prior every frame)."""
+    bound = model.bind(scene.objects)
+    names = [o.name for o in scene.objects]
+    uni = [1.0 / len(names)] * len(names)
+    return [names[int(np.argmax(bound.step(uni, f)))] for f in frames]
+
+
 def evaluate(ds, modalities=MODALITIES, progress=None):
     """Train every method on the train split, score on the test split (Table I)."""
     modalities = parse_modalities(modalities)
@@ -87,6 +95,7 @@ def evaluate(ds, modalities=MODALITIES, progress=None):
     labels = [o.name for o in ds.scene.objects]
     say(f"features of {len(ds.splits['train'])} train trajectories")
     cache = {tr.id: trajectory_features(ds.scene, tr) for tr in ds.split("train")}
+    test_cache = {tr.id: trajectory_features(ds.scene, tr) for tr in ds.split("test")}
     result = {"dataset": str(ds.root), "modalities": list(modalities), "labels": labels,
               "train": list(ds.splits["train"]), "test": list(ds.splits["test"]),
               "methods": {}, "confusion": {}}
@@ -94,7 +103,7 @@ def evaluate(ds, modalities=MODALITIES, progress=None):
     for name, mods in methods_for(modalities).items():
         say(f"training {name} ({','.join(mods)})")
         model = train(ds, name, mods, progress=say, features=cache)
-        y_true, y_pred, lats, early = [], [], [], []
+        y_true, y_pred, lats, early, y_mem = [], [], [], [], []
         tests = ds.split("test")
         for i, tr in enumerate(tests):
             preds, probs, lat = run(model, ds.scene, tr)
@@ -102,14 +111,18 @@ def evaluate(ds, modalities=MODALITIES, progress=None):
             y_pred += preds
             lats += lat
             early.append(early_fraction(tr.target, preds))
+            y_mem += run_memoryless(model, ds.scene, test_cache[tr.id])
             runs.setdefault(name, {})[tr.id] = probs
         say(f"scored {name} on {len(tests)} test trajectories")
         s = score(y_true, y_pred, labels)
+        sm = score(y_true, y_mem, labels)
         result["methods"][name] = {
             "modalities": list(mods), "accuracy": s["accuracy"], "precision": s["precision"], "f1": s["f1"],
             "frames": s["frames"], "latency_us_median": float(np.median(lats)),
             "latency_us_p99": float(np.percentile(lats, 99)),
             "early_fraction_median": float(np.median(early)),
+            # diagnostic, not Table I: each frame's likelihood alone (no recursion)
+            "per_frame_accuracy": sm["accuracy"], "per_frame_f1": sm["f1"],
         }
         if name == OWN_METHOD:
             result["methods"][name]["epsilon"] = model.epsilon

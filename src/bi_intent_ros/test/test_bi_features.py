@@ -1,0 +1,157 @@
+"""Features of paper III-A: head direction (solvePnP and the fallback), palm angle and state,
+velocity with its window and threshold, unobserved keypoints."""
+import math
+
+import numpy as np
+import pytest
+
+from bi_intent.dataset import FACE_POINTS
+from bi_intent.features import FACE_MODEL_ARRAY, FeatureExtractor, HeadPose, angles_to
+from bi_intent.generator import default_scene
+from bi_intent.transforms import quat_xyzw_to_matrix
+
+from bi_testutil import objects
+
+SCENE = default_scene()
+
+
+def face_points(direction, nose=(1.05, 0.0, 0.6)):
+    z = np.asarray(direction, float) / np.linalg.norm(direction)
+    y = np.array([0, 0, 1.0]) - z[2] * z
+    y /= np.linalg.norm(y)
+    x = np.cross(y, z)
+    R = np.column_stack([x, y, z])
+    pts = np.asarray(nose) + FACE_MODEL_ARRAY @ R.T
+    return dict(zip(FACE_POINTS, pts))
+
+
+@pytest.mark.parametrize("method", ["pnp", "fit"])
+@pytest.mark.parametrize("direction", [(-1, 0, -0.6), (-1, 0.4, -0.8), (-0.7, -0.5, -0.3), (-1, 0.1, 0.2)])
+def test_head_direction_recovers_the_face_axis(method, direction):
+    pts = face_points(direction)
+    hp = HeadPose(SCENE.camera, method)
+    d = hp.direction([tuple(pts[n]) for n in FACE_POINTS], SCENE.base_T_camera)
+    want = np.asarray(direction, float) / np.linalg.norm(direction)
+    assert math.degrees(math.acos(min(1.0, float(np.dot(d, want))))) < 0.01
+
+
+def test_head_pnp_uses_pixels_only():
+    """PnP sees the points through the camera: sliding every point along its camera ray (depth
+    error) leaves the solvePnP direction unchanged while the 3-D fit moves."""
+    direction = (-1, 0.3, -0.5)
+    pts = face_points(direction)
+    cam = SCENE.base_T_camera[:3, 3]
+    rng = np.random.default_rng(1)
+    moved = [tuple(cam + (pts[n] - cam) * (1 + rng.normal(0, 0.01))) for n in FACE_POINTS]
+    want = np.asarray(direction, float) / np.linalg.norm(direction)
+    d_pnp = HeadPose(SCENE.camera, "pnp").direction(moved, SCENE.base_T_camera)
+    d_fit = HeadPose(None, "auto").direction(moved)
+    err = lambda d: math.degrees(math.acos(min(1.0, float(np.dot(d, want)))))
+    assert err(d_pnp) < 0.01          # same pixels -> same pose
+    assert err(d_fit) > 0.5           # the 3-D fit follows the depth error
+
+
+def test_head_fallback_without_intrinsics_and_pnp_requires_them():
+    ex = FeatureExtractor(SCENE.objects, None)
+    pts = face_points((-1, 0, -0.6))
+    f = ex.extract(0.0, pts)
+    assert f.head_ok and len(f.theta) == 3
+    with pytest.raises(ValueError, match="intrinsics"):
+        FeatureExtractor(SCENE.objects, None, head_method="pnp").extract(0.0, pts)
+
+
+def test_theta_is_the_angle_to_each_object():
+    nose = np.array([1.05, 0.0, 0.6])
+    milk = SCENE.objects[0].position
+    pts = face_points(milk - nose, nose)
+    f = FeatureExtractor(SCENE.objects, SCENE.camera).extract(0.0, pts, SCENE.base_T_camera)
+    assert f.theta[0] < 1e-4
+    for o, th in zip(SCENE.objects, f.theta):
+        v = o.position - nose
+        ref = math.acos(np.dot(v, milk - nose) / np.linalg.norm(v) / np.linalg.norm(milk - nose))
+        assert th == pytest.approx(ref, abs=1e-4)
+
+
+def hand(roll_deg, wrist=(0.8, 0.1, 0.05), fingers=(-1, 0, 0), right=True):
+    a = np.asarray(fingers, float)
+    a /= np.linalg.norm(a)
+    up = np.array([0, 0, 1.0])
+    side = np.cross(a, up)
+    r = math.radians(roll_deg)
+    n = math.cos(r) * up + math.sin(r) * side
+    thumb = np.cross(n, a) * (1 if right else -1)
+    w = np.asarray(wrist, float)
+    return {"wrist": w, "index_mcp": w + 0.085 * a + 0.025 * thumb, "pinky_mcp": w + 0.075 * a - 0.035 * thumb}
+
+
+@pytest.mark.parametrize("roll, state", [(10, "flexion"), (45, "flexion"), (60, "neutral"), (90, "neutral"),
+                                         (125, "neutral"), (140, "other"), (175, "other")])
+def test_palm_angle_and_state(roll, state):
+    ex = FeatureExtractor(SCENE.objects, None)
+    f = ex.extract(0.0, hand(roll))
+    assert math.degrees(f.gamma) == pytest.approx(roll, abs=1e-6)
+    assert ("flexion", "neutral", "other")[f.state] == state
+
+
+def test_left_hand_flips_the_cross_product():
+    f = FeatureExtractor(SCENE.objects, None, hand="left").extract(0.0, hand(20, right=False))
+    assert math.degrees(f.gamma) == pytest.approx(20, abs=1e-6)
+    f = FeatureExtractor(SCENE.objects, None, hand="right").extract(0.0, hand(20, right=False))
+    assert math.degrees(f.gamma) == pytest.approx(160, abs=1e-6)
+
+
+def test_thresholds_are_parameters():
+    f = FeatureExtractor(SCENE.objects, None, gamma_h=math.radians(30)).extract(0.0, hand(40))
+    assert f.state == 1
+    with pytest.raises(ValueError, match="gamma_h < gamma_v"):
+        FeatureExtractor(SCENE.objects, None, gamma_h=2.0, gamma_v=1.0)
+
+
+def test_velocity_window_threshold_and_beta():
+    ex = FeatureExtractor(SCENE.objects, None, velocity_window=4, min_speed=0.25)
+    target = SCENE.objects[1].position
+    start = np.array([0.9, 0.0, 0.05])
+    u = (target - start) / np.linalg.norm(target - start)
+    out = []
+    for k in range(8):
+        t = k / 30
+        speed = 0.1 if k < 4 else 0.6
+        w = start + u * (0.1 * min(t, 3 / 30) + 0.6 * max(0.0, t - 3 / 30))
+        out.append(ex.extract(t, {"wrist": w}))
+    assert out[0].vel_reason == "no wrist history"
+    assert out[2].vel_reason == "hand not moving"          # 0.1 m/s < 0.25
+    last = out[-1]
+    assert last.vel_ok and last.speed == pytest.approx(0.6, rel=1e-6)   # 4-frame window, all fast
+    assert last.beta[1] == pytest.approx(0.0, abs=1e-6)
+    # a gap restarts the window
+    g = ex.extract(9 / 30, {"wrist": None})
+    assert not g.vel_ok and g.vel_reason == "wrist missing"
+    assert ex.extract(10 / 30, {"wrist": start}).vel_reason == "no wrist history"
+
+
+@pytest.mark.parametrize("name, modality", [("chin", "head"), ("left_mouth", "head"), ("index_mcp", "hand"),
+                                            ("wrist", "hand")])
+def test_missing_or_nan_keypoint_makes_its_modality_unobserved(name, modality):
+    pts = dict(face_points((-1, 0, -0.6)), **hand(20))
+    for bad in (None, np.array([np.nan, 0, 0])):
+        p = dict(pts)
+        p[name] = bad
+        f = FeatureExtractor(SCENE.objects, SCENE.camera).extract(0.0, p, SCENE.base_T_camera)
+        ok = f.head_ok if modality == "head" else f.hand_ok
+        reason = f.head_reason if modality == "head" else f.hand_reason
+        assert not ok and reason == f"{name} missing"
+        assert (f.hand_ok if modality == "head" else f.head_ok)
+
+
+def test_angles_small_and_large_paths_agree():
+    objs = objects(40, seed=3)
+    pos = [tuple(o.position) for o in objs]
+    pos_np = np.array(pos)
+    a_small = angles_to((1.0, 0.1, 0.5), (-1.0, 0.2, -0.4), pos[:16], pos_np[:16])
+    a_large = angles_to((1.0, 0.1, 0.5), (-1.0, 0.2, -0.4), pos, pos_np)
+    np.testing.assert_allclose(a_small, a_large[:16], atol=1e-12)
+
+
+def test_quaternion_convention_is_xyzw():
+    R = quat_xyzw_to_matrix([0, 0, math.sin(math.pi / 4), math.cos(math.pi / 4)])   # 90 deg about z
+    np.testing.assert_allclose(R @ [1, 0, 0], [0, 1, 0], atol=1e-12)
