@@ -162,4 +162,7 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # run the registry of the importable module (bi_intent.cli), which is the one other modules
+    # such as bag_score register into, not this __main__ copy's
+    from bi_intent.cli import main as _main
+    sys.exit(_main())
