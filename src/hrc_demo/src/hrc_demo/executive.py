@@ -3,8 +3,8 @@
 A plain state machine, no ROS: the node (nodes/executive) and the in-process benchmark
 (hrc_demo.bench) drive the same class through three small ports:
 
-- planner: plan(start, goal, obstacles, ignore) -> Plan, and valid(path, t_from, obstacles,
-  ignore) -> bool (is the rest of a path still collision-free?). Only plans the planner verified
+- planner: plan(start, goal, obstacles, ignore, boxes) -> Plan, and valid(path, t_from,
+  obstacles) -> bool (is the rest of a path still collision-free?). Only plans the planner verified
   (Plan.success) are ever sent to the robot: the executive never moves along an unchecked path.
 - robot: joint_positions(), follow(path) -> token, hold(), motion_done(), elapsed(),
   grasp(name) -> name or "", release() -> name or "".
@@ -12,8 +12,9 @@ A plain state machine, no ROS: the node (nodes/executive) and the in-process ben
   benchmark's adapter) and reports progress through the `report(event, subtask)` callback:
   "started", "done", "abandoned" (the person took it), "failed" (it could not be grasped).
 
-Each subtask is APPROACH (to 12 cm above the grasp point) -> DESCEND -> GRASP -> LIFT ->
-TRANSPORT (above the bowl) -> RELEASE. While a motion runs, every new obstacle set is checked
+Each subtask is APPROACH (to the pre-grasp above the object) -> DESCEND -> GRASP -> LIFT (back to the
+pre-grasp) -> TRANSPORT (above the bowl) -> RELEASE. While the object is held, the planner gets
+boxes that keep it clear of the other objects (poses.carried_object_boxes). While a motion runs, every new obstacle set is checked
 against the rest of the motion; when it cuts it, the executive replans from where the robot is to
 the same goal. When planning fails the robot holds its position and retries every
 `retry_period` seconds (planner failures are logged as events, never followed). When the
@@ -24,8 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-APPROACH, DESCEND, GRASP, LIFT, TRANSPORT, RELEASE, HOME, IDLE = (
-    "approach", "descend", "grasp", "lift", "transport", "release", "home", "idle")
+APPROACH, DESCEND, GRASP, LIFT, TRANSPORT, LOWER, RELEASE, HOME, IDLE = (
+    "approach", "descend", "grasp", "lift", "transport", "lower", "release", "home", "idle")
 
 
 @dataclass
@@ -42,6 +43,7 @@ class Poses:
     """Joint configurations of the task: per object (pre-grasp, grasp) and the drop pose above
     the bowl (higher for a taller object), and home."""
     grasp: dict                  # name -> (q_pre, q_grasp)
+    carry: dict                  # name -> boxes [(center, size)] to avoid while holding it
     drop: dict                   # name -> q above the bowl, the object's bottom over the rim
     home: np.ndarray
 
@@ -81,8 +83,7 @@ class Executive:
         self.obstacles = list(obstacles)
         self.obstacle_cause = cause
         if self.path is not None and not self.robot.motion_done():
-            if not self.planner.valid(self.path, self.robot.elapsed(), self.obstacles,
-                                      self._ignore()):
+            if not self.planner.valid(self.path, self.robot.elapsed(), self.obstacles):
                 self._plan_and_go(now, replan=True)
 
     def tick(self, now, subtask, sequence_finished=False):
@@ -92,7 +93,7 @@ class Executive:
             if now >= self.next_retry:
                 self._plan_and_go(now, replan=self.phase not in (IDLE,))
             return
-        holding_object = self.phase in (LIFT, TRANSPORT, RELEASE)
+        holding_object = self.phase in (LIFT, TRANSPORT, LOWER, RELEASE)
         if self.subtask and subtask != self.subtask and not holding_object \
                 and self.phase not in (IDLE, HOME):
             self._emit(now, "abandoned", self.subtask)
@@ -151,8 +152,9 @@ class Executive:
         if phase == DESCEND:
             return self.poses.grasp[self.subtask][1]
         if phase == LIFT:
-            name = self.subtask or self._last_subtask
-            return self.poses.grasp[name][0]
+            if not self.subtask:                   # failed grasp: back to the pre-grasp
+                return self.poses.grasp[self._last_subtask][0]
+            return self.poses.grasp[self.subtask][0]
         if phase == TRANSPORT:
             return self.poses.drop[self.subtask]
         return self.poses.home
@@ -167,7 +169,8 @@ class Executive:
     def _plan_and_go(self, now, replan):
         start = self.robot.joint_positions()
         ignore = self._ignore() or ([self._last_subtask] if self.phase == LIFT else [])
-        plan = self.planner.plan(start, self.goal, self.obstacles, ignore)
+        boxes = self.poses.carry.get(self.subtask, []) if self.phase in (LIFT, TRANSPORT) else []
+        plan = self.planner.plan(start, self.goal, self.obstacles, ignore, boxes)
         if not plan.success:
             if not self.holding_for_failure:
                 self.robot.hold()

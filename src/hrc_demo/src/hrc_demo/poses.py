@@ -2,7 +2,8 @@
 
 Per object: the pre-grasp (tcp APPROACH_HEIGHT above its top, chomp_lite.tabletop's
 pregrasp_pose), the grasp (the simulator's grasp point: GRASP_DEPTH below the top) and the drop
-pose (tcp above the bowl so that the object's bottom clears the rim by DROP_MARGIN). Each IK
+pose (tcp above the bowl so that the object's bottom clears the rim by DROP_MARGIN), and the
+boxes that keep a held object clear of the others (carried_object_boxes). Each IK
 solution is seeded from the previous one along the same vertical, so the arm keeps one branch
 (elbow up, wrist down) and a descent is a short joint-space move.
 """
@@ -17,12 +18,13 @@ GRASP_DEPTH = 0.03
 DROP_MARGIN = 0.05
 
 
+
 def task_poses(objects=tt.OBJECT_NAMES, ik=None):
     ik = ik or TopDownIK(rest=tt.HOME_Q)
     home = np.array(tt.HOME_Q, float)
     bowl = np.array(tt.BOWL_POSITION, float)
     bowl_top = bowl[2] + tt.BOWL_SIZE[2] / 2
-    grasp, drop = {}, {}
+    grasp, drop, carry = {}, {}, {}
     for name in objects:
         pre_T = tt.pregrasp_pose(name)
         pos = np.array(tt.OBJECT_POSITIONS[name], float)
@@ -37,4 +39,21 @@ def task_poses(objects=tt.OBJECT_NAMES, ik=None):
         q_drop[5] = q_grasp[5]
         grasp[name] = (q_pre, q_grasp)
         drop[name] = q_drop
-    return Poses(grasp=grasp, drop=drop, home=home)
+        carry[name] = carried_object_boxes(name, size, hang)
+    return Poses(grasp=grasp, carry=carry, drop=drop, home=home)
+
+
+def carried_object_boxes(name, size, hang):
+    """Boxes the planner avoids while `name` hangs `hang` m below the tcp: every other object's
+    box raised by `hang` and widened by the held object's footprint (the Minkowski sum of the
+    box with the held object's box, seen from the tcp). chomp_lite does not model a held
+    object; the gripper's links staying clear of these keeps the object clear of the others."""
+    out = []
+    for other in tt.OBJECT_NAMES:
+        if other == name:
+            continue
+        c = np.array(tt.OBJECT_POSITIONS[other], float)
+        s = np.array(tt.OBJECT_SIZES[other], float)
+        grown = s + np.array([size[0], size[1], hang])
+        out.append((c + np.array([0.0, 0.0, hang / 2]), grown))
+    return out

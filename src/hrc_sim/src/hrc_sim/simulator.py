@@ -11,7 +11,8 @@
   collision mask is empty); robot-person contact and clearance are measured with pybullet's own
   getClosestPoints between the robot (and the object in its gripper) and every capsule: a
   contact is a pair of closest points at distance <= 0. When the person's hand arrives at an
-  object (within `person_pick_radius` of its box) the person takes it: it follows the hand and
+  object (wrist or knuckles within `person_pick_radius` of its box, 8 cm as task_node's
+  "grasped") the person takes it: it follows the hand and
   leaves the scene with the person.
 """
 from dataclasses import dataclass, field
@@ -80,7 +81,7 @@ class Clearance:
 
 class Simulator:
     def __init__(self, layout: Layout, urdf_path=None, time_step=1.0 / 240.0,
-                 grasp_tolerance=0.04, person_pick_radius=0.05, person_hand="right",
+                 grasp_tolerance=0.04, person_pick_radius=0.08, person_hand="right",
                  max_clearance_query=1.0, joint_force_scale=4.0):
         self.layout = layout
         self.dt = float(time_step)
@@ -325,14 +326,16 @@ class Simulator:
     def _update_person_object(self):
         c = self.cid
         hand = self._person_hand_point
+        wrist = self.person_model.wrist
         if not self.person_object:
             for name, body in self.objects.items():
                 if name == self.gripper_object or name in self.moved_by_person:
                     continue
                 spec = self.layout.object(name)
                 p = self.object_position(name)
-                # distance from the hand point to the object's box
-                d = np.linalg.norm(np.maximum(np.abs(hand - p) - spec.size / 2, 0.0))
+                # distance from the hand (wrist or knuckles, the nearer) to the object's box
+                d = min(np.linalg.norm(np.maximum(np.abs(x - p) - spec.size / 2, 0.0))
+                        for x in (hand, wrist))
                 if d <= self.person_pick_radius:
                     self.person_object = name
                     self.moved_by_person.append(name)
@@ -381,8 +384,8 @@ class Simulator:
                     self.moved_by_robot.append(name)
 
     def in_bowl(self):
-        """Objects resting inside the bowl (centre inside its inner footprint, below the rim,
-        slow)."""
+        """Objects resting in the bowl: centre over its footprint, no higher than resting on its
+        rim (an object wider than the bowl, the cereal box, rests on it), slow."""
         cx, cy, cz = self.layout.bowl_center
         sx, sy, h = self.layout.bowl_size
         out = []
@@ -392,7 +395,8 @@ class Simulator:
             p = self.object_position(name)
             v = np.linalg.norm(pb.getBaseVelocity(body, physicsClientId=self.cid)[0])
             if (abs(p[0] - cx) < sx / 2 and abs(p[1] - cy) < sy / 2
-                    and cz < p[2] < cz + h + self.layout.object(name).size[2] / 2 and v < 0.05):
+                    and cz < p[2] < cz + h + self.layout.object(name).size[2] / 2 + 0.03
+                    and v < 0.05):
                 out.append(name)
         return out
 

@@ -1,0 +1,203 @@
+"""One episode in-process: the same libraries the demo's nodes use, without ROS.
+
+The simulator (hrc_sim) steps faster than real time; every camera frame (the dataset's fps) the
+person's keypoints of that frame go through the intent filter (bi_intent), the obstacle policy
+and the task sequence (ur5_virtual_obstacle) and the executive (hrc_demo.executive) with the
+chomp_lite planner. Planning is synchronous: simulated time stands still while the planner runs
+(the ROS demo measures the real latency; here the figure is the planning time).
+
+Policies:
+- bi: intent posterior -> ellipsoid (or the hand-sphere fallback when not confident) and task
+  adaptation (the predicted subtask leaves the robot's sequence);
+- reactive: a sphere around the current hand only, the fixed sequence;
+- oblivious: no obstacles, the fixed sequence.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bi_intent.transforms import apply as apply_T
+from chomp_lite import tabletop as tt
+from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy
+from ur5_virtual_obstacle.tasks import TaskSequence
+
+from hrc_demo.executive import DESCEND, Executive
+
+POLICIES = ("bi", "reactive", "oblivious")
+
+
+@dataclass
+class PersonPlan:
+    trajectory: str                 # dataset trajectory id
+    target: str                     # its object
+    start: float                    # s of simulated time when the reach starts
+    linger: float = 0.8             # s the person stays at the end pose before leaving
+
+
+@dataclass
+class EpisodeResult:
+    policy: str
+    person: PersonPlan
+    collisions: int = 0             # contact onsets
+    contact_steps: int = 0
+    min_clearance: float = float("inf")
+    clearances: list = field(default_factory=list)
+    redundant_actions: int = 0
+    task_time: float = float("nan")
+    task_completed: bool = False
+    replans: int = 0
+    plan_failures: int = 0
+    planning_times: list = field(default_factory=list)
+    moved_by_robot: list = field(default_factory=list)
+    moved_by_person: list = field(default_factory=list)
+    accuracy_frames: int = 0
+    accuracy_hits: int = 0
+    events: list = field(default_factory=list)
+    predictions: list = field(default_factory=list)
+
+
+class SimRobot:
+    """The executive's robot port over an in-process Simulator."""
+
+    def __init__(self, sim):
+        self.sim = sim
+
+    def joint_positions(self):
+        return self.sim.joint_positions()
+
+    def follow(self, path):
+        self.sim.follow(path)
+        return self.sim.time
+
+    def hold(self):
+        self.sim.hold()
+
+    def motion_done(self):
+        return self.sim.follower.done(self.sim.time) and \
+            float(np.abs(self.sim.joint_velocities()).max()) < 0.05
+
+    def elapsed(self):
+        return self.sim.time - self.sim.follower._t0 if self.sim.follower.active else 0.0
+
+    def grasp(self, name):
+        return self.sim.grasp(name)
+
+    def release(self):
+        return self.sim.release()
+
+
+def scene_boxes():
+    return {n: (np.array(tt.OBJECT_POSITIONS[n], float), np.array(tt.OBJECT_SIZES[n], float),
+                (0.0, 0.0, 0.0, 1.0)) for n in tt.OBJECT_NAMES}
+
+
+def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60.0,
+                intent_objects=None):
+    """Run one episode; returns an EpisodeResult. `sim` is reset here."""
+    from bi_intent.filter import IntentFilter
+    if policy not in POLICIES:
+        raise ValueError(f"policy must be one of {POLICIES}, got {policy!r}")
+    scene = dataset.scene
+    traj = dataset.trajectories[person.trajectory]
+    T = scene.base_T_camera
+    pts = {n: apply_T(T, traj.points[n]) for n in traj.points}
+    t_rel = traj.t - traj.t[0]
+    fps = scene.fps
+    sim.reset(np.asarray(poses.home, float))
+    res = EpisodeResult(policy, person)
+    filt = IntentFilter(model, intent_objects or scene.objects, scene.camera)
+    obst_policy = ObstaclePolicy()
+    tasks = TaskSequence(tt.DEFAULT_TASK_SEQUENCE)
+    targets = {o.name: np.asarray(o.position, float) for o in scene.objects}
+    boxes = scene_boxes()
+    robot = SimRobot(sim)
+
+    def log(ev):
+        if ev.kind == "replan":
+            res.replans += 1
+        if ev.kind in ("plan", "replan"):
+            res.planning_times.append(ev.detail.get("planning_time", 0.0))
+        if ev.kind == "plan_failed":
+            res.plan_failures += 1
+            res.planning_times.append(ev.detail.get("planning_time", 0.0))
+        # a reach completed toward an object the person took (or a grasp that found nothing)
+        if ev.kind == "plan" and ev.detail.get("phase") == DESCEND:
+            reached.append(ev.subtask)
+        if ev.kind == "grasp_failed":
+            failed_grasps.append(ev.subtask)
+
+    def report(event, subtask):
+        if event == "done":
+            tasks.on_robot_done(subtask)
+        elif event in ("failed",):
+            # the object was not there: the fixed-sequence policies skip it
+            tasks.on_robot_done(subtask) if subtask in tasks._robot_side() else None
+
+    reached, failed_grasps = [], []
+    exe = Executive(planner, robot, poses, report=report, log=log)
+    frame_dt = 1.0 / fps
+    steps_per_frame = max(1, int(round(frame_dt / sim.dt)))
+    t = 0.0
+    person_done_at = person.start + t_rel[-1] + person.linger
+    in_contact = False
+    while t < max_time:
+        # the person: the frame due now, or gone
+        k = None
+        if person.start <= t <= person.start + t_rel[-1]:
+            k = int(np.searchsorted(t_rel, t - person.start, side="right")) - 1
+        if k is not None:
+            frame = {n: (None if not np.all(np.isfinite(p[k])) else p[k]) for n, p in pts.items()}
+            sim.set_person(frame)
+        elif person.start + t_rel[-1] < t <= person_done_at:
+            pass                                   # stays at the last pose
+        elif t > person_done_at and sim.person_present:
+            sim.set_person(None)
+        wrist = None
+        if k is not None:
+            wrist = frame.get("wrist")
+            post = filt.update(float(t), frame, T)
+            if traj.target[k]:
+                res.accuracy_frames += 1
+                res.accuracy_hits += int(post.predicted == traj.target[k])
+            res.predictions.append((round(t, 3), post.predicted, round(post.predicted_probability, 2)))
+        # obstacles and task adaptation by policy
+        spheres = []
+        if policy == "bi" and sim.person_present:
+            top = post.predicted if k is not None else ""
+            prob = post.predicted_probability if k is not None else 0.0
+            ob = obst_policy.decide(t, wrist, top, prob, targets)
+            if ob.kind != KIND_NONE:
+                spheres = list(zip(ob.spheres.centers, ob.spheres.radii))
+            if k is not None:
+                tasks.on_posterior(dict(zip(post.names, post.probabilities)))
+                tasks.on_wrist(wrist, boxes)
+        elif policy == "reactive" and sim.person_present:
+            w = wrist if wrist is not None else sim.person_model.wrist
+            if w is not None:
+                ob = obst_policy.hand_sphere(np.asarray(w, float), "reactive")
+                spheres = list(zip(ob.spheres.centers, ob.spheres.radii))
+        tasks.on_robot_holding(sim.gripper_object)
+        exe.set_obstacles(spheres, cause=t, now=t)
+        exe.tick(t, tasks.current, tasks.finished)
+        sim.step(steps_per_frame)
+        t = sim.time
+        c = sim.clearance()
+        if sim.person_present:
+            res.min_clearance = min(res.min_clearance, c.min_distance)
+            res.clearances.append(c.min_distance)
+        if c.contacts:
+            res.contact_steps += 1
+            if not in_contact:
+                res.collisions += 1
+        in_contact = bool(c.contacts)
+        if exe.finished and t > person_done_at:
+            break
+    res.events = exe.events
+    res.task_time = next((ev.t for ev in exe.events if ev.kind == "home"), float("nan"))
+    res.moved_by_robot = list(sim.moved_by_robot)
+    res.moved_by_person = list(sim.moved_by_person)
+    handled = set(res.moved_by_robot) | set(res.moved_by_person)
+    res.task_completed = set(tt.DEFAULT_TASK_SEQUENCE) <= handled
+    res.redundant_actions = sum(1 for n in set(reached) | set(failed_grasps)
+                                if n in res.moved_by_person and n not in res.moved_by_robot)
+    return res

@@ -1,0 +1,104 @@
+"""The executive's planner port over chomp_lite, in-process or through the planner service.
+
+plan(start, goal, spheres, ignore, boxes) -> executive.Plan; only a verified chomp_lite result
+(PlanResult.success: dense FCL check passed) becomes a Plan with success True.
+valid(path, t_from, spheres): the rest of a path (from t_from s) densely checked with
+chomp_lite's FCL scene against the new obstacles; both ports use the library for this check
+(the planner service has no check-only request).
+
+`ignore` names objects of the static world the planner must not avoid: the one the gripper is
+about to grasp or holds (they are excluded from chomp_lite's tabletop boxes).
+"""
+import numpy as np
+
+from chomp_lite.planner import Planner, dense_path
+from hrc_sim.trajectory import JointPath
+
+from hrc_demo.executive import Plan
+
+
+def _path_of(result):
+    return JointPath.from_arrays(result.times, result.trajectory, result.velocities)
+
+
+class _Checker:
+    def __init__(self, planner):
+        self.planner = planner
+
+    def valid(self, path, t_from, spheres):
+        if not spheres:
+            return True
+        times, Q = path.times, path.positions
+        k = int(np.searchsorted(times, t_from, side="right"))
+        k = max(k - 1, 0)
+        rest = Q[k:]
+        if len(rest) < 2:
+            return True
+        try:
+            scene = self.planner.build_scene(spheres)
+        except ValueError:
+            return False
+        p = self.planner.params
+        v = scene.check(dense_path(rest, p.verify_step), person_stop_below=0.0)
+        return v.person_distance > 0.0
+
+
+class LibraryPlanner(_Checker):
+    """chomp_lite.Planner in this process (the benchmark, or a node without the service)."""
+
+    def __init__(self, planner=None, time_limit=None):
+        super().__init__(planner or Planner())
+        self.time_limit = time_limit
+
+    def plan(self, start, goal, spheres, ignore=(), boxes=()):
+        r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
+                              time_limit=self.time_limit)
+        if not r.success:
+            return Plan(False, reason=r.reason, planning_time=r.planning_time)
+        return Plan(True, _path_of(r), "ok", r.planning_time, r.min_clearance)
+
+
+class ServicePlanner(_Checker):
+    """The planner_node's PlanTrajectory service for plans, the library for checks.
+
+    The service request has no field for objects to leave out, so a motion whose goal touches
+    an object (the descent to a grasp, the lift) is sent with `ignore` non-empty: those go to
+    the library planner in this process (same code, same checks), the rest to the service."""
+
+    def __init__(self, service="/plan_trajectory", time_limit=0.2):
+        import rospy
+        from bi_msgs.srv import PlanTrajectory
+        super().__init__(Planner())
+        self.rospy = rospy
+        self.time_limit = time_limit
+        self.proxy = rospy.ServiceProxy(service, PlanTrajectory, persistent=False)
+        self.service = service
+        self.local = LibraryPlanner(self.planner, time_limit)
+
+    def plan(self, start, goal, spheres, ignore=(), boxes=()):
+        if ignore:
+            return self.local.plan(start, goal, spheres, ignore, boxes)
+        from bi_msgs.msg import Sphere, VirtualObstacle
+        from geometry_msgs.msg import Point
+        ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
+        ob.header.frame_id = "base_link"
+        ob.spheres = [Sphere(center=Point(*map(float, c)), radius=float(r)) for c, r in spheres]
+        try:
+            self.proxy.wait_for_service(timeout=1.0)
+            resp = self.proxy(joint_names=list(self.planner.joint_names),
+                              start=list(map(float, start)), goal=list(map(float, goal)),
+                              obstacles=[ob] if spheres else [], boxes=[],
+                              max_planning_time=float(self.time_limit or 0.0))
+        except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
+            return Plan(False, reason=f"planner service {self.service}: {exc}")
+        if not resp.success:
+            return Plan(False, reason=resp.reason, planning_time=resp.planning_time)
+        names = list(resp.trajectory.joint_names) or list(self.planner.joint_names)
+        order = [names.index(n) for n in self.planner.joint_names]
+        pts = resp.trajectory.points
+        times = [p.time_from_start.to_sec() for p in pts]
+        pos = [[p.positions[i] for i in order] for p in pts]
+        vel = ([[p.velocities[i] for i in order] for p in pts]
+               if all(len(p.velocities) == len(names) for p in pts) else None)
+        return Plan(True, JointPath.from_arrays(times, pos, vel), "ok", resp.planning_time,
+                    resp.min_clearance)
