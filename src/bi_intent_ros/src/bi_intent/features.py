@@ -135,14 +135,15 @@ class HeadPose:
 
 
 def angles_to(origin, vec, positions, positions_np=None):
-    """Angles (rad) between vec and origin->position for every object position."""
+    """Angles (rad) between vec and origin->position for every object position: a list for up
+    to 16 objects (plain floats are faster there), an ndarray above."""
     ox, oy, oz = origin
     vx, vy, vz = vec
     vn = math.sqrt(vx * vx + vy * vy + vz * vz)
     if positions_np is not None and len(positions) > 16:
         d = positions_np - np.array(origin)
         c = (d @ np.array(vec)) / (np.sqrt(np.einsum("ij,ij->i", d, d)) * vn + 1e-300)
-        return np.arccos(np.clip(c, -1.0, 1.0)).tolist()
+        return np.arccos(np.clip(c, -1.0, 1.0))
     out = []
     for px, py, pz in positions:
         dx, dy, dz = px - ox, py - oy, pz - oz

@@ -108,8 +108,8 @@ class IntentFilter:
 
     def posterior(self, frame=None):
         p = self.post
-        best = max(range(self.n), key=p.__getitem__)
         probs = np.array(p, dtype=float)
+        best = int(np.argmax(probs)) if self.n > 16 else max(range(self.n), key=p.__getitem__)
         ev = self.evidence(frame) if frame is not None else []
         return Posterior(names=list(self.names), probabilities=probs, predicted=self.names[best],
                          predicted_probability=float(probs[best]), entropy_bits=entropy_bits(p),

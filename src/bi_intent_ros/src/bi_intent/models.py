@@ -61,6 +61,9 @@ def discrete_codes(frame):
 
 
 def _normalised(x):
+    if len(x) > 16:
+        a = np.asarray(x, float)
+        return a / a.sum()
     s = float(sum(x))
     return tuple(float(v) / s for v in x)
 

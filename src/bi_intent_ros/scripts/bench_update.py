@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Microseconds per posterior update for 3, 30, 300 and 1000 objects, beside a straightforward
+reference implementation measured in the same run on the same frames.
+
+    bin/ws-env python src/bi_intent_ros/scripts/bench_update.py [--repeats N]
+
+- `step`: IntentFilter.step(frame), the posterior update proper (transition, likelihood lookup,
+  product, normalisation) on precomputed features; the 10 us budget (DESIGN.md) is for this.
+- `update`: IntentFilter.update(t, keypoints, base_T_camera), a whole camera frame: features
+  (solvePnP head pose, palm normal, velocity, the angles to every object), the step, and the
+  Posterior with its Evidence.
+- `reference`: the same posterior update written plainly with numpy from the model's log tables
+  (arrays built per call, exp per call); its result is checked against `step`.
+"""
+import argparse
+import math
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from bi_intent.dataset import SceneObject, load_dataset
+from bi_intent.features import FeatureExtractor
+from bi_intent.filter import IntentFilter
+from bi_intent.models import ANGLE_BINS, SPEED_EDGES
+from bi_intent.pipeline import base_points, train
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "mrl1_default"
+
+
+def scene_objects(n, rng):
+    affs = ("flexion", "neutral", "both")
+    return [SceneObject(f"o{i}", np.array([rng.uniform(0.3, 0.7), rng.uniform(-0.6, 0.6), rng.uniform(0.0, 0.2)]),
+                        affs[i % 3], np.array([0.1, 0.1, 0.1])) for i in range(n)]
+
+
+def reference_step(model, affordances, post, f):
+    """Plain numpy version of SwitchingModel's update (no precomputed tables)."""
+    n = len(post)
+    prior = (1.0 - model.epsilon) * np.asarray(post) + model.epsilon / n
+    loglik = np.zeros(n)
+    w = model.weights
+    if f.head_ok:
+        b = np.minimum(np.floor(np.array(f.theta) / np.pi * ANGLE_BINS).astype(int), ANGLE_BINS - 1)
+        loglik += w["head"] * np.asarray(model.head_lr)[b]
+    if f.hand_ok:
+        loglik += w["hand"] * np.array([model.hand_lp[a][f.state] for a in affordances])
+    if f.vel_ok:
+        band = int(np.searchsorted(np.array(SPEED_EDGES), f.speed, side="right"))
+        b = np.minimum(np.floor(np.array(f.beta) / np.pi * ANGLE_BINS).astype(int), ANGLE_BINS - 1)
+        loglik += w["velocity"] * np.asarray(model.vel_lr)[band][b]
+    p = prior * np.exp(loglik)
+    return p / p.sum()
+
+
+def per_call_us(fn, items, repeats):
+    """Median over repeats of the mean time per call over all items."""
+    runs = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for x in items:
+            fn(x)
+        runs.append((time.perf_counter() - t0) / len(items) * 1e6)
+    return statistics.median(runs)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeats", type=int, default=7)
+    a = ap.parse_args(argv)
+    ds = load_dataset(DATA)
+    sw = train(ds, "switching_intention")
+    bi = train(ds, "bayesian_intention")
+    T = ds.scene.base_T_camera
+    frames_in = []
+    for tr in ds.split("test"):
+        frames_in += [(float(t), p) for t, p in zip(tr.t, base_points(ds.scene, tr))]
+    rng = np.random.default_rng(0)
+    print(f"{len(frames_in)} frames of the default test split, median of {a.repeats} runs, us per update")
+    print(f"{'model':22s} {'objects':>7s} {'step':>9s} {'reference':>10s} {'ref/step':>8s} {'update':>9s} {'max |diff|':>11s}")
+    cases = [(bi, ds.scene.objects)] + [(sw, ds.scene.objects if n == 3 else scene_objects(n, rng)) for n in (3, 30, 300, 1000)]
+    for model, objs in cases:
+        n = len(objs)
+        ex = FeatureExtractor(objs, ds.scene.camera, **model.feature_params)
+        feats = [ex.extract(t, p, T) for t, p in frames_in]
+        filt = IntentFilter(model, objs, ds.scene.camera)
+        step_us = per_call_us(filt.step, feats, a.repeats)
+        filt.reset()
+        upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T), frames_in, max(1, a.repeats // 2))
+        ref_txt, diff_txt, ratio = "-", "-", "-"
+        if model is sw:
+            affs = [o.affordance for o in objs]
+            state = {"p": np.full(n, 1.0 / n)}
+
+            def ref(f):
+                state["p"] = reference_step(model, affs, state["p"], f)
+            ref_us = per_call_us(ref, feats, a.repeats)
+            # agreement over one pass from the uniform prior
+            filt.reset()
+            p_ref = np.full(n, 1.0 / n)
+            worst = 0.0
+            for f in feats:
+                p_lib = np.asarray(filt.step(f))
+                p_ref = reference_step(model, affs, p_ref, f)
+                worst = max(worst, float(np.abs(p_lib - p_ref).max()))
+            ref_txt, diff_txt, ratio = f"{ref_us:10.2f}", f"{worst:11.1e}", f"{ref_us / step_us:8.1f}"
+        print(f"{model.name:22s} {n:7d} {step_us:9.2f} {ref_txt:>10s} {ratio:>8s} {upd_us:9.1f} {diff_txt:>11s}")
+
+
+if __name__ == "__main__":
+    main()
