@@ -80,16 +80,22 @@ def test_grasp_makes_the_take_permanent():
     assert "banana" in ts.taken_by_person and "banana" not in ts.pending   # ... banana stays taken
 
 
-def test_grasp_without_prediction_takes_the_subtask_and_nan_wrist_is_ignored():
-    ts = TaskSequence(grasp_frames=2)
+def test_hand_near_an_unclaimed_object_takes_nothing_and_nan_wrist_is_ignored():
+    ts = TaskSequence(frames=2, grasp_frames=2)
     near_milk = OBJECTS["milk"][0] + [0.09, 0.0, 0.0]           # 0.04 m from the box face
+    for _ in range(5):
+        assert ts.on_wrist(near_milk, OBJECTS) == []             # not predicted: no grasp
+    assert ts.current == "milk" and ts.taken_by_person == []
+    feed(ts, posterior("milk", 0.9), 2)                          # claimed (robot moves on)
     assert ts.on_wrist(near_milk, OBJECTS) == []
     assert ts.on_wrist([np.nan, 0, 0], OBJECTS) == []           # unobserved: streak kept
     ev = ts.on_wrist(near_milk, OBJECTS)
-    assert "robot abandons milk" in ev[0] and ts.current == "banana"
-    far = OBJECTS["milk"][0] + [0.2, 0.0, 0.0]
-    ts2 = TaskSequence(grasp_frames=1)
-    assert ts2.on_wrist(far, OBJECTS) == [] and ts2.current == "milk"
+    assert "person grasped milk" in ev[0] and ts.grasped_by_person == ["milk"]
+    far = OBJECTS["banana"][0] + [0.0, 0.0, 0.2]
+    feed(ts, posterior("banana", 0.9), 2)
+    for _ in range(5):
+        assert ts.on_wrist(far, OBJECTS) == []                   # 0.175 m away: not a grasp
+    assert ts.grasped_by_person == ["milk"]
 
 
 def test_robot_done_holding_and_finish():

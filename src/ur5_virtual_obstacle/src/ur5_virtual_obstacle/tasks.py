@@ -18,12 +18,14 @@ Transitions:
   ``release_threshold`` for ``release_frames`` consecutive posteriors (intent moved away before
   the person grasped) goes back into pending at its sequence position; it becomes current only
   if the robot is idle (no preemption of the subtask in progress).
-- grasp: "grasped" means the wrist keypoint (base frame) is within ``grasp_distance`` (default
-  0.08 m) of the object's bounding box (SceneObject pose and size) for ``grasp_frames``
-  (default 3) consecutive keypoints frames: the hand is at the object, in the data the dataset
-  and camera provide (wrist only; there are no finger keypoints to see a closed hand). A grasped
-  subtask is taken for good (no release). A grasp also takes a pending/current subtask directly,
-  without a confident prediction before it.
+- grasp: "grasped" means the subtask is claimed and the wrist keypoint (base frame) is within
+  ``grasp_distance`` (default 0.08 m) of the object's bounding box (SceneObject pose and size)
+  for ``grasp_frames`` (default 3) consecutive keypoints frames: the hand is at the object it
+  was predicted to go for. That is what the data can show: the keypoints have the wrist and two
+  knuckles, no fingertips, so a closing hand is not observable; in the mrl-1 dataset the wrist
+  stops 1-6 cm from the target's box at the grasp. A grasped subtask is taken for good (no
+  release). A hand merely resting near an object it was not predicted to go for (some
+  trajectories start next to the banana) takes nothing.
 - robot done: the executor reports a subtask finished -> done; current moves on.
 - reset: back to the configured sequence, all counters cleared.
 
@@ -168,19 +170,16 @@ class TaskSequence:
             return []                          # unobserved: counters keep their value
         events = []
         for name in self.sequence:
-            if name in self.done or self.claimed.get(name) or name == self.robot_holding:
-                self._at_object[name] = 0
-                continue
             geom = objects.get(name)
-            if geom is None:
+            if name not in self.claimed or self.claimed[name] or geom is None:
+                self._at_object[name] = 0
                 continue
             near = distance_to_box(w, *geom) <= self.grasp_distance
             self._at_object[name] = self._at_object[name] + 1 if near else 0
             if self._at_object[name] >= self.grasp_frames:
-                note = self._remove_from_robot(name) if name in self._robot_side() else ""
                 self.claimed[name] = True
                 events.append(f"person grasped {name} (wrist within {self.grasp_distance:g} m of "
-                              f"it for {self.grasp_frames} frames){note}")
+                              f"it for {self.grasp_frames} frames): taken for good")
         return events
 
     def on_robot_holding(self, name):
