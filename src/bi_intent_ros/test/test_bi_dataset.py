@@ -162,3 +162,28 @@ def test_splits_with_unknown_id(small, tmp_path):
     (root / "splits.yaml").write_text("train: [nope]\ntest: []\n")
     with pytest.raises(DatasetError, match="splits.yaml: field 'train' names unknown trajectories nope"):
         load_dataset(root)
+
+
+def test_clockwise_arc_turns_clockwise_seen_from_above():
+    from dataclasses import replace
+    from bi_intent.generator import default_scene, make_plan, render
+    import numpy as np
+    cfg = replace(GeneratorConfig(), p_arc=1.0, p_from_object=0.0, p_glance=0.0)
+    scene = default_scene(cfg)
+    turns = []
+    for seed in range(5):
+        rng = np.random.default_rng(seed)
+        plan, p0, r0, aim0, t_end = make_plan(rng, cfg, scene, "milk", False)
+        t, labels, pts = render(plan, p0, r0, aim0, t_end, rng, cfg, scene)
+        v = np.diff(pts["wrist"][:, :2], axis=0)
+        moving = np.linalg.norm(v, axis=1) > 1e-3
+        v = v[moving]
+        turns.append(np.sum(v[:-1, 0] * v[1:, 1] - v[:-1, 1] * v[1:, 0]))   # z of v_k x v_k+1
+    assert all(x < 0 for x in turns)          # heading rotates clockwise about +z
+
+
+def test_distractors_are_objects_but_never_targets():
+    scene, trajs, _ = generate(2, GeneratorConfig(per_object=2, n_distractors=4))
+    names = [o.name for o in scene.objects]
+    assert len(names) == 7 and len(set(names)) == 7
+    assert {x for tr in trajs for x in tr.target if x} <= {"milk", "banana", "cereal"}

@@ -98,6 +98,8 @@ def _eval_args(p):
     p.add_argument("--json", required=True, help="results file to write")
     p.add_argument("--modalities", default=None, help="comma list of head,hand,velocity (default all)")
     p.add_argument("--plots", default=None, metavar="DIR", help="write confusion and posterior PNGs here")
+    p.add_argument("--train-on", default=None, metavar="DATA2",
+                   help="learn on this dataset's train split instead (generalisation to another scene)")
     p.add_argument("--force", action="store_true", help="overwrite an existing results file / plots")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
@@ -112,7 +114,8 @@ def _eval_run(a):
     say = Progress(a.quiet)
     ds = load_dataset(a.data)
     say(f"loaded {a.data}: {len(ds.trajectories)} trajectories")
-    result, runs = evaluate(ds, parse_modalities(a.modalities), progress=say)
+    train_ds = load_dataset(a.train_on) if a.train_on else None
+    result, runs = evaluate(ds, parse_modalities(a.modalities), progress=say, train_ds=train_ds)
     if a.plots:
         from .plots import write_plots
         for f in write_plots(ds, result, runs, a.plots):
@@ -120,6 +123,8 @@ def _eval_run(a):
     Path(a.json).parent.mkdir(parents=True, exist_ok=True)
     Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
     print(format_table(result))
+    for name, why in result.get("skipped", {}).items():
+        print(f"skipped {name}: {why}")
     print(f"wrote {a.json}")
     return 0
 

@@ -63,6 +63,7 @@ class GeneratorConfig:
     glance_s: tuple = (0.2, 0.5)
     p_from_object: float = 0.3             # hand starts at another object
     p_switch: float = 0.0                  # a trajectory changes intent once (--switches: 1.0)
+    n_distractors: int = 0                 # extra objects on the table that are never targets
     # sensing
     pixel_sd: float = 1.5                  # keypoint jitter, px
     depth_rms_frac_4m: float = 0.02        # D455 depth RMS error <= 2 % at 4 m, scales with z^2
@@ -101,7 +102,7 @@ class GeneratorConfig:
 
 # ---------------------------------------------------------------------------- the scene
 
-def default_scene(cfg=GeneratorConfig()):
+def default_scene(cfg=GeneratorConfig(), seed=0):
     """Base frame: origin at the UR5 base on the table top, x toward the person, y to the
     person's right, z up. Camera beyond the robot, facing the person, pitched 10 deg down."""
     s = cfg.spacing_m
@@ -110,6 +111,15 @@ def default_scene(cfg=GeneratorConfig()):
         SceneObject("banana", np.array([0.50, 0.0, 0.02]), "flexion", np.array([0.18, 0.04, 0.04])),
         SceneObject("cereal", np.array([0.50, -s, 0.14]), "both", np.array([0.07, 0.19, 0.28])),
     ]
+    if cfg.n_distractors:
+        rng = np.random.default_rng([seed, 7])          # own stream: the rest stays unchanged
+        affs = ("flexion", "neutral", "both")
+        k = 0
+        while k < cfg.n_distractors:
+            p = np.array([rng.uniform(0.35, 0.65), rng.uniform(-0.65, 0.65), 0.05])
+            if all(np.linalg.norm(p[:2] - o.position[:2]) > 0.12 for o in objects):
+                objects.append(SceneObject(f"distractor_{k}", p, affs[int(rng.integers(3))], np.array([0.08, 0.08, 0.1])))
+                k += 1
     pitch = math.radians(10.0)
     z_c = np.array([math.cos(pitch), 0.0, -math.sin(pitch)])
     x_c = np.array([0.0, -1.0, 0.0])
@@ -174,13 +184,13 @@ def _bow(rng, cfg, p0, p1):
     L = float(np.linalg.norm(d))
     if np.linalg.norm(horiz) < 1e-6:
         return np.zeros(3)
-    # clockwise seen from above (z up): the path bulges to the right of the travel direction
-    right = _unit(np.cross(horiz, [0.0, 0.0, 1.0]))
+    # a clockwise arc seen from above (z up) bulges to the left of the chord's direction
+    left = _unit(np.cross([0.0, 0.0, 1.0], horiz))
     if rng.random() < cfg.p_arc:
         ratio = cfg.arc_ratio
     else:
         ratio = rng.normal(0.0, cfg.bow_sd)
-    return ratio * L * right + np.array([0.0, 0.0, cfg.lift_m])
+    return ratio * L * left + np.array([0.0, 0.0, cfg.lift_m])
 
 
 def _plan_reach(plan, rng, cfg, t_intent, obj, roll, lead=None):
@@ -195,7 +205,8 @@ def _plan_reach(plan, rng, cfg, t_intent, obj, roll, lead=None):
 
 def make_plan(rng, cfg, scene, target, switch):
     objs = {o.name: o for o in scene.objects}
-    others = [o for o in scene.objects if o.name != target]
+    others = [o for o in scene.objects[:3] if o.name != target]      # targets: the three objects
+    lookable = [o for o in scene.objects if o.name != target]
     plan = _Plan()
     start_obj = None
     if others and rng.random() < cfg.p_from_object:
@@ -227,7 +238,7 @@ def make_plan(rng, cfg, scene, target, switch):
     t_end += rng.uniform(*cfg.hold_s)
     if rng.random() < cfg.p_glance:
         tg = rng.uniform(t0, max(t0 + 0.1, t_end - 0.6))
-        look = ROBOT_GLANCE if rng.random() < 0.5 or not others else others[int(rng.integers(len(others)))].position
+        look = ROBOT_GLANCE if rng.random() < 0.5 or not lookable else lookable[int(rng.integers(len(lookable)))].position
         stay = rng.uniform(*cfg.glance_s)
         plan.head.append((tg, 0.2, look))
         plan.head.append((tg + 0.2 + stay, 0.25, None))     # None = back to the current target
@@ -359,10 +370,10 @@ def generate(seed=0, cfg=GeneratorConfig(), switches=None):
     """(scene, trajectories, splits) for a seed; switches=True forces p_switch=1."""
     if switches:
         cfg = replace(cfg, p_switch=1.0)
-    scene = default_scene(cfg)
+    scene = default_scene(cfg, seed)
     rng = np.random.default_rng(seed)
     trajs = []
-    for obj in scene.objects:
+    for obj in scene.objects[:3]:
         for k in range(cfg.per_object):
             tr = np.random.default_rng(rng.integers(2 ** 63))
             switch = tr.random() < cfg.p_switch
@@ -371,7 +382,7 @@ def generate(seed=0, cfg=GeneratorConfig(), switches=None):
             cam = sense(pts, tr, cfg, scene)
             trajs.append(Trajectory(id=f"{obj.name}_{k:02d}", t=t, target=labels, points=cam))
     # 2/3 of all trajectories for training (the paper's 20 of 30), spread evenly over objects
-    ids = {o.name: sorted(x.id for x in trajs if x.id.startswith(o.name + "_")) for o in scene.objects}
+    ids = {o.name: sorted(x.id for x in trajs if x.id.startswith(o.name + "_")) for o in scene.objects[:3]}
     n_train = int(round(2 * len(trajs) / 3))
     names = sorted(ids)
     base, extra = divmod(n_train, len(names))

@@ -88,21 +88,30 @@ def run_memoryless(model, scene, frames):
     return [names[int(np.argmax(bound.step(uni, f)))] for f in frames]
 
 
-def evaluate(ds, modalities=MODALITIES, progress=None):
-    """Train every method on the train split, score on the test split (Table I)."""
+def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None):
+    """Train every method on the train split, score on the test split (Table I). With
+    `train_ds`, the methods learn on that dataset's train split instead (another scene: a
+    method that cannot run on the test scene's objects is listed under 'skipped')."""
     modalities = parse_modalities(modalities)
     say = progress or (lambda msg: None)
+    train_ds = train_ds or ds
     labels = [o.name for o in ds.scene.objects]
-    say(f"features of {len(ds.splits['train'])} train trajectories")
-    cache = {tr.id: trajectory_features(ds.scene, tr) for tr in ds.split("train")}
+    say(f"features of {len(train_ds.splits['train'])} train trajectories")
+    cache = {tr.id: trajectory_features(train_ds.scene, tr) for tr in train_ds.split("train")}
     test_cache = {tr.id: trajectory_features(ds.scene, tr) for tr in ds.split("test")}
-    result = {"dataset": str(ds.root), "modalities": list(modalities), "labels": labels,
-              "train": list(ds.splits["train"]), "test": list(ds.splits["test"]),
-              "methods": {}, "confusion": {}}
+    result = {"dataset": str(ds.root), "trained_on": str(train_ds.root), "modalities": list(modalities),
+              "labels": labels, "train": list(train_ds.splits["train"]), "test": list(ds.splits["test"]),
+              "methods": {}, "confusion": {}, "skipped": {}}
     runs = {}
     for name, mods in methods_for(modalities).items():
         say(f"training {name} ({','.join(mods)})")
-        model = train(ds, name, mods, progress=say, features=cache)
+        model = train(train_ds, name, mods, progress=say, features=cache)
+        try:
+            model.bind(ds.scene.objects)
+        except ValueError as e:
+            say(f"skipping {name}: {e}")
+            result["skipped"][name] = str(e)
+            continue
         y_true, y_pred, lats, early, y_mem = [], [], [], [], []
         tests = ds.split("test")
         for i, tr in enumerate(tests):
