@@ -152,6 +152,11 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             pass                                   # stays at the last pose
         elif t > person_done_at and sim.person_present:
             sim.set_person(None)
+        if t > person_done_at and policy == "bi":
+            # the person left: no evidence for any object any more; a claim the person never
+            # grasped goes back to the robot (task_node gets no posterior once nobody is seen,
+            # see README: robustness)
+            tasks.on_posterior({n: 1.0 / len(tasks.sequence) for n in tasks.sequence})
         wrist = None
         if k is not None:
             wrist = frame.get("wrist")

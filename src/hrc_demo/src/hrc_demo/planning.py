@@ -11,7 +11,7 @@ about to grasp or holds (they are excluded from chomp_lite's tabletop boxes).
 """
 import numpy as np
 
-from chomp_lite.planner import Planner, dense_path
+from chomp_lite.planner import Planner
 from hrc_sim.trajectory import JointPath
 
 from hrc_demo.executive import Plan
@@ -38,8 +38,7 @@ class _Checker:
             scene = self.planner.build_scene(spheres)
         except ValueError:
             return False
-        p = self.planner.params
-        v = scene.check(dense_path(rest, p.verify_step), person_stop_below=0.0)
+        v = scene.verify_path(rest, self.planner.params.verify_resolution, (0.0, -np.inf, -np.inf))
         return v.person_distance > 0.0
 
 
@@ -84,10 +83,18 @@ class ServicePlanner(_Checker):
         ob.header.frame_id = "base_link"
         ob.spheres = [Sphere(center=Point(*map(float, c)), radius=float(r)) for c, r in spheres]
         try:
-            self.proxy.wait_for_service(timeout=1.0)
+            self.proxy.wait_for_service(timeout=0.5)
+        except self.rospy.ROSException:
+            # no planner node: the same library in this process (checked plans only either way)
+            if not getattr(self, "_warned", False):
+                self.rospy.logwarn(f"executive: planner service {self.service} not available: "
+                                   "planning in-process with chomp_lite")
+                self._warned = True
+            return self.local.plan(start, goal, spheres, ignore, boxes)
+        try:
             resp = self.proxy(joint_names=list(self.planner.joint_names),
                               start=list(map(float, start)), goal=list(map(float, goal)),
-                              obstacles=[ob] if spheres else [], boxes=[],
+                              obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
                               max_planning_time=float(self.time_limit or 0.0))
         except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
             return Plan(False, reason=f"planner service {self.service}: {exc}")
@@ -102,3 +109,15 @@ class ServicePlanner(_Checker):
                if all(len(p.velocities) == len(names) for p in pts) else None)
         return Plan(True, JointPath.from_arrays(times, pos, vel), "ok", resp.planning_time,
                     resp.min_clearance)
+
+
+def _boxes(boxes):
+    from bi_msgs.msg import CollisionBox
+    out = []
+    for i, (c, size) in enumerate(boxes):
+        b = CollisionBox(name=f"carried_clearance[{i}]")
+        b.pose.position.x, b.pose.position.y, b.pose.position.z = (float(v) for v in c)
+        b.pose.orientation.w = 1.0
+        b.size.x, b.size.y, b.size.z = (float(v) for v in size)
+        out.append(b)
+    return out

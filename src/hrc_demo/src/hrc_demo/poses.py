@@ -2,7 +2,8 @@
 
 Per object: the pre-grasp (tcp APPROACH_HEIGHT above its top, chomp_lite.tabletop's
 pregrasp_pose), the grasp (the simulator's grasp point: GRASP_DEPTH below the top) and the drop
-pose (tcp above the bowl so that the object's bottom clears the rim by DROP_MARGIN), and the
+pose (tcp over the object's drop spot, DROP_OFFSETS, so that its bottom is DROP_MARGIN above
+the bowl's rim or the table), and the
 boxes that keep a held object clear of the others (carried_object_boxes). Each IK
 solution is seeded from the previous one along the same vertical, so the arm keeps one branch
 (elbow up, wrist down) and a descent is a short joint-space move.
@@ -15,6 +16,9 @@ from hrc_sim.ik import TopDownIK
 from hrc_demo.executive import Poses
 
 GRASP_DEPTH = 0.03
+# where each object is put down: the bowl (16 cm wide) holds one; the others are set down beside
+# it, in the drop zone the simulator counts as "at the drop location" (hrc_sim in_drop_zone)
+DROP_OFFSETS = {"milk": (0.0, 0.0), "banana": (0.17, 0.0), "cereal": (-0.16, 0.0)}
 DROP_MARGIN = 0.05
 
 
@@ -34,7 +38,9 @@ def task_poses(objects=tt.OBJECT_NAMES, ik=None):
         q_pre = ik.solve(pre_T[:3, 3], seed=home)
         q_grasp = ik.solve([pos[0], pos[1], top - depth], seed=q_pre)
         hang = size[2] - depth                     # object below the tcp when held
-        q_drop = ik.solve([bowl[0], bowl[1], bowl_top + hang + DROP_MARGIN], seed=home)
+        dx, dy = DROP_OFFSETS.get(name, (0.0, 0.0))
+        base_z = bowl_top if (dx, dy) == (0.0, 0.0) else tt.TABLE_TOP_Z
+        q_drop = ik.solve([bowl[0] + dx, bowl[1] + dy, base_z + hang + DROP_MARGIN], seed=home)
         # yaw is free above the bowl: keep the wrist_3 angle of the grasp (no turn in transit)
         q_drop[5] = q_grasp[5]
         grasp[name] = (q_pre, q_grasp)

@@ -5,8 +5,8 @@
 - A grasp attaches the object nearest the tool centre point (link `tcp`) with a fixed constraint
   when the tcp is within `grasp_tolerance` of the object's grasp point; the gripper's own links do
   not collide with the graspable objects (finger contacts are not simulated, the constraint is
-  the grasp). A release removes the constraint and the object falls; it counts as in the bowl
-  when it rests inside the bowl's footprint below its rim.
+  the grasp). A release removes the constraint and the object falls; it counts as delivered when
+  it rests at the drop location (in the bowl or set down beside it, see in_bowl).
 - The person is a set of kinematic capsules (hrc_sim.person) that never push anything (their
   collision mask is empty); robot-person contact and clearance are measured with pybullet's own
   getClosestPoints between the robot (and the object in its gripper) and every capsule: a
@@ -82,12 +82,13 @@ class Clearance:
 class Simulator:
     def __init__(self, layout: Layout, urdf_path=None, time_step=1.0 / 240.0,
                  grasp_tolerance=0.04, person_pick_radius=0.08, person_hand="right",
-                 max_clearance_query=1.0, joint_force_scale=4.0):
+                 max_clearance_query=1.0, joint_force_scale=4.0, drop_zone_margin=(0.28, 0.06)):
         self.layout = layout
         self.dt = float(time_step)
         self.grasp_tolerance = float(grasp_tolerance)
         self.person_pick_radius = float(person_pick_radius)
         self.max_query = float(max_clearance_query)
+        self.drop_zone_margin = tuple(drop_zone_margin)
         self.cid = pb.connect(pb.DIRECT)
         c = self.cid
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
@@ -286,10 +287,8 @@ class Simulator:
         self._grasp_cid = None
         self.gripper_object = ""
         self._finger_target = FINGER_OPEN
-        body = self.objects[name]
-        for link in range(-1, pb.getNumJoints(self.robot, physicsClientId=c)):
-            enable = 0 if self._link_names.get(link) in GRIPPER_LINKS else 1
-            pb.setCollisionFilterPair(self.robot, body, link, -1, enable, physicsClientId=c)
+        # the released object keeps ignoring the arm: the arm may still overlap it as it falls
+        # (a collision switched back on inside a penetration throws the object away)
         self._released.append(name)
         return name
 
@@ -384,18 +383,20 @@ class Simulator:
                     self.moved_by_robot.append(name)
 
     def in_bowl(self):
-        """Objects resting in the bowl: centre over its footprint, no higher than resting on its
-        rim (an object wider than the bowl, the cereal box, rests on it), slow."""
+        """Objects resting at the drop location: in the bowl, or set down beside it (the
+        bowl's footprint grown by `drop_zone_margin` in x and y: the bowl is 16 cm wide and
+        holds one of the three objects), and slow."""
         cx, cy, cz = self.layout.bowl_center
         sx, sy, h = self.layout.bowl_size
+        mx, my = self.drop_zone_margin
         out = []
         for name, body in self.objects.items():
             if name == self.gripper_object or name == self.person_object:
                 continue
             p = self.object_position(name)
             v = np.linalg.norm(pb.getBaseVelocity(body, physicsClientId=self.cid)[0])
-            if (abs(p[0] - cx) < sx / 2 and abs(p[1] - cy) < sy / 2
-                    and cz < p[2] < cz + h + self.layout.object(name).size[2] / 2 + 0.03
+            if (abs(p[0] - cx) < sx / 2 + mx and abs(p[1] - cy) < sy / 2 + my
+                    and cz - 0.01 < p[2] < cz + h + self.layout.object(name).size[2] / 2 + 0.03
                     and v < 0.05):
                 out.append(name)
         return out

@@ -1,0 +1,26 @@
+<launch>
+  <!-- The robot side of the demo, reusable without the person replay: the UR5 description and
+       its TF (robot_state_publisher), the pybullet simulator, the virtual obstacle and task
+       nodes, the planner and the robot executive. Included by bi_intent_ros/demo.launch. -->
+  <arg name="planner_node" default="false" doc="start chomp_lite's planner_node (else the executive plans in-process with the same library)"/>
+  <arg name="planner_service" default="/plan_trajectory" doc="PlanTrajectory service the executive calls"/>
+  <arg name="sim_rate" default="240" doc="simulator steps per second"/>
+
+  <param name="robot_description" textfile="$(find ur5_description)/urdf/ur5.urdf"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <param name="publish_frequency" value="100"/>
+  </node>
+
+  <node pkg="hrc_sim" type="sim_node" name="sim" output="screen">
+    <param name="rate" value="$(arg sim_rate)"/>
+    <remap from="keypoints" to="/person/keypoints"/>
+  </node>
+
+  <include file="$(find ur5_virtual_obstacle)/launch/virtual_obstacle.launch"/>
+
+  <node if="$(arg planner_node)" pkg="chomp_lite" type="planner_node" name="planner_node" output="screen"/>
+
+  <node pkg="hrc_demo" type="executive" name="executive" output="screen">
+    <param name="planner_service" value="$(arg planner_service)"/>
+  </node>
+</launch>

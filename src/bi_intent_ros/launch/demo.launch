@@ -1,0 +1,40 @@
+<launch>
+  <!-- The demo (paper V-B): a pybullet UR5 and a replayed person make a bowl of cereal together.
+       roslaunch bi_intent_ros demo.launch [headless:=true] [scenario:=paper|banana|milk] [seed:=0] [rviz:=true]
+       Ends by itself when the episode ends; outputs in out/demo/ (report.json, report.md, images). -->
+  <arg name="headless" default="false" doc="true: no display needed (rviz under Xvfb, screenshots into out/demo)"/>
+  <arg name="scenario" default="paper" doc="paper (both cases in turn), banana or milk (one case)"/>
+  <arg name="seed" default="0" doc="0: the default trajectories; > 0: drawn from the test split"/>
+  <arg name="rviz" default="true" doc="start rviz (under Xvfb when headless)"/>
+  <arg name="dataset" default="$(find bi_intent_ros)/data/mrl1_default" doc="mrl-1 dataset of the person"/>
+  <arg name="out_dir" default="$(dirname)/../../../out/demo" doc="where the report and images go"/>
+  <arg name="planner_node" default="false" doc="use chomp_lite's planner_node service"/>
+  <arg name="case_timeout" default="60" doc="s, a case that takes longer is ended and noted in the report"/>
+
+  <node pkg="bi_intent_ros" type="scene_tf_publisher" name="scene_tf_publisher">
+    <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
+  </node>
+
+  <node pkg="bi_intent_ros" type="intent_node" name="intent_node" output="screen">
+    <rosparam file="$(find bi_intent_ros)/config/intent.yaml" command="load"/>
+    <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
+  </node>
+
+  <include file="$(dirname)/../../../launch/hrc_stack.launch">
+    <arg name="planner_node" value="$(arg planner_node)"/>
+  </include>
+
+  <node pkg="hrc_demo" type="episode_node" name="episode" output="screen" required="true">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="dataset" value="$(arg dataset)"/>
+    <param name="out_dir" value="$(arg out_dir)"/>
+    <param name="case_timeout" value="$(arg case_timeout)"/>
+  </node>
+
+  <node if="$(eval arg('rviz') and not arg('headless'))" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(dirname)/../../../rviz/demo.rviz"/>
+  <node if="$(eval arg('rviz') and arg('headless'))" pkg="hrc_demo" type="headless_rviz" name="headless_rviz">
+    <param name="config" value="$(dirname)/../../../rviz/demo.rviz"/>
+  </node>
+</launch>

@@ -1,0 +1,63 @@
+"""The demo's scenarios: which person trajectory is replayed, and when, in each case.
+
+The paper's demonstration (section V-B, Fig. 5) has two cases, run in turn with a reset between:
+1. the person reaches for the banana while the robot fetches the milk (the person starts once the
+   robot holds the milk): banana leaves the robot's sequence, the robot does milk then cereal;
+2. the person reaches for the milk while the robot is on its way to it (the person starts as the
+   robot starts the milk subtask): the robot abandons milk and does banana then cereal.
+
+A trigger is "started:X" (the executive started subtask X), "grasped:X" (the robot holds X) or
+"time:S" (S seconds after the case started), followed by `delay` seconds.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Case:
+    name: str
+    target: str
+    trajectory: str
+    trigger: str
+    delay: float = 0.0
+    linger: float = 1.0     # s the person stays at the end pose (holding the object) before leaving
+
+
+# default trajectories: test-split ones the shipped model predicts (see README: the shipped
+# model mispredicts some test trajectories, e.g. milk_06 stays "banana" throughout)
+SCENARIOS = {
+    "paper": [Case("1_banana", "banana", "banana_07", "grasped:milk", 0.2),
+              Case("2_milk", "milk", "milk_08", "started:milk", 0.3)],
+    "banana": [Case("1_banana", "banana", "banana_07", "grasped:milk", 0.2)],
+    "milk": [Case("2_milk", "milk", "milk_08", "started:milk", 0.3)],
+}
+
+
+def scenario_cases(name, dataset=None, seed=0):
+    """The cases of scenario `name`; seed > 0 draws each case's trajectory from the dataset's
+    test split for the same target instead of the default one."""
+    if name not in SCENARIOS:
+        raise ValueError(f"scenario: unknown {name!r} (known: {', '.join(SCENARIOS)})")
+    cases = [Case(**vars(c)) for c in SCENARIOS[name]]
+    if seed and dataset is not None:
+        rng = np.random.default_rng(seed)
+        for c in cases:
+            ids = [i for i in dataset.splits["test"]
+                   if dataset.trajectories[i].main_target() == c.target]
+            if ids:
+                c.trajectory = str(rng.choice(ids))
+    return cases
+
+
+def trigger_fired(trigger, elapsed, started, holding):
+    """Has the case's trigger fired? started: subtasks the executive started; holding: the
+    object in the gripper now."""
+    kind, _, arg = trigger.partition(":")
+    if kind == "started":
+        return arg in started
+    if kind == "grasped":
+        return holding == arg
+    if kind == "time":
+        return elapsed >= float(arg)
+    raise ValueError(f"trigger: unknown kind in {trigger!r} (started:X, grasped:X, time:S)")
