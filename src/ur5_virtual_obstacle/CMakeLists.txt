@@ -3,3 +3,6 @@ project(ur5_virtual_obstacle)
 find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
+catkin_install_python(PROGRAMS nodes/obstacle_node nodes/task_node
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
