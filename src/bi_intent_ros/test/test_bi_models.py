@@ -9,7 +9,7 @@ import pytest
 from bi_intent.features import HAND_STATES
 from bi_intent.filter import IntentFilter
 from bi_intent.model_io import ModelFileError, load_model, model_to_text, save_model
-from bi_intent.models import (ANGLE_BINS, MODALITIES, SPEED_EDGES, DiscreteBN, SwitchingModel,
+from bi_intent.models import (ANGLE_BINS, MODALITIES, N_MOTION, SPEED_EDGES, DiscreteBN, SwitchingModel,
                               discrete_codes)
 
 from bi_testutil import frame, objects
@@ -27,7 +27,7 @@ def random_switching(seed=0, eps=0.03):
     rng = np.random.default_rng(seed)
     return SwitchingModel("switching_intention", MODALITIES, rng.normal(0, 1, ANGLE_BINS),
                           rng.normal(0, 1, (len(SPEED_EDGES) + 1, ANGLE_BINS)),
-                          {a: np.log(rng.dirichlet([1, 1, 1])) for a in ("flexion", "neutral", "both")},
+                          {a: np.log(rng.dirichlet([1, 1, 1], N_MOTION)) for a in ("flexion", "neutral", "both")},
                           {"head": 0.6, "hand": 0.4, "velocity": 0.8}, eps)
 
 
@@ -108,10 +108,11 @@ def brute_force_switching(model, objs, frames):
         l = 0.0
         if f.head_ok:
             l += w["head"] * model.head_lr[bins(f.theta[i])]
+        band = sum(f.speed >= e for e in SPEED_EDGES)
         if f.hand_ok:
-            l += w["hand"] * model.hand_lp[objs[i].affordance][f.state]
+            motion = 1 + band if f.vel_ok else 0
+            l += w["hand"] * model.hand_lp[objs[i].affordance][motion][f.state]
         if f.vel_ok:
-            band = sum(f.speed >= e for e in SPEED_EDGES)
             l += w["velocity"] * model.vel_lr[band][bins(f.beta[i])]
         return math.exp(l)
     post = np.zeros(n)
@@ -166,7 +167,7 @@ def test_switching_lets_go_of_an_old_target_and_bn_does_not():
     bn = DiscreteBN("head_baseline", ("head",), [o.name for o in objs], bn_counts)
     lr = np.linspace(2.0, -2.0, ANGLE_BINS)
     sw = SwitchingModel("switching_intention", ("head",), lr, np.zeros((3, ANGLE_BINS)),
-                        {a: np.zeros(3) for a in ("flexion", "neutral", "both")},
+                        {a: np.zeros((N_MOTION, 3)) for a in ("flexion", "neutral", "both")},
                         {"head": 1.0, "hand": 0.0, "velocity": 0.0}, 0.05)
     rng = np.random.default_rng(0)
     first = [frame(3, head=0, rng=rng) for _ in range(60)]

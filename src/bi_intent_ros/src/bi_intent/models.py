@@ -7,12 +7,12 @@
   `alpha`; the likelihood of the observed parents is P(obs | T) = sum over unobserved parents of
   N / sum of N(T, .) (unobserved parents are marginalised); the prior is the previous posterior.
   Tied to the objects it was trained on (any subset of them can be bound).
-- SwitchingModel (switching_intention, ours): per-object continuous evidence, object-agnostic.
-  For each object i, the learned log density ratio (target vs not target) of theta_i and of beta_i
-  (beta in speed bands), and P(hand state | affordance of i); the prior is a sticky transition
-  (1 - eps) post + eps / n, so an old target is let go when the evidence turns. Weights kappa per
-  modality (likelihood tempering for frame-to-frame correlated evidence) and eps are chosen on the
-  train split by maximising the mean log posterior of the true target.
+- SwitchingModel (switching_intention, ours): per-object evidence in 10-degree angle bins (not
+  an argmin), object-agnostic. For each object i, the learned log density ratio (target vs not
+  target) of theta_i and of beta_i (per speed band), and P(hand state | affordance of i, hand motion); the prior is a sticky transition
+  (1 - eps) post + eps / n, so an old target is let go when the evidence turns. Weights per term
+  (likelihood tempering for frame-to-frame correlated evidence) and eps are chosen on the train
+  split by maximising the mean log posterior of the true target.
 """
 import math
 
@@ -197,9 +197,11 @@ class BoundDiscreteBN:
 # ============================================================================ ours
 
 ANGLE_BINS = 18                 # 10 degree bins of theta / beta
-SPEED_EDGES = (0.3, 0.6)        # m/s: slow, medium, fast bands for beta
-_GRID_KAPPA = (0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0)
-_GRID_EPS = (0.0, 0.002, 0.005, 0.01, 0.02, 0.04, 0.08)
+SPEED_EDGES = (0.4, 0.7)        # m/s: slow, medium, fast bands of a moving hand
+N_MOTION = len(SPEED_EDGES) + 2  # hand-state context: not moving, then the speed bands
+WEIGHT_KEYS = ("head", "hand", "velocity")
+_GRID_KAPPA = (0.0, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0)
+_GRID_EPS = (0.0, 0.002, 0.005, 0.01, 0.02, 0.04, 0.08, 0.15, 0.25, 0.35, 0.5)
 
 
 def _bin(angle):
@@ -211,6 +213,11 @@ def _speed_band(speed):
     return 0 if speed < SPEED_EDGES[0] else (1 if speed < SPEED_EDGES[1] else 2)
 
 
+def _motion(frame):
+    """Context of the hand state: 0 = hand not moving (or velocity unobserved), 1.. speed band."""
+    return 1 + _speed_band(frame.speed) if frame.vel_ok else 0
+
+
 def _log_ratio(pos, neg, smooth=1.0):
     pos = np.asarray(pos, float) + smooth
     neg = np.asarray(neg, float) + smooth
@@ -218,6 +225,11 @@ def _log_ratio(pos, neg, smooth=1.0):
 
 
 class SwitchingModel:
+    """Ours (see the module docstring). Per object i, the log-likelihood of the frame is
+      w_head * LR_head[bin theta_i] + w_hand * log P(state | affordance_i, motion)
+      + w_velocity * LR_vel[speed band][bin beta_i]
+    where the LR are log density ratios, target versus non-target object, counted on the train
+    split (add-one smoothing)."""
     kind = "switching"
 
     def __init__(self, name, modalities, head_lr, vel_lr, hand_lp, weights, epsilon, feature_params=None):
@@ -225,23 +237,28 @@ class SwitchingModel:
         self.modalities = tuple(modalities)
         self.head_lr = np.asarray(head_lr, float).reshape(ANGLE_BINS)
         self.vel_lr = np.asarray(vel_lr, float).reshape(len(SPEED_EDGES) + 1, ANGLE_BINS)
-        self.hand_lp = {a: np.asarray(hand_lp[a], float).reshape(N_STATES) for a in AFFORDANCES}
-        self.weights = {m: float(weights[m]) for m in MODALITIES}
+        self.hand_lp = {a: np.asarray(hand_lp[a], float).reshape(N_MOTION, N_STATES) for a in AFFORDANCES}
+        self.weights = {k: float(weights.get(k, 0.0)) for k in WEIGHT_KEYS}
         self.epsilon = float(epsilon)
         if not 0.0 <= self.epsilon < 1.0:
             raise ValueError(f"epsilon must be in [0, 1), got {self.epsilon}")
         self.feature_params = check_feature_params(feature_params or {})
 
+    def uses(self, key):
+        return key in self.modalities and self.weights[key] != 0.0
+
     # ---- learning
     @staticmethod
     def _encode(frames, labels, objects):
-        """Per frame: head bins (n) or None, state or -1, (speed band, velocity bins) or None, label index."""
+        """Per frame: head bins or None, (motion, state) or None, (band, bins) or None, label
+        index (-1 = none)."""
         index = {o.name: i for i, o in enumerate(objects)}
         out = []
         for f, y in zip(frames, labels):
             hb = [_bin(a) for a in f.theta] if f.head_ok else None
+            st = (_motion(f), f.state) if f.hand_ok else None
             vb = (_speed_band(f.speed), [_bin(a) for a in f.beta]) if f.vel_ok else None
-            out.append((hb, f.state if f.hand_ok else -1, vb, index.get(y, -1) if y else -1))
+            out.append((hb, st, vb, index.get(y, -1) if y else -1))
         return out
 
     @classmethod
@@ -253,7 +270,7 @@ class SwitchingModel:
         enc = [cls._encode(fr, lb, objects) for fr, lb in sequences]
         hp, hn = np.zeros(ANGLE_BINS), np.zeros(ANGLE_BINS)
         vp, vn = np.zeros((3, ANGLE_BINS)), np.zeros((3, ANGLE_BINS))
-        sc = {a: np.zeros(N_STATES) for a in AFFORDANCES}
+        sc = {a: np.zeros((N_MOTION, N_STATES)) for a in AFFORDANCES}
         for seq in enc:
             for hb, st, vb, y in seq:
                 if y < 0:
@@ -265,71 +282,89 @@ class SwitchingModel:
                     band, bins = vb
                     for i, b in enumerate(bins):
                         (vp if i == y else vn)[band, b] += 1
-                if st >= 0:
+                if st is not None:
                     sc[aff[y]][st] += 1
-        head_lr = _log_ratio(hp, hn)
-        vel_lr = _log_ratio(vp, vn)
-        marg = sum(sc.values()) + 1.0
+        marg = sum(sc.values())
         hand_lp = {}
         for a in AFFORDANCES:
             c = sc[a] if sc[a].sum() > 0 else marg     # affordance unseen in training: uninformative
-            hand_lp[a] = np.log((c + 1.0) / (c + 1.0).sum())
-        model = cls(name, modalities, head_lr, vel_lr, hand_lp, {m: 1.0 for m in MODALITIES}, 0.0, feature_params)
+            hand_lp[a] = np.log((c + 1.0) / (c + 1.0).sum(axis=1, keepdims=True))
+        model = cls(name, modalities, _log_ratio(hp, hn), _log_ratio(vp, vn), hand_lp,
+                    {k: 1.0 for k in WEIGHT_KEYS}, 0.0, feature_params)
         model._tune(objects, enc, progress)
         return model
 
     def _tune(self, objects, enc, progress=None):
-        """Coordinate ascent of kappa per modality and eps on the mean log P(true target)."""
+        """Coordinate ascent of the weights and eps on the train split's mean log P(true target)."""
         aff_idx = [AFFORDANCES.index(o.affordance) for o in objects]
-        hand = np.array([self.hand_lp[a] for a in AFFORDANCES])            # (3 aff, 3 states)
+        hand = np.array([self.hand_lp[a] for a in AFFORDANCES])            # (aff, motion, state)
+        n = len(objects)
         seqs = []
         for seq in enc:
-            F, n = len(seq), len(objects)
-            lh, lo, lv, y = np.zeros((F, n)), np.zeros((F, n)), np.zeros((F, n)), np.full(F, -1)
+            F = len(seq)
+            terms = {k: np.zeros((F, n)) for k in WEIGHT_KEYS}
+            y = np.full(F, -1)
             for k, (hb, st, vb, yy) in enumerate(seq):
-                if hb is not None and "head" in self.modalities:
-                    lh[k] = self.head_lr[hb]
-                if st >= 0 and "hand" in self.modalities:
-                    lo[k] = hand[aff_idx, st]
-                if vb is not None and "velocity" in self.modalities:
-                    lv[k] = self.vel_lr[vb[0], vb[1]]
+                if hb is not None:
+                    terms["head"][k] = self.head_lr[hb]
+                if st is not None:
+                    terms["hand"][k] = hand[aff_idx, st[0], st[1]]
+                if vb is not None:
+                    terms["velocity"][k] = self.vel_lr[vb[0], vb[1]]
                 y[k] = yy
-            seqs.append((lh, lo, lv, y))
+            seqs.append((terms, y))
+        keys = [k for k in WEIGHT_KEYS if k in self.modalities]
+        # all trajectories side by side, padded to the longest (padding: no evidence, no label)
+        F = max(len(y) for _, y in seqs)
+        B = len(seqs)
+        stack = {k: np.zeros((F, B, n)) for k in keys}
+        Y = np.full((F, B), -1)
+        for b, (terms, y) in enumerate(seqs):
+            for k in keys:
+                stack[k][:len(y), b] = terms[k]
+            Y[:len(y), b] = y
+        labelled = Y >= 0
+        Yc = np.where(labelled, Y, 0)
+        count = max(int(labelled.sum()), 1)
 
         def objective(w, eps):
-            total, count = 0.0, 0
-            for lh, lo, lv, y in seqs:
-                L = w["head"] * lh + w["hand"] * lo + w["velocity"] * lv
-                L = np.exp(L - L.max(axis=1, keepdims=True))
-                n = L.shape[1]
-                post = np.full(n, 1.0 / n)
-                for k in range(len(y)):
-                    post = ((1 - eps) * post + eps / n) * L[k]
-                    post /= post.sum()
-                    if y[k] >= 0:
-                        total += math.log(max(post[y[k]], 1e-300))
-                        count += 1
-            return total / max(count, 1)
+            L = sum(w[k] * stack[k] for k in keys) if keys else np.zeros((F, B, n))
+            L = np.exp(L - L.max(axis=2, keepdims=True))
+            post = np.full((B, n), 1.0 / n)
+            total = 0.0
+            rows = np.arange(B)
+            for k in range(F):
+                post = ((1 - eps) * post + eps / n) * L[k]
+                post /= post.sum(axis=1, keepdims=True)
+                m = labelled[k]
+                if m.any():
+                    total += np.log(np.maximum(post[rows[m], Yc[k, m]], 1e-300)).sum()
+            return total / count
 
-        w = {m: (0.5 if m in self.modalities else 0.0) for m in MODALITIES}
-        eps = 0.01
-        best = objective(w, eps)
-        for sweep in range(3):
-            changed = False
-            for m in self.modalities:
-                for k in _GRID_KAPPA:
-                    trial = dict(w, **{m: k})
-                    val = objective(trial, eps)
-                    if val > best + 1e-12:
-                        best, w, changed = val, trial, True
-            for e in _GRID_EPS:
-                val = objective(w, e)
-                if val > best + 1e-12:
-                    best, eps, changed = val, e, True
+        # coordinate ascent from a few starts (the surface has local optima)
+        best, w, eps = -math.inf, None, None
+        for start_w, start_eps in ((0.5, 0.01), (0.2, 0.2), (1.0, 0.05)):
+            cw = {k: (start_w if k in keys else 0.0) for k in WEIGHT_KEYS}
+            ce = start_eps
+            cur = objective(cw, ce)
+            for sweep in range(6):
+                changed = False
+                for k in keys:
+                    for v in _GRID_KAPPA:
+                        trial = dict(cw, **{k: v})
+                        val = objective(trial, ce)
+                        if val > cur + 1e-12:
+                            cur, cw, changed = val, trial, True
+                for e in _GRID_EPS:
+                    val = objective(cw, e)
+                    if val > cur + 1e-12:
+                        cur, ce, changed = val, e, True
+                if not changed:
+                    break
             if progress:
-                progress(f"tuning {self.name}: sweep {sweep + 1}, mean log P(true) {best:.4f}")
-            if not changed:
-                break
+                progress(f"tuning {self.name}: start {start_w}/{start_eps}, mean log P(true) {cur:.4f}")
+            if cur > best:
+                best, w, eps = cur, cw, ce
         self.weights, self.epsilon = w, eps
         self.train_objective = best
 
@@ -339,40 +374,39 @@ class SwitchingModel:
                 "angle_bins": ANGLE_BINS, "speed_edges": list(SPEED_EDGES),
                 "head_lr": [float(v) for v in self.head_lr],
                 "vel_lr": [[float(v) for v in row] for row in self.vel_lr],
-                "hand_lp": {a: [float(v) for v in self.hand_lp[a]] for a in AFFORDANCES},
+                "hand_lp": {a: [[float(v) for v in row] for row in self.hand_lp[a]] for a in AFFORDANCES},
                 "weights": dict(self.weights), "epsilon": self.epsilon,
                 "feature_params": dict(self.feature_params)}
 
     @classmethod
     def from_dict(cls, d):
         if int(d["angle_bins"]) != ANGLE_BINS or [float(x) for x in d["speed_edges"]] != list(SPEED_EDGES):
-            raise ValueError(f"field 'angle_bins'/'speed_edges': this library uses {ANGLE_BINS} bins and {SPEED_EDGES}")
-        return cls(d["name"], d["modalities"], d["head_lr"], d["vel_lr"], d["hand_lp"], d["weights"],
-                   d["epsilon"], d["feature_params"])
+            raise ValueError(f"fields 'angle_bins', 'speed_edges': this library uses {ANGLE_BINS}, {list(SPEED_EDGES)}")
+        return cls(d["name"], d["modalities"], d["head_lr"], d["vel_lr"], d["hand_lp"],
+                   d["weights"], d["epsilon"], d["feature_params"])
 
     def bind(self, objects):
         return BoundSwitching(self, objects)
 
 
 class BoundSwitching:
-    """SwitchingModel on a concrete object list; per-bin factors exp(kappa * log ratio) precomputed."""
+    """SwitchingModel on a concrete object list; factors exp(w * log ratio) precomputed per bin."""
 
     def __init__(self, model, objects):
         self.model, self.n = model, len(objects)
         self.modalities = model.modalities
         w = model.weights
-        use = {m: m in model.modalities for m in MODALITIES}
-        self.eh = [math.exp(w["head"] * v) for v in model.head_lr] if use["head"] else None
-        self.ev = [[math.exp(w["velocity"] * v) for v in row] for row in model.vel_lr] if use["velocity"] else None
-        # hand: per state, the per-object factor tuple (depends on each object's affordance)
-        if use["hand"]:
-            fac = {a: [math.exp(w["hand"] * v) for v in model.hand_lp[a]] for a in AFFORDANCES}
-            self.eo = [tuple(fac[o.affordance][s] for o in objects) for s in range(N_STATES)]
-            self.eo_np = [np.array(x) for x in self.eo]
+        ex = lambda k, arr: np.exp(w[k] * np.asarray(arr)) if model.uses(k) else None
+        self.eh_np, self.ev_np = ex("head", model.head_lr), ex("velocity", model.vel_lr)
+        self.eh = self.eh_np.tolist() if self.eh_np is not None else None
+        self.ev = self.ev_np.tolist() if self.ev_np is not None else None
+        if model.uses("hand"):
+            # eo[motion][state] -> per-object factor (each object's affordance)
+            fac = {a: np.exp(w["hand"] * model.hand_lp[a]) for a in AFFORDANCES}
+            self.eo_np = np.stack([fac[o.affordance] for o in objects], axis=-1)   # (motion, state, n)
+            self.eo = [[tuple(self.eo_np[m, s].tolist()) for s in range(N_STATES)] for m in range(N_MOTION)]
         else:
-            self.eo = None
-        self.eh_np = np.array(self.eh) if self.eh else None
-        self.ev_np = np.array(self.ev) if self.ev else None
+            self.eo = self.eo_np = None
         self.keep = 1.0 - model.epsilon
         self.spread = model.epsilon / self.n
         self.small = self.n <= 16
@@ -381,32 +415,39 @@ class BoundSwitching:
         k, s = self.keep, self.spread
         return [p * k + s for p in post]
 
-    def likelihood(self, frame):
-        """Unnormalised per-object likelihood of this frame (list), or None when nothing observed."""
+    def _terms(self, frame):
+        """Per-modality factor sequences (lists or arrays) of this frame; absent when unobserved."""
+        out = {}
         if self.small:
-            lik = None
             if self.eh is not None and frame.head_ok:
                 eh = self.eh
-                lik = [eh[_bin(a)] for a in frame.theta]
+                out["head"] = [eh[_bin(a)] for a in frame.theta]
             if self.eo is not None and frame.hand_ok:
-                eo = self.eo[frame.state]
-                lik = list(eo) if lik is None else [a * b for a, b in zip(lik, eo)]
+                out["hand"] = self.eo[_motion(frame)][frame.state]
             if self.ev is not None and frame.vel_ok:
                 ev = self.ev[_speed_band(frame.speed)]
-                lv = [ev[_bin(a)] for a in frame.beta]
-                lik = lv if lik is None else [a * b for a, b in zip(lik, lv)]
-            return lik
+                out["velocity"] = [ev[_bin(a)] for a in frame.beta]
+            return out
+        if self.eh_np is not None and frame.head_ok:
+            b = np.minimum((np.asarray(frame.theta) * (ANGLE_BINS / math.pi)).astype(np.intp), ANGLE_BINS - 1)
+            out["head"] = self.eh_np[b]
+        if self.eo_np is not None and frame.hand_ok:
+            out["hand"] = self.eo_np[_motion(frame), frame.state]
+        if self.ev_np is not None and frame.vel_ok:
+            b = np.minimum((np.asarray(frame.beta) * (ANGLE_BINS / math.pi)).astype(np.intp), ANGLE_BINS - 1)
+            out["velocity"] = self.ev_np[_speed_band(frame.speed)][b]
+        return out
+
+    def likelihood(self, frame):
+        """Unnormalised per-object likelihood of this frame, or None when nothing is observed."""
         lik = None
-        scale = ANGLE_BINS / math.pi
-        if self.eh is not None and frame.head_ok:
-            b = np.minimum((np.asarray(frame.theta) * scale).astype(np.intp), ANGLE_BINS - 1)
-            lik = self.eh_np[b]
-        if self.eo is not None and frame.hand_ok:
-            lik = self.eo_np[frame.state] if lik is None else lik * self.eo_np[frame.state]
-        if self.ev is not None and frame.vel_ok:
-            b = np.minimum((np.asarray(frame.beta) * scale).astype(np.intp), ANGLE_BINS - 1)
-            lv = self.ev_np[_speed_band(frame.speed)][b]
-            lik = lv if lik is None else lik * lv
+        for v in self._terms(frame).values():
+            if lik is None:
+                lik = v
+            elif self.small:
+                lik = [a * b for a, b in zip(lik, v)]
+            else:
+                lik = lik * v
         return lik
 
     def step(self, post, frame):
@@ -429,18 +470,9 @@ class BoundSwitching:
         return (p / s) if s > 0 else np.full(self.n, 1.0 / self.n)
 
     def modality_likelihoods(self, frame):
-        out = {}
-        scale = ANGLE_BINS / math.pi
-        for m in self.modalities:
-            if m == "head":
-                out[m] = (_normalised(self.eh_np[np.minimum((np.asarray(frame.theta) * scale).astype(np.intp), ANGLE_BINS - 1)])
-                          if frame.head_ok else None)
-            elif m == "hand":
-                out[m] = _normalised(self.eo[frame.state]) if frame.hand_ok else None
-            else:
-                out[m] = (_normalised(self.ev_np[_speed_band(frame.speed)][np.minimum((np.asarray(frame.beta) * scale).astype(np.intp), ANGLE_BINS - 1)])
-                          if frame.vel_ok else None)
-        return out
+        """Per modality, the normalised factor of this frame (None when unobserved)."""
+        t = self._terms(frame)
+        return {m: (_normalised(t[m]) if m in t else None) for m in self.modalities}
 
 
 MODEL_KINDS = {DiscreteBN.kind: DiscreteBN, SwitchingModel.kind: SwitchingModel}
