@@ -44,10 +44,10 @@ def reference_step(model, affordances, post, f):
     if f.head_ok:
         b = np.minimum(np.floor(np.array(f.theta) / np.pi * ANGLE_BINS).astype(int), ANGLE_BINS - 1)
         loglik += w["head"] * np.asarray(model.head_lr)[b]
+    band = int(np.searchsorted(np.array(SPEED_EDGES), f.speed, side="right")) if f.vel_ok else -1
     if f.hand_ok:
-        loglik += w["hand"] * np.array([model.hand_lp[a][f.state] for a in affordances])
+        loglik += w["hand"] * np.array([model.hand_lp[a][band + 1][f.state] for a in affordances])
     if f.vel_ok:
-        band = int(np.searchsorted(np.array(SPEED_EDGES), f.speed, side="right"))
         b = np.minimum(np.floor(np.array(f.beta) / np.pi * ANGLE_BINS).astype(int), ANGLE_BINS - 1)
         loglik += w["velocity"] * np.asarray(model.vel_lr)[band][b]
     p = prior * np.exp(loglik)

@@ -440,6 +440,19 @@ class BoundSwitching:
 
     def likelihood(self, frame):
         """Unnormalised per-object likelihood of this frame, or None when nothing is observed."""
+        if self.small:                    # the hot path for a few objects: plain floats, no dict
+            lik = None
+            if self.eh is not None and frame.head_ok:
+                eh = self.eh
+                lik = [eh[_bin(a)] for a in frame.theta]
+            if self.eo is not None and frame.hand_ok:
+                eo = self.eo[_motion(frame)][frame.state]
+                lik = list(eo) if lik is None else [a * b for a, b in zip(lik, eo)]
+            if self.ev is not None and frame.vel_ok:
+                ev = self.ev[_speed_band(frame.speed)]
+                lv = [ev[_bin(a)] for a in frame.beta]
+                lik = lv if lik is None else [a * b for a, b in zip(lik, lv)]
+            return lik
         lik = None
         for v in self._terms(frame).values():
             if lik is None:
