@@ -108,8 +108,11 @@ class TaskSequence:
                 "grasped_by_person": self.grasped_by_person, "current": self.current,
                 "finished": self.finished}
 
-    def _robot_side(self):
+    def robot_side(self):
+        """Subtasks still on the robot's side: current first, then pending."""
         return ([self.current] if self.current else []) + self.pending
+
+    _robot_side = robot_side      # older name, used by hrc_demo
 
     def _remove_from_robot(self, name):
         """Take a subtask out of current/pending; returns the abandon note if it was current."""
