@@ -18,6 +18,8 @@
   <test_depend>rosgraph_msgs</test_depend>
   <test_depend>python3-yaml</test_depend>
   <test_depend>python3-pytest</test_depend>
-  <!-- the rostest replays bi_intent_ros/data/mrl1_default -->
-  <test_depend>bi_intent_ros</test_depend>
+  <!-- launch/replay.launch includes intent.launch and starts rviz; the rostest replays
+       bi_intent_ros/data/mrl1_default -->
+  <exec_depend>bi_intent_ros</exec_depend>
+  <exec_depend>rviz</exec_depend>
 </package>
