@@ -91,8 +91,8 @@
       <material name="ur_blue"/>
     </visual>
     <visual>
-      <origin xyz="-0.2125 0 0.136" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.054" length="0.425"/></geometry>
+      <origin xyz="-0.2275 0 0.136" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.054" length="0.395"/></geometry>
       <material name="ur_grey"/>
     </visual>
     <collision>
@@ -100,8 +100,8 @@
       <geometry><cylinder radius="0.06" length="0.115"/></geometry>
     </collision>
     <collision>
-      <origin xyz="-0.2125 0 0.136" rpy="0 1.5707963267948966 0"/>
-      <geometry><cylinder radius="0.054" length="0.425"/></geometry>
+      <origin xyz="-0.2275 0 0.136" rpy="0 1.5707963267948966 0"/>
+      <geometry><cylinder radius="0.054" length="0.395"/></geometry>
     </collision>
   </link>
 
@@ -154,13 +154,13 @@
       <inertia ixx="0.0021" ixy="0" ixz="0" iyy="0.0021" iyz="0" izz="0.0021"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.14"/></geometry>
+      <origin xyz="0 0 -0.025" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.13"/></geometry>
       <material name="ur_blue"/>
     </visual>
     <collision>
-      <origin xyz="0 0 -0.03" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.045" length="0.14"/></geometry>
+      <origin xyz="0 0 -0.025" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.045" length="0.13"/></geometry>
     </collision>
   </link>
 

@@ -1,0 +1,248 @@
+"""chomp-bench: CHOMP against OMPL RRTConnect+simplify on the same scenarios and FCL checker.
+
+    ./bin/chomp-bench SCENARIOS.yaml --json OUT.json [--repeats N] [--params chomp.yaml] [--no-peer]
+
+For each scenario: a cold plan (``repeats`` times, timings median/p90); for scenarios with a
+``motion`` the replans: before each, the obstacles move by ``wrist_step`` and the start moves
+one camera frame (1/30 s) along the current trajectory, and the planner is warm-started from
+the remainder of the current trajectory. The peer solves the cold problems ``repeats`` times
+with the same clearances through the same Scene. Every returned path (both planners) is checked
+again with the same dense FCL verification, and that check is what ``collision_free`` and
+``min_clearance_m`` report. Printed: a per-scenario table and the ratios CHOMP / peer.
+"""
+
+import argparse
+import json
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from . import peer as peer_mod
+from .parameters import ChompParameters
+from .planner import Planner
+from .scenarios import ScenarioError, load_scenarios
+
+FRAME = 1.0 / 30.0
+
+
+def _path_length(P):
+    return float(np.linalg.norm(np.diff(np.asarray(P), axis=0), axis=1).sum()) if P is not None and len(P) > 1 else float("nan")
+
+
+def _stats(ms):
+    ms = np.asarray(ms, float)
+    if not len(ms):
+        return float("nan"), float("nan")
+    return float(np.median(ms)), float(np.percentile(ms, 90))
+
+
+def _sample(traj, times, t):
+    """Configuration of a timed trajectory at time t (linear between waypoints)."""
+    t = min(max(t, times[0]), times[-1])
+    return np.array([np.interp(t, times, traj[:, j]) for j in range(traj.shape[1])])
+
+
+def _remainder(traj, times, t):
+    keep = times > t
+    return np.vstack([_sample(traj, times, t), traj[keep]])
+
+
+def run_scenario(planner, sc, repeats, peer=None):
+    p = planner.params
+    spheres, boxes = sc.spheres_and_boxes(0)
+    scene = planner.build_scene(spheres, boxes)
+    ends = scene.check(np.vstack([sc.start, sc.goal]), (0.0, 0.0, 0.0))
+    thresholds = planner.requirements(ends)
+    straight = scene.verify_path(np.vstack([sc.start, sc.goal]), p.verify_resolution, thresholds)
+    rec = {"name": sc.name, "straight_path_person_clearance_m": straight.person_distance,
+           "straight_path_static_clearance_m": straight.static_distance}
+    times, results = [], []
+    for _ in range(repeats):
+        r = planner.plan(sc.start, sc.goal, spheres, boxes)
+        times.append(r.planning_time * 1e3)
+        results.append(r)
+    r = results[0]
+    ok = all(x.success for x in results)
+    check = scene.verify_path(r.trajectory, p.verify_resolution, (-np.inf,) * 3) if r.success else None
+    med, p90 = _stats(times)
+    rec.update({
+        "success": ok, "reason": r.reason, "time_ms_median": med, "time_ms_p90": p90,
+        "iterations": int(r.iterations), "attempts": int(r.attempts),
+        "path_length_rad": r.path_length if r.success else float("nan"),
+        "min_clearance_m": check.min_distance if check else float("nan"),
+        "person_clearance_m": check.person_distance if check else float("nan"),
+        "static_clearance_m": check.static_distance if check else float("nan"),
+        "collision_free": bool(check and check.min_distance > 0 and check.self_distance > 0),
+        "duration_s": float(r.times[-1]) if r.success else float("nan"),
+    })
+    # moving obstacle: warm-started replans
+    if sc.replans and r.success:
+        wt, wok, wit, wclear, wcold = [], [], [], [], []
+        cur, cur_t, start = r.trajectory, r.times, sc.start
+        for i in range(1, sc.replans + 1):
+            start = _sample(cur, cur_t, FRAME)
+            sp_i, bx_i = sc.spheres_and_boxes(i)
+            warm = _remainder(cur, cur_t, FRAME)
+            rw = planner.plan(start, sc.goal, sp_i, bx_i, warm_start=warm)
+            wt.append(rw.planning_time * 1e3)
+            wok.append(rw.success)
+            wit.append(rw.iterations)
+            if rw.success:
+                chk = planner.build_scene(sp_i, bx_i).verify_path(rw.trajectory, p.verify_resolution,
+                                                                   (-np.inf,) * 3)
+                wclear.append(chk.min_distance)
+                cur, cur_t = rw.trajectory, rw.times
+            rc = planner.plan(start, sc.goal, sp_i, bx_i)          # same problem, cold
+            wcold.append(rc.planning_time * 1e3)
+        med_w, p90_w = _stats(wt)
+        rec["replans"] = {
+            "count": sc.replans, "success_rate": float(np.mean(wok)),
+            "time_ms_median": med_w, "time_ms_p90": p90_w,
+            "iterations_median": float(np.median(wit)),
+            "min_clearance_m": float(min(wclear)) if wclear else float("nan"),
+            "cold_time_ms_median": _stats(wcold)[0],
+        }
+    if peer is not None:
+        pt, pl, pc, pok, pcalls = [], [], [], [], []
+        for _ in range(repeats):
+            P, dt, calls = peer.plan(scene, sc.start, sc.goal, thresholds)
+            pt.append(dt * 1e3)
+            pcalls.append(calls)
+            if P is None:
+                pok.append(False)
+                continue
+            chk = scene.verify_path(P, p.verify_resolution, (-np.inf,) * 3)
+            free = chk.min_distance > 0 and chk.self_distance > 0
+            pok.append(bool(free))
+            pl.append(_path_length(P))
+            pc.append(chk.min_distance)
+        med, p90 = _stats(pt)
+        rec["peer"] = {
+            "planner": "ompl.RRTConnect+simplifySolution", "success_rate": float(np.mean(pok)),
+            "time_ms_median": med, "time_ms_p90": p90,
+            "path_length_rad": float(np.median(pl)) if pl else float("nan"),
+            "min_clearance_m": float(np.median(pc)) if pc else float("nan"),
+            "validity_checks_median": float(np.median(pcalls)),
+        }
+    return rec
+
+
+def summarize(recs):
+    def col(key, sub=None):
+        vals = [(r[sub][key] if sub else r[key]) for r in recs if (sub is None or sub in r)]
+        return np.array([v for v in vals if v is not None], float)
+    out = {"scenarios": len(recs),
+           "success_rate": float(np.mean([r["success"] for r in recs])),
+           "time_ms_median": float(np.median(col("time_ms_median"))),
+           "time_ms_p90_max": float(np.max(col("time_ms_p90"))),
+           "min_clearance_m": float(np.nanmin(col("min_clearance_m"))),
+           "person_clearance_m": float(np.nanmin(col("person_clearance_m"))),
+           "collision_free_all": bool(all(r["collision_free"] for r in recs))}
+    w = [r for r in recs if "replans" in r]
+    if w:
+        out["replan_time_ms_median"] = float(np.median(col("time_ms_median", "replans")))
+        out["replan_success_rate"] = float(np.mean(col("success_rate", "replans")))
+        out["replan_min_clearance_m"] = float(np.nanmin(col("min_clearance_m", "replans")))
+    pr = [r for r in recs if "peer" in r]
+    if pr:
+        ct = np.array([r["time_ms_median"] for r in pr])
+        pt = np.array([r["peer"]["time_ms_median"] for r in pr])
+        cl = np.array([r["path_length_rad"] for r in pr])
+        pl = np.array([r["peer"]["path_length_rad"] for r in pr])
+        cc = np.array([r["min_clearance_m"] for r in pr])
+        pc = np.array([r["peer"]["min_clearance_m"] for r in pr])
+        out["peer"] = {
+            "success_rate": float(np.mean([r["peer"]["success_rate"] for r in pr])),
+            "time_ms_median": float(np.median(pt)),
+            "speedup_median": float(np.nanmedian(pt / ct)),            # peer time / CHOMP time
+            "time_ratio_median": float(np.nanmedian(ct / pt)),         # CHOMP / peer
+            "path_length_ratio_median": float(np.nanmedian(cl / pl)),  # CHOMP / peer
+            "clearance_ratio_median": float(np.nanmedian(cc / pc)),    # CHOMP / peer
+        }
+    return out
+
+
+def _fmt(v, f="{:.1f}"):
+    return "-" if v is None or (isinstance(v, float) and not np.isfinite(v)) else f.format(v)
+
+
+def print_table(recs, summ, out=sys.stdout):
+    hdr = (f"{'scenario':<26}{'ok':>4}{'ms med':>8}{'ms p90':>8}{'iter':>6}{'len':>7}{'clear cm':>9}"
+           f"{'warm ms':>9}{'peer ms':>9}{'peer len':>9}{'peer cm':>8}")
+    print(hdr, file=out)
+    for r in recs:
+        w = r.get("replans", {})
+        pe = r.get("peer", {})
+        print(f"{r['name']:<26}{'yes' if r['success'] else 'NO':>4}{_fmt(r['time_ms_median']):>8}"
+              f"{_fmt(r['time_ms_p90']):>8}{r['iterations']:>6}{_fmt(r['path_length_rad'], '{:.2f}'):>7}"
+              f"{_fmt(100 * r['min_clearance_m']):>9}{_fmt(w.get('time_ms_median')):>9}"
+              f"{_fmt(pe.get('time_ms_median')):>9}{_fmt(pe.get('path_length_rad'), '{:.2f}'):>9}"
+              f"{_fmt(100 * pe['min_clearance_m'] if pe else None):>8}", file=out)
+    print(f"CHOMP: success {100 * summ['success_rate']:.0f}%, median plan {summ['time_ms_median']:.1f} ms, "
+          f"min clearance {100 * summ['min_clearance_m']:.1f} cm (person {100 * summ['person_clearance_m']:.1f} cm), "
+          f"collision-free {summ['collision_free_all']}", file=out)
+    if "replan_time_ms_median" in summ:
+        print(f"warm replans (moving obstacle): median {summ['replan_time_ms_median']:.1f} ms, success "
+              f"{100 * summ['replan_success_rate']:.0f}%, min clearance {100 * summ['replan_min_clearance_m']:.1f} cm",
+              file=out)
+    if "peer" in summ:
+        pe = summ["peer"]
+        print(f"peer (OMPL RRTConnect + simplify): success {100 * pe['success_rate']:.0f}%, median "
+              f"{pe['time_ms_median']:.1f} ms", file=out)
+        print(f"ratios CHOMP/peer (median over scenarios): time {pe['time_ratio_median']:.3f} "
+              f"(peer {pe['speedup_median']:.1f}x slower), path length {pe['path_length_ratio_median']:.2f}, "
+              f"clearance {pe['clearance_ratio_median']:.2f}", file=out)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="chomp-bench", description=__doc__.split("\n\n")[0])
+    ap.add_argument("scenarios", help="scenario YAML (see DESIGN.md)")
+    ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--repeats", type=int, default=5, help="timed repetitions per scenario (default 5)")
+    ap.add_argument("--params", help="YAML of chomp parameters (e.g. config/chomp_planning.yaml)")
+    ap.add_argument("--no-peer", action="store_true", help="skip the OMPL peer")
+    ap.add_argument("--only", help="comma-separated scenario names")
+    args = ap.parse_args(argv)
+    if args.repeats < 1:
+        ap.error("--repeats must be >= 1")
+    try:
+        scs = load_scenarios(args.scenarios)
+    except ScenarioError as exc:
+        print(f"chomp-bench: {exc}", file=sys.stderr)
+        return 2
+    if args.only:
+        keep = set(args.only.split(","))
+        scs = [s for s in scs if s.name in keep]
+    params = ChompParameters()
+    if args.params:
+        try:
+            with open(args.params) as f:
+                doc = yaml.safe_load(f) or {}
+            params, _ = ChompParameters.from_params(doc.get("chomp", doc), args.params)
+        except (OSError, yaml.YAMLError, ValueError, TypeError) as exc:
+            print(f"chomp-bench: {exc}", file=sys.stderr)
+            return 2
+    planner = Planner(params)
+    peer = None
+    if not args.no_peer:
+        if peer_mod.available():
+            peer = peer_mod.RRTConnectPeer(planner.kin, motion_step=0.02, seed=params.seed)
+        else:
+            print(f"chomp-bench: peer skipped, ompl not importable ({peer_mod.OMPL_ERROR})", file=sys.stderr)
+    planner.plan(scs[0].start, scs[0].goal)        # warm caches (invariant pairs, metric)
+    t0 = time.time()
+    recs = [run_scenario(planner, sc, args.repeats, peer) for sc in scs]
+    summ = summarize(recs)
+    summ["wall_time_s"] = time.time() - t0
+    print_table(recs, summ)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"summary": summ, "scenarios": recs, "parameters": vars(params)}, f, indent=2,
+                      default=float)
+    return 0 if summ["success_rate"] == 1.0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,364 @@
+"""The FCL collision world: the arm's primitives, the table and objects, the person's spheres.
+
+``RobotCollision`` holds the arm (python-fcl geometry built from the URDF's collision
+primitives, the body spheres covering them) and the self-collision pairs. ``Scene`` adds the
+obstacles of one planning request and answers the queries: signed distances at
+configurations and the dense verification of a path.
+
+Exact FCL distances cost ~10 us per pair from Python, so every query is a branch and bound over
+(sample, robot primitive, obstacle) pairs. Lower bounds come in two levels, both valid because
+the spheres contain the links: a coarse one from one bounding sphere per primitive, refined
+from the primitive's body spheres where the coarse bound is below a cutoff. Pairs are then
+evaluated with FCL in increasing order of their bound until the bound passes the smallest FCL
+distance found (minus a reporting tolerance): the minimum returned is within ``tolerance`` of
+the exact FCL minimum over all pairs and samples, and a clearance threshold is decided exactly
+(every pair whose bound is below it is evaluated with FCL).
+
+Pairs not checked: the base and shoulder (bodies 0, 1) against static obstacles (their
+distance to the table is fixed by the mounting), and self pairs of bodies one joint apart.
+Minima are reported per obstacle group: "person" (virtual-obstacle spheres) and "static"
+(table, objects, extra boxes), so each can have its own required clearance.
+"""
+
+from dataclasses import dataclass
+
+import fcl
+import numpy as np
+
+from .body_spheres import build_body_spheres, robot_primitives
+from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, segment_distance
+
+# Body pairs (see kinematics: 0 base, 1 shoulder, 2 upper arm, 3 forearm, 4 wrist 1,
+# 5 wrist 2, 6 wrist 3 + gripper) checked for self-collision: every pair at least two joints
+# apart. Bodies one joint apart share a joint housing and always touch.
+DEFAULT_SELF_PAIRS = tuple((i, j) for i in range(7) for j in range(i + 2, 7))
+# Bodies never checked against static obstacles: the base stands on the table and the shoulder
+# only turns about the vertical axis, so their distance to the table is fixed by the mounting.
+FIXED_TO_MOUNT_BODIES = (0, 1)
+INVARIANT_TOLERANCE = 1e-5   # m, FCL's own spread on a constant-distance pair (GJK)
+SELF_REPORT_TOLERANCE = 0.01   # m, the self distance is decided exactly, reported to 1 cm
+REFINE_CUTOFF = 0.05     # m above the largest threshold: coarse bounds beyond it are not refined
+
+
+def _fcl_geometry(kind, params):
+    if kind == "box":
+        return fcl.Box(*params)
+    if kind == "cylinder":
+        return fcl.Cylinder(params[0], params[1])
+    if kind == "sphere":
+        return fcl.Sphere(params[0])
+    raise ValueError(kind)
+
+
+def _capsule(kind, params):
+    """(end a, end b, radius) of a capsule containing the primitive, in its own frame."""
+    if kind == "cylinder":
+        r, L = params
+        return np.array([0, 0, -L / 2]), np.array([0, 0, L / 2]), r
+    if kind == "box":
+        size = np.asarray(params, float)
+        k = int(np.argmax(size))
+        a, b = np.zeros(3), np.zeros(3)
+        a[k], b[k] = -size[k] / 2, size[k] / 2
+        return a, b, 0.5 * np.linalg.norm(np.delete(size, k))
+    return np.zeros(3), np.zeros(3), params[0]
+
+
+def _padded(groups):
+    """Ragged index lists -> (G, kmax) index array padded with the first index, and a mask."""
+    kmax = max(len(g) for g in groups)
+    idx = np.array([list(g) + [g[0]] * (kmax - len(g)) for g in groups], int)
+    mask = np.array([[True] * len(g) + [False] * (kmax - len(g)) for g in groups], bool)
+    return idx, mask
+
+
+@dataclass
+class Verification:
+    """Result of a check of configurations (a densely sampled path, or one configuration)."""
+    person_distance: float    # smallest FCL signed distance arm - person spheres (inf if none)
+    static_distance: float    # smallest FCL signed distance arm - table/objects/boxes (inf if none)
+    self_distance: float      # smallest FCL distance over the self-collision pairs
+    sample: int               # sample of the closest robot-obstacle pair (-1 if none)
+    link: str                 # robot link of that pair
+    obstacle: str             # obstacle name of that pair
+    fcl_calls: int
+    samples: int
+
+    @property
+    def min_distance(self):
+        """Smallest robot-obstacle distance, person or static."""
+        return min(self.person_distance, self.static_distance)
+
+
+class RobotCollision:
+    """The arm's collision model: FCL objects per primitive, body spheres, bounding spheres."""
+
+    def __init__(self, kin, sphere_spacing=1.0, self_pairs=DEFAULT_SELF_PAIRS):
+        self.kin = kin
+        prims = robot_primitives(kin)
+        P = len(prims)
+        self.prim_link = [p[0] for p in prims]
+        self.prim_body = np.array([p[1] for p in prims])
+        self.prim_T = np.array([p[4] for p in prims])
+        self.prim_obj = [fcl.CollisionObject(_fcl_geometry(p[2], p[3]), fcl.Transform()) for p in prims]
+        self.spheres = sp = build_body_spheres(kin, sphere_spacing)
+        self.prim_center = self.prim_T[:, :3, 3]
+        caps = [_capsule(p[2], p[3]) for p in prims]     # capsules in the body frames
+        self.cap_a = np.array([T[:3, :3] @ c[0] + T[:3, 3] for T, c in zip(self.prim_T, caps)])
+        self.cap_b = np.array([T[:3, :3] @ c[1] + T[:3, 3] for T, c in zip(self.prim_T, caps)])
+        self.cap_r = np.array([c[2] for c in caps])
+        groups = [np.nonzero(sp.prim == i)[0] for i in range(P)]
+        self.prim_sph, self.prim_sph_mask = _padded(groups)
+        self.prim_rho = np.array([(np.linalg.norm(sp.local[g] - self.prim_center[i], axis=1)
+                                   + sp.radius[g]).max() for i, g in enumerate(groups)])
+        pairs = {tuple(sorted(p)) for p in self_pairs}
+        self.self_prim_pairs = np.array(
+            [(i, j) for i in range(P) for j in range(i + 1, P)
+             if tuple(sorted((self.prim_body[i], self.prim_body[j]))) in pairs], int).reshape(-1, 2)
+        # lever bound: a point of body b moves at most sum_j lever[j] |dq_j| for any joint step
+        # (distance to joint j's origin bounded by the chain of constant joint-to-joint lengths)
+        T0 = kin.body_transforms(np.zeros(kin.dof))
+        _, origins = kin.joint_frames(T0)
+        X0 = kin.points(T0, sp.body, sp.local)
+        seg = np.r_[np.linalg.norm(np.diff(origins, axis=0), axis=1), 0.0]
+        self.lever = np.zeros(kin.dof)
+        for j in range(kin.dof):
+            on = sp.body > j
+            if np.any(on):
+                b = sp.body[on]
+                chain = np.array([seg[j:bb - 1].sum() for bb in b])
+                reach = chain + np.linalg.norm(X0[on] - origins[b - 1], axis=1) + sp.radius[on]
+                self.lever[j] = reach.max()
+        self._req = fcl.DistanceRequest(enable_signed_distance=True)
+        # pairs whose distance does not depend on q (a housing turning about its own axis above
+        # the table, the upper-arm housing beside the base) are evaluated once, not per sample
+        rng = np.random.default_rng(12345)
+        self._probe_T = kin.body_transforms(rng.uniform(np.maximum(kin.lower, -np.pi),
+                                                        np.minimum(kin.upper, np.pi), (8, kin.dof)))
+        self.self_invariant = np.array([self._invariant(lambda T, i=i, j=j: self._pair_at(T, i, j))
+                                        for i, j in self.self_prim_pairs])
+        self._env_invariant_cache = {}
+
+    def _pair_at(self, T, i, j):
+        self.place(T, i)
+        self.place(T, j)
+        return self.fcl_distance(self.prim_obj[i], self.prim_obj[j])
+
+    def _invariant(self, dist_at):
+        d = np.array([dist_at(T) for T in self._probe_T])
+        return float(d.min()) if d.max() - d.min() < INVARIANT_TOLERANCE else np.nan
+
+    def env_invariant(self, obstacle, obj):
+        """(P,) constant FCL distance of each primitive to a static obstacle, NaN where it varies."""
+        key = (type(obstacle).__name__, tuple(np.round(np.asarray(obstacle.center, float), 9)),
+               tuple(np.round(np.ravel(getattr(obstacle, "size", getattr(obstacle, "radius", 0.0))), 9)),
+               tuple(np.round(np.ravel(getattr(obstacle, "rotation", np.eye(3))), 9)))
+        if key not in self._env_invariant_cache:
+            def at(T, p):
+                self.place(T, p)
+                return self.fcl_distance(self.prim_obj[p], obj)
+            self._env_invariant_cache[key] = np.array(
+                [self._invariant(lambda T, p=p: at(T, p)) for p in range(len(self.prim_obj))])
+        return self._env_invariant_cache[key]
+
+    def sphere_centers(self, T):
+        return self.kin.points(T, self.spheres.body, self.spheres.local)
+
+    def self_capsule_bounds(self, T):
+        """Lower bounds (N, pairs) of the self pairs' distances from the primitives' capsules."""
+        A = self.kin.points(T, self.prim_body, self.cap_a)
+        B = self.kin.points(T, self.prim_body, self.cap_b)
+        i, j = self.self_prim_pairs.T
+        return segment_distance(A[:, i], B[:, i], A[:, j], B[:, j]) - self.cap_r[i] - self.cap_r[j]
+
+    def place(self, T, p):
+        """Put primitive p's FCL object at body transforms T (n_bodies, 4, 4)."""
+        M = T[self.prim_body[p]] @ self.prim_T[p]
+        self.prim_obj[p].setTransform(fcl.Transform(M[:3, :3], M[:3, 3]))
+
+    def fcl_distance(self, a, b):
+        return fcl.distance(a, b, self._req, fcl.DistanceResult())
+
+    def dense_path(self, traj, resolution):
+        """Waypoints linearly interpolated so that no point of the arm moves more than
+        ``resolution`` (m) between consecutive samples (lever bound)."""
+        traj = np.asarray(traj, float)
+        out = [traj[:1]]
+        for a, b in zip(traj[:-1], traj[1:]):
+            m = max(1, int(np.ceil(np.abs(b - a) @ self.lever / resolution)))
+            out.append(a + (np.arange(1, m + 1) / m)[:, None] * (b - a))
+        return np.vstack(out)
+
+
+class Scene:
+    """One planning problem's obstacles around a RobotCollision."""
+
+    def __init__(self, robot, obstacles):
+        self.robot = robot
+        self.obstacles = obstacles if isinstance(obstacles, ObstacleSet) else ObstacleSet(*obstacles)
+        self.env_obj = []
+        for o in self.obstacles.items:
+            if isinstance(o, SphereObstacle):
+                g, R = fcl.Sphere(o.radius), np.eye(3)
+            else:
+                g, R = fcl.Box(*o.size), o.rotation
+            self.env_obj.append(fcl.CollisionObject(g, fcl.Transform(R, np.asarray(o.center, float))))
+        self.static = np.array([o.group == "static" for o in self.obstacles.items], bool)
+        mounted = np.isin(robot.prim_body, FIXED_TO_MOUNT_BODIES)
+        self.pair_mask = ~(mounted[:, None] & self.static[None, :])    # (P, O) checked pairs
+        # constant-distance (primitive, static obstacle) pairs: value once, out of the search
+        self.env_const = np.full(self.pair_mask.shape, np.nan)
+        for o, item in enumerate(self.obstacles.items):
+            if self.static[o]:
+                self.env_const[:, o] = robot.env_invariant(item, self.env_obj[o])
+        self.env_const[~self.pair_mask] = np.nan
+        self.search_mask = self.pair_mask & np.isnan(self.env_const)
+
+    # ------------------------------------------------------------ lower bounds (numpy)
+    def env_bounds(self, T, cutoff):
+        """Lower bounds (N, P, O) of primitive-obstacle distances; refined below ``cutoff``."""
+        r = self.robot
+        Pc = r.kin.points(T, r.prim_body, r.prim_center)                # (N, P, 3)
+        d, _ = self.obstacles.point_distance(Pc, grad=False)
+        lb = np.where(self.search_mask[None], d - r.prim_rho[None, :, None], np.inf)
+        n, p, o = np.nonzero(lb < cutoff)
+        if len(n):
+            lb[n, p, o] = np.maximum(lb[n, p, o], self.fine_env(T, n, p, o))
+        return lb
+
+    def fine_env(self, T, n, p, o):
+        """Body-sphere bound of the (sample, primitive, obstacle) triples."""
+        r = self.robot
+        sph = r.prim_sph[p]                                             # (M, k)
+        Tb = T[n, r.prim_body[p]]                                       # (M, 4, 4)
+        x = np.einsum("mij,mkj->mki", Tb[:, :3, :3], r.spheres.local[sph]) + Tb[:, None, :3, 3]
+        d, _ = self.obstacles.pair_distance(x, o)
+        d = np.where(r.prim_sph_mask[p], d - r.spheres.radius[sph], np.inf)
+        return d.min(axis=1)
+
+    def self_bounds(self, T):
+        """Lower bounds (N, pairs) of the self-collision primitive pairs (capsules: tighter
+        than the body spheres for the arm's cylinders)."""
+        r = self.robot
+        if not len(r.self_prim_pairs):
+            return np.full((len(T), 0), np.inf)
+        lb = r.self_capsule_bounds(T)
+        lb[:, ~np.isnan(r.self_invariant)] = np.inf
+        return lb
+
+    # ------------------------------------------------------------ exact queries (FCL)
+    @staticmethod
+    def _branch_and_bound(lb, exact, threshold, tolerance):
+        """min of exact(flat index) over lb's entries, pruned by the bounds.
+
+        Every entry with a bound below ``threshold`` is evaluated until one is found below it;
+        beyond that the search stops once the bound is within ``tolerance`` of the best."""
+        flat = lb.reshape(-1)
+        best, arg, calls = np.inf, -1, 0
+        if flat.size == 0:
+            return best, arg, calls
+        order = np.flatnonzero(np.isfinite(flat))
+        if not len(order):
+            return best, arg, calls
+        first = int(order[np.argmin(flat[order])])
+        best, arg, calls = exact(first), first, 1
+        if best < threshold:
+            return best, arg, calls
+        cand = np.flatnonzero(flat < best)
+        for f in cand[np.argsort(flat[cand], kind="stable")]:
+            if flat[f] >= best - tolerance and flat[f] >= threshold:
+                break
+            if f == first:
+                continue
+            d = exact(int(f))
+            calls += 1
+            if d < best:
+                best, arg = d, int(f)
+                if best < threshold:
+                    break
+        return best, arg, calls
+
+    def check(self, Q, thresholds=(-np.inf, -np.inf, -np.inf), tolerance=0.002):
+        """Exact-within-``tolerance`` FCL minima over configurations Q (N, dof), per group
+        (person, static, self). A group's search stops at the first distance found below its
+        threshold (the reported minimum is then an upper bound: enough to reject)."""
+        Q = np.atleast_2d(np.asarray(Q, float))
+        r = self.robot
+        T = r.kin.body_transforms(Q)
+        tp, ts, tself = thresholds
+        cutoff = max(t for t in (tp, ts, 0.0) if np.isfinite(t)) + REFINE_CUTOFF
+        O = len(self.env_obj)
+        P = len(r.prim_obj)
+        placed = {}
+
+        def put(n, p):
+            if placed.get(p) != n:
+                r.place(T[n], p)
+                placed[p] = n
+
+        def env_exact(f):
+            n, rest = divmod(f, P * O)
+            p, o = divmod(rest, O)
+            put(n, p)
+            return r.fcl_distance(r.prim_obj[p], self.env_obj[o])
+
+        calls, out = 0, {}
+        lb = self.env_bounds(T, cutoff) if O else np.full((len(Q), P, 0), np.inf)
+        for group, thr, mask in (("person", tp, ~self.static), ("static", ts, self.static)):
+            glb = np.where(mask[None, None, :], lb, np.inf)
+            best, arg, c = self._branch_and_bound(glb, env_exact, thr, tolerance)
+            const = np.where(mask[None, :], self.env_const, np.nan)
+            if np.any(~np.isnan(const)) and np.nanmin(const) < best:
+                p, o = np.unravel_index(np.nanargmin(const), const.shape)
+                best, arg = float(const[p, o]), int(p * O + o)     # sample 0
+            out[group] = (best, arg)
+            calls += c
+        closest = min(out.values(), key=lambda v: v[0])
+        sample, link, obst = -1, "", ""
+        if closest[1] >= 0:
+            sample, rest = divmod(closest[1], P * O)
+            p, o = divmod(rest, O)
+            link, obst = r.prim_link[p], self.obstacles.items[o].name
+        slb = self.self_bounds(T)
+        npairs = slb.shape[1]
+
+        def self_exact(f):
+            n, k = divmod(f, npairs)
+            i, j = r.self_prim_pairs[k]
+            put(n, i)
+            put(n, j)
+            return r.fcl_distance(r.prim_obj[i], r.prim_obj[j])
+
+        sbest, _, sc = self._branch_and_bound(slb, self_exact, tself, SELF_REPORT_TOLERANCE)
+        if np.any(~np.isnan(r.self_invariant)):
+            sbest = min(sbest, float(np.nanmin(r.self_invariant)))
+        return Verification(float(out["person"][0]), float(out["static"][0]), float(sbest),
+                            sample, link, obst, calls + sc, len(Q))
+
+    def verify_path(self, traj, resolution, thresholds, tolerance=0.002):
+        """check() over the dense interpolation of waypoints ``traj``."""
+        return self.check(self.robot.dense_path(traj, resolution), thresholds, tolerance)
+
+    def distance(self, q):
+        """Smallest FCL signed distance from the arm at q to any obstacle (m)."""
+        return self.check(q).min_distance
+
+    def in_collision(self, q, person_clearance=0.0, static_clearance=0.0, self_clearance=0.0):
+        """True when q is closer than the clearances to the person, the static world or itself."""
+        v = self.check(q, (person_clearance, static_clearance, self_clearance))
+        return (v.person_distance <= person_clearance or v.static_distance <= static_clearance
+                or v.self_distance <= self_clearance)
+
+
+def get_collision_fn(scene, person_clearance=0.0, static_clearance=0.0, self_clearance=0.0):
+    """collision_fn(q) -> True when q violates a clearance (pybullet-planning style closure)."""
+    return lambda q: scene.in_collision(q, person_clearance, static_clearance, self_clearance)
+
+
+def get_distance_fn(scene):
+    """distance_fn(q) -> smallest FCL signed distance (m) from the arm to the obstacles."""
+    return scene.distance
+
+
+__all__ = ["RobotCollision", "Scene", "Verification", "get_collision_fn", "get_distance_fn",
+           "DEFAULT_SELF_PAIRS", "BoxObstacle", "SphereObstacle"]

@@ -1,0 +1,159 @@
+"""CHOMP's obstacle functional over the arm's body spheres (Zucker et al. 2013, eq. 8-9).
+
+f_obs = sum_t sum_u c(x_u(q_t)) ||x_u'(q_t)|| dt  over body spheres u and interior waypoints t,
+with c the hinge potential of MoveIt's getPotential on the sphere's clearance d (distance from
+the sphere to an obstacle, minus the clearance required for that obstacle):
+
+    c(d) = -d + eps/2 (d < 0),  (d - eps)^2 / (2 eps) (0 <= d < eps),  0 (d >= eps)
+
+summed over obstacles. Weighting by workspace speed makes the cost independent of the time
+parametrisation; the functional gradient is
+    J^T ||x'|| [ (I - x^ x^T) grad c - c kappa ],  kappa = (I - x^ x^T) x'' / ||x'||^2.
+Self-collision uses the capsules around the links' primitives instead of spheres (tight for
+the arm's cylinders, whose neighbours sit millimetres apart by design), with the same hinge on
+the capsule distance and its plain gradient at the closest points.
+"""
+
+import numpy as np
+
+from .geometry import segment_distance
+
+SELF_EPS = 0.03        # m, hinge width of the self-collision term
+
+
+def hinge(d, eps):
+    """Potential and its derivative, elementwise."""
+    c = np.where(d < 0, -d + 0.5 * eps, np.where(d < eps, (d - eps) ** 2 / (2 * eps), 0.0))
+    dc = np.where(d < 0, -1.0, np.where(d < eps, (d - eps) / eps, 0.0))
+    return c, dc
+
+
+class ObstacleCost:
+    """Callable for chomp.optimize: (cost, interior gradient, slack) of a full trajectory.
+
+    ``offsets`` (O,) is the clearance each obstacle must keep from the sphere model (the
+    person's and the static world's required clearance plus the optimiser's margin);
+    ``self_offset`` the same for self pairs. Only (waypoint, primitive, obstacle) triples whose
+    bounding-sphere distance is inside the hinge are evaluated sphere by sphere (the others
+    have zero cost). Pairs the verifier skips (base/shoulder against static obstacles) are
+    skipped here too. The slack is the smallest sphere distance above its offset over the
+    interior waypoints (>= 0: the sphere model, hence the arm, keeps every clearance there),
+    measured relative to the endpoints' own slack when they are closer than required."""
+
+    def __init__(self, scene, offsets, self_offset, eps, self_weight=1.0):
+        self.scene = scene
+        self.robot = robot = scene.robot
+        self.kin = robot.kin
+        self.obstacles = scene.obstacles
+        self.offsets = np.asarray(offsets, float)
+        self.self_offset = float(self_offset)
+        self.eps = float(eps)
+        self.self_weight = float(self_weight)
+        self.radius = robot.spheres.radius
+        self.floor_env = np.zeros(len(self.offsets))
+        self.floor_self = 0.0
+
+    def _env_terms(self, T):
+        """Flagged triples and their per-sphere distances above offset (M, k) and gradients."""
+        r = self.robot
+        Pc = self.kin.points(T, r.prim_body, r.prim_center)
+        d, _ = self.obstacles.point_distance(Pc, grad=False)
+        lb = d - r.prim_rho[None, :, None] - self.offsets
+        lb = np.where(self.scene.pair_mask[None], lb, np.inf)
+        n, p, o = np.nonzero(lb < self.eps)
+        sph = r.prim_sph[p]
+        Tb = T[n, r.prim_body[p]]
+        x = np.einsum("mij,mkj->mki", Tb[:, :3, :3], r.spheres.local[sph]) + Tb[:, None, :3, 3]
+        dd, g = self.obstacles.pair_distance(x, o, grad=True)
+        dd = np.where(r.prim_sph_mask[p], dd - self.radius[sph] - self.offsets[o][:, None], np.inf)
+        return n, o, sph, dd, g
+
+    def _self_terms(self, T):
+        """Flagged (sample, pair) self terms: distances above offset and closest points."""
+        r = self.robot
+        if not len(r.self_prim_pairs):
+            return None
+        A = self.kin.points(T, r.prim_body, r.cap_a)
+        B = self.kin.points(T, r.prim_body, r.cap_b)
+        i, j = r.self_prim_pairs.T
+        d = segment_distance(A[:, i], B[:, i], A[:, j], B[:, j]) - r.cap_r[i] - r.cap_r[j] - self.self_offset
+        d[:, ~np.isnan(r.self_invariant)] = np.inf
+        n, k = np.nonzero(d < SELF_EPS)
+        if not len(n):
+            return n, k, np.zeros(0), None, None
+        i, j = r.self_prim_pairs[k].T
+        dist, c1, c2 = segment_distance(A[n, i], B[n, i], A[n, j], B[n, j], points=True)
+        return n, k, dist - r.cap_r[i] - r.cap_r[j] - self.self_offset, c1, c2
+
+    def slacks(self, T):
+        """Per-obstacle (O,) and self slack minima over configurations with transforms T."""
+        n, o, sph, dd, _ = self._env_terms(T)
+        env = np.full(len(self.offsets), np.inf)
+        if len(n):
+            np.minimum.at(env, o, dd.min(axis=1))
+        st = self._self_terms(T)
+        slf = st[2].min() if st is not None and len(st[2]) else np.inf
+        return env, slf
+
+    def set_endpoint_floor(self, q0, q1):
+        """Accept, per obstacle, no more than the endpoints' own sphere slack: a start already
+        closer than required must not make every trajectory 'not clear'."""
+        env, slf = self.slacks(self.kin.body_transforms(np.vstack([q0, q1])))
+        self.floor_env = np.minimum(env, 0.0) - 1e-9
+        self.floor_self = min(slf, 0.0) - 1e-9
+
+    def __call__(self, full):
+        K = len(full)
+        n_int = K - 2
+        dt = 1.0 / (n_int + 1)
+        T = self.kin.body_transforms(full)
+        Ti = T[1:-1]
+        S = len(self.radius)
+        cost_u = np.zeros((n_int, S))
+        grad_u = np.zeros((n_int, S, 3))
+        slack = np.inf
+        n, o, sph, dd, g = self._env_terms(Ti)
+        if len(n):
+            c, dc = hinge(np.where(np.isfinite(dd), dd, 1e9), self.eps)
+            np.add.at(cost_u, (n[:, None], sph), c)
+            np.add.at(grad_u, (n[:, None], sph), dc[..., None] * g)
+            slack = (dd.min(axis=1) - self.floor_env[o]).min()
+        X = self.robot.sphere_centers(T)
+        self_grad = np.zeros((n_int, self.kin.dof))
+        self_cost = 0.0
+        st = self._self_terms(Ti)
+        if st is not None and len(st[0]):
+            ns, k, ds, c1, c2 = st
+            cs, dcs = hinge(ds, SELF_EPS)
+            live = dcs != 0
+            if np.any(live):
+                r = self.robot
+                ns, k, c1, c2, dcs = ns[live], k[live], c1[live], c2[live], dcs[live]
+                u = c1 - c2
+                u = u / np.maximum(np.linalg.norm(u, axis=-1), 1e-12)[:, None] * (self.self_weight * dcs)[:, None]
+                i, j = r.self_prim_pairs[k].T
+                Ji = self.kin.point_jacobians_at(Ti[ns], r.prim_body[i], c1)
+                Jj = self.kin.point_jacobians_at(Ti[ns], r.prim_body[j], c2)
+                g = np.einsum("mi,mij->mj", u, Ji) - np.einsum("mi,mij->mj", u, Jj)
+                np.add.at(self_grad, ns, g * dt)
+                self_cost = float(self.self_weight * cs.sum() * dt)
+            slack = min(slack, ds.min() - self.floor_self)
+        active_sph = np.nonzero((cost_u > 0).any(axis=0))[0]
+        if not len(active_sph):
+            return self_cost, self_grad, float(min(slack, self.eps))
+        Xa = X[:, active_sph]
+        xd = (Xa[2:] - Xa[:-2]) / (2 * dt)
+        xdd = (Xa[2:] - 2 * Xa[1:-1] + Xa[:-2]) / (dt * dt)
+        speed = np.linalg.norm(xd, axis=-1)
+        moving = speed > 1e-6
+        sp = np.where(moving, speed, 1.0)
+        xh = xd / sp[..., None]
+        gu, cu = grad_u[:, active_sph], cost_u[:, active_sph]
+        proj_g = gu - xh * (xh * gu).sum(-1, keepdims=True)
+        kappa = (xdd - xh * (xh * xdd).sum(-1, keepdims=True)) / (sp * sp)[..., None]
+        # a sphere standing still (start == goal region) gets the plain gradient
+        force = np.where(moving[..., None], sp[..., None] * (proj_g - cu[..., None] * kappa), gu)
+        J = self.kin.point_jacobians(Ti, self.robot.spheres.body[active_sph], X[1:-1, active_sph])
+        grad = np.einsum("nsi,nsij->nj", force, J) * dt + self_grad
+        cost = float((cu * sp).sum() * dt) + self_cost
+        return cost, grad, float(min(slack, self.eps))

@@ -1,0 +1,75 @@
+"""The benchmark's peer: OMPL's RRTConnect plus path simplification (PyPI package ``ompl``),
+checking states through the same FCL Scene as CHOMP.
+
+State validity is ``Scene.in_collision`` with the same clearances the CHOMP planner must meet
+(relaxed at the endpoints the same way), motions are checked every ``motion_step`` rad of
+joint-space distance, and the result is verified with the same dense check as CHOMP's.
+"""
+
+import time
+
+import numpy as np
+
+try:
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+    OMPL_ERROR = None
+except ImportError as exc:          # reported by the benchmark
+    ob = og = ou = None
+    OMPL_ERROR = str(exc)
+
+
+def available():
+    return ob is not None
+
+
+class RRTConnectPeer:
+    def __init__(self, kin, motion_step=0.02, time_limit=5.0, simplify_time=1.0, seed=0):
+        if ob is None:
+            raise RuntimeError(f"the ompl package is not importable: {OMPL_ERROR}")
+        ou.setLogLevel(ou.LOG_WARN if hasattr(ou, "LOG_WARN") else ou.LogLevel.LOG_WARN)
+        if hasattr(ou, "RNG") and hasattr(ou.RNG, "setSeed"):
+            try:
+                ou.RNG.setSeed(int(seed) + 1)
+            except Exception:      # seeding is only allowed once per process
+                pass
+        self.kin = kin
+        self.motion_step = motion_step
+        self.time_limit = time_limit
+        self.simplify_time = simplify_time
+
+    def plan(self, scene, start, goal, thresholds):
+        """(path (M, dof) or None, plan+simplify seconds, validity checks)."""
+        dof = self.kin.dof
+        space = ob.RealVectorStateSpace(dof)
+        bounds = ob.RealVectorBounds(dof)
+        for j in range(dof):
+            bounds.setLow(j, float(self.kin.lower[j]))
+            bounds.setHigh(j, float(self.kin.upper[j]))
+        space.setBounds(bounds)
+        ss = og.SimpleSetup(space)
+        calls = [0]
+
+        def valid(state):
+            calls[0] += 1
+            q = np.array([state[j] for j in range(dof)])
+            return bool(not scene.in_collision(q, *thresholds))
+
+        ss.setStateValidityChecker(valid)
+        si = ss.getSpaceInformation()
+        si.setStateValidityCheckingResolution(self.motion_step / space.getMaximumExtent())
+        s0, s1 = space.allocState(), space.allocState()
+        for j in range(dof):
+            s0[j], s1[j] = float(start[j]), float(goal[j])
+        ss.setStartAndGoalStates(s0, s1)
+        ss.setPlanner(og.RRTConnect(si))
+        t0 = time.perf_counter()
+        solved = ss.solve(self.time_limit)
+        if not solved or not ss.haveExactSolutionPath():
+            return None, time.perf_counter() - t0, calls[0]
+        ss.simplifySolution(self.simplify_time)
+        dt = time.perf_counter() - t0
+        path = ss.getSolutionPath()
+        P = np.array([[path.getState(k)[j] for j in range(dof)] for k in range(path.getStateCount())])
+        return P, dt, calls[0]

@@ -1,0 +1,229 @@
+"""The planner: input checks, CHOMP with restarts and warm starts, dense FCL verification, timing.
+
+    planner = Planner()                        # UR5 of ur5_description, the paper's tabletop
+    result = planner.plan(start, goal, spheres=[(center, radius), ...], boxes=[BoxObstacle, ...],
+                          warm_start=previous_result.trajectory)
+
+``plan`` never raises on bad input: it returns PlanResult(success=False, reason=...) naming the
+cause. A result is a success only after the dense FCL check of the whole trajectory (every
+sample such that no point of the arm moves more than ``verify_resolution`` m between samples) found every clearance met.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import tabletop
+from .chomp import Metric, initial_trajectory, optimize, warm_interior
+from .collision_world import RobotCollision, Scene
+from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, check_box, check_sphere
+from .kinematics import Kinematics
+from .obstacle_cost import ObstacleCost
+from .parameters import ChompParameters
+from .timing import time_parameterize
+
+LIMIT_TOLERANCE = 1e-6     # rad, a start this far outside a limit is clipped, not rejected
+
+
+@dataclass
+class PlanResult:
+    success: bool
+    reason: str
+    trajectory: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))   # (K, dof) rad
+    times: np.ndarray = field(default_factory=lambda: np.zeros(0))             # (K,) s from start
+    velocities: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))   # (K, dof) rad/s
+    min_clearance: float = float("nan")      # m, FCL min over person and static obstacles
+    person_clearance: float = float("nan")   # m, FCL min to the person's spheres (inf: none)
+    static_clearance: float = float("nan")   # m, FCL min to table/objects/boxes
+    self_distance: float = float("nan")      # m, FCL min between arm links
+    iterations: int = 0                      # CHOMP iterations over all attempts
+    attempts: int = 0                        # initialisations tried (1 + restarts)
+    planning_time: float = 0.0               # s
+    warm_started: bool = False
+    joint_names: tuple = ()
+
+    @property
+    def path_length(self):
+        """Joint-space path length (rad, Euclidean over the joints)."""
+        if len(self.trajectory) < 2:
+            return 0.0
+        return float(np.linalg.norm(np.diff(self.trajectory, axis=0), axis=1).sum())
+
+
+def _vector(x, name, dof, joint_names):
+    try:
+        v = np.asarray(x, float).reshape(-1)
+    except (TypeError, ValueError):
+        return None, f"{name} is not a list of numbers: {x!r}"
+    if v.shape != (dof,):
+        return None, f"{name} has {v.size} values, expected {dof} ({', '.join(joint_names)})"
+    bad = [joint_names[i] for i in np.nonzero(~np.isfinite(v))[0]]
+    if bad:
+        return None, f"{name} contains NaN or infinite values at {', '.join(bad)}"
+    return v, None
+
+
+class Planner:
+    """CHOMP planner for the UR5 on the tabletop (or any static boxes given)."""
+
+    def __init__(self, params=None, kinematics=None, static_boxes=None):
+        self.params = (params or ChompParameters()).validate()
+        self.kin = kinematics or Kinematics()
+        self.robot = RobotCollision(self.kin, self.params.sphere_spacing)
+        if static_boxes is None:
+            static_boxes = [BoxObstacle(c, s, name=n, group="static") for n, c, s in tabletop.static_boxes()]
+        self.static_boxes = list(static_boxes)
+        self._metrics = {}
+        self._rng = np.random.default_rng(self.params.seed)
+
+    @property
+    def joint_names(self):
+        return self.kin.joint_names
+
+    def metric(self, n):
+        if n not in self._metrics:
+            self._metrics[n] = Metric(n, self.params.ridge_factor)
+        return self._metrics[n]
+
+    # ------------------------------------------------------------------ scene
+    def build_scene(self, spheres=(), boxes=(), exclude_static=()):
+        """Scene of the static world (minus excluded names) plus person spheres and extra boxes.
+
+        spheres: SphereObstacle or (center, radius); boxes: BoxObstacle or (center, size[, R]).
+        Raises ValueError naming the bad item."""
+        sph = []
+        for i, s in enumerate(spheres):
+            if isinstance(s, SphereObstacle):
+                c, r = check_sphere(s.center, s.radius, s.name)
+                sph.append(SphereObstacle(c, r, s.name, s.group))
+            else:
+                c, r = check_sphere(s[0], s[1], f"spheres[{i}]")
+                sph.append(SphereObstacle(c, r, f"spheres[{i}]", "person"))
+        bx = []
+        known = {b.name for b in self.static_boxes}
+        for n in exclude_static:
+            if n not in known:
+                raise ValueError(f"exclude_static: unknown static object '{n}' (known: {sorted(known)})")
+        for b in self.static_boxes:
+            if b.name not in exclude_static:
+                bx.append(b)
+        for i, b in enumerate(boxes):
+            if isinstance(b, BoxObstacle):
+                c, s, R = check_box(b.center, b.size, b.rotation, b.name)
+                bx.append(BoxObstacle(c, s, R, b.name, b.group))
+            else:
+                R = b[2] if len(b) > 2 else np.eye(3)
+                c, s, R = check_box(b[0], b[1], R, f"boxes[{i}]")
+                bx.append(BoxObstacle(c, s, R, f"boxes[{i}]", "static"))
+        return Scene(self.robot, ObstacleSet(sph, bx))
+
+    def requirements(self, ends):
+        """(person, static, self) clearances a path must keep, given the endpoints' check: the
+        parameters, lowered to just under an endpoint that is already closer than them."""
+        p = self.params
+        return (min(p.min_clearance, 0.999 * ends.person_distance),
+                min(p.static_clearance, 0.999 * ends.static_distance),
+                min(p.self_clearance, 0.999 * ends.self_distance))
+
+    # ------------------------------------------------------------------ plan
+    def plan(self, start, goal, spheres=(), boxes=(), warm_start=None, exclude_static=(),
+             time_limit=None):
+        t0 = time.perf_counter()
+        p = self.params
+        dof = self.kin.dof
+        names = self.kin.joint_names
+
+        def fail(reason, **kw):
+            return PlanResult(False, reason, planning_time=time.perf_counter() - t0,
+                              joint_names=names, **kw)
+
+        q0, err = _vector(start, "start", dof, names)
+        if err:
+            return fail(err)
+        q1, err = _vector(goal, "goal", dof, names)
+        if err:
+            return fail(err)
+        for label, q in (("start", q0), ("goal", q1)):
+            lo = q < self.kin.lower - LIMIT_TOLERANCE
+            hi = q > self.kin.upper + LIMIT_TOLERANCE
+            if np.any(lo | hi):
+                j = int(np.nonzero(lo | hi)[0][0])
+                return fail(f"{label} outside joint limits: {names[j]} = {q[j]:.4f} rad not in "
+                            f"[{self.kin.lower[j]:.4f}, {self.kin.upper[j]:.4f}]"
+                            + (" (goal unreachable)" if label == "goal" else ""))
+        q0 = np.clip(q0, self.kin.lower, self.kin.upper)
+        q1 = np.clip(q1, self.kin.lower, self.kin.upper)
+        try:
+            scene = self.build_scene(spheres, boxes, exclude_static)
+        except ValueError as exc:
+            return fail(f"bad obstacle: {exc}")
+        if warm_start is not None:
+            W = np.asarray(warm_start, float)
+            if W.ndim != 2 or W.shape[1] != dof or len(W) < 2 or not np.all(np.isfinite(W)):
+                return fail(f"warm_start must be a finite (M >= 2, {dof}) array, got shape {W.shape}")
+
+        # endpoints must be collision-free; a start closer than required relaxes the requirement
+        ends = scene.check(np.vstack([q0, q1]))
+        for label, q in (("start", q0), ("goal", q1)):
+            v = scene.check(q, (0.0, 0.0, 0.0))
+            if v.person_distance <= 0:
+                return fail(f"{label} in collision: {v.link} is inside the person's obstacle "
+                            f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m); the obstacle "
+                            f"encloses the {label} configuration" , min_clearance=v.min_distance)
+            if v.static_distance <= 0:
+                return fail(f"{label} in collision: {v.link} penetrates '{v.obstacle}' "
+                            f"(signed distance {v.static_distance:.3f} m)" +
+                            (" (goal unreachable)" if label == "goal" else ""),
+                            min_clearance=v.min_distance)
+            if v.self_distance <= 0:
+                return fail(f"{label} in self-collision (link distance {v.self_distance:.3f} m)")
+        need_person, need_static, need_self = self.requirements(ends)
+
+        person = np.array([o.group != "static" for o in scene.obstacles.items], bool)
+        offsets = np.where(person, need_person, need_static) + p.optimizer_margin
+        cost = ObstacleCost(scene, offsets, need_self,
+                            p.collision_clearance, p.self_collision_weight)
+        cost.set_endpoint_floor(q0, q1)
+        n = p.num_waypoints
+        metric = self.metric(n)
+        limit = p.planning_time_limit if not time_limit else float(time_limit)
+        deadline = t0 + limit
+        base = initial_trajectory(q0, q1, n, p.trajectory_initialization_method)
+        inits = [("warm", warm_interior(warm_start, q0, q1, n))] if warm_start is not None else []
+        inits.append(("straight", base))
+        attempts = 1 + (p.max_recovery_attempts if p.enable_failure_recovery else 0)
+        iterations, best = 0, None
+        thresholds = (need_person, need_static, need_self)
+        for k in range(attempts + len(inits) - 1):
+            if k > 0 and time.perf_counter() > deadline:
+                break
+            if k < len(inits):
+                label, xi = inits[k]
+            else:
+                label = "restart"
+                z = self._rng.standard_normal((n, dof))
+                xi = base + p.restart_noise * (metric.noise_factor @ z)
+                xi = np.clip(xi, self.kin.lower, self.kin.upper)
+            xi, its, clear, slack = optimize(xi, q0, q1, cost, metric, p, self.kin.lower,
+                                             self.kin.upper, deadline)
+            iterations += its
+            if not clear:
+                if best is None or slack > best[0]:
+                    best = (slack, f"attempt {k + 1} ({label}) ended {-slack * 100:.1f} cm short of the clearances")
+                continue
+            traj = np.vstack([q0, xi, q1])
+            v = scene.verify_path(traj, p.verify_resolution, thresholds)
+            if v.person_distance > need_person and v.static_distance > need_static and \
+                    v.self_distance > need_self:
+                times, vel = time_parameterize(traj, p.velocity_scaling * self.kin.max_velocity,
+                                               p.acceleration_limit)
+                return PlanResult(True, "ok", traj, times, vel, v.min_distance, v.person_distance,
+                                  v.static_distance, v.self_distance, iterations, k + 1,
+                                  time.perf_counter() - t0, label == "warm", names)
+            best = (-1.0, f"attempt {k + 1} ({label}) failed the dense FCL check: {v.link} vs "
+                          f"'{v.obstacle}' at {v.min_distance:.3f} m, self {v.self_distance:.3f} m")
+        timed_out = time.perf_counter() > deadline
+        return fail(f"no verified trajectory" + (f" within the planning time limit {limit:.3f} s"
+                                                  if timed_out else f" after {attempts} attempts")
+                    + (f"; best: {best[1]}" if best else ""), iterations=iterations)
