@@ -157,8 +157,9 @@ def decompose(ellipsoid, max_spheres=MAX_SPHERES_DEFAULT):
     local[:, order[0]] = centers2[:, 0] * a
     local[:, order[1]] = centers2[:, 1] * a
     world = np.asarray(ellipsoid.center, float) + local @ np.asarray(ellipsoid.rotation, float).T
-    return SphereSet(centers=world, radii=np.asarray(radii) * a * (1 + _SLACK),
-                     excess_bound=bound * a)
+    # The layout's ellipsoid is at most ~1.5e-12 a larger than this one (ratios rounded up),
+    # inside the 3e-12 margin of the certificate, so bound * a still holds here.
+    return SphereSet(centers=world, radii=np.asarray(radii) * a, excess_bound=bound * a)
 
 
 def union_volume_mc(spheres, samples=400_000, seed=0):
