@@ -82,10 +82,12 @@ def test_bad_dataset_is_a_clear_error(tmp_path, capsys):
     assert "format" in capsys.readouterr().err
 
 
-def test_shipped_model_is_what_train_makes():
+def test_shipped_models_are_what_train_makes():
     ds = load_dataset(DEFAULT_DATA)
     assert default_model_path().is_file()
     assert model_to_text(train(ds, "bayesian_intention")) == default_model_path().read_text()
+    ours = PKG / "models" / "switching_intention.yaml"
+    assert model_to_text(train(ds, "switching_intention")) == ours.read_text()
 
 
 def test_our_model_beats_the_paper_on_default_split_and_with_switches():

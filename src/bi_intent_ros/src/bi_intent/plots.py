@@ -42,8 +42,8 @@ def posterior_png(traj, labels, runs, methods, path):
         for k in range(len(t) - 1):
             if traj.target[k]:
                 j = labels.index(traj.target[k])
-                ax.axvspan(t[k], t[k + 1], ymin=0.93, ymax=1.0, color=COLORS[j % len(COLORS)], lw=0)
-        ax.set_ylim(0, 1.05)
+                ax.axvspan(t[k], t[k + 1], ymin=1.04 / 1.12, ymax=1.0, color=COLORS[j % len(COLORS)], lw=0)
+        ax.set_ylim(0, 1.12)
         ax.set_ylabel("P", fontsize=8)
         ax.set_title(m, fontsize=8, loc="left")
     axes[0].legend(fontsize=7, ncol=len(labels), loc="center right")
