@@ -113,7 +113,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     robot = SimRobot(sim)
 
     def log(ev):
-        if ev.kind == "replan":
+        if ev.kind == "replan" and ev.detail.get("trigger") == "obstacle":
             res.replans += 1
         if ev.kind in ("plan", "replan"):
             res.planning_times.append(ev.detail.get("planning_time", 0.0))
@@ -147,7 +147,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             k = int(np.searchsorted(t_rel, t - person.start, side="right")) - 1
         if k is not None:
             frame = {n: (None if not np.all(np.isfinite(p[k])) else p[k]) for n, p in pts.items()}
-            sim.set_person(frame)
+            sim.set_person(frame, person.target)
         elif person.start + t_rel[-1] < t <= person_done_at:
             pass                                   # stays at the last pose
         elif t > person_done_at and sim.person_present:

@@ -3,7 +3,7 @@
 A plain state machine, no ROS: the node (nodes/executive) and the in-process benchmark
 (hrc_demo.bench) drive the same class through three small ports:
 
-- planner: plan(start, goal, obstacles, ignore, boxes) -> Plan, and valid(path, t_from,
+- planner: plan(start, goal, obstacles, ignore, boxes, warm_start) -> Plan, and valid(path, t_from,
   obstacles) -> bool (is the rest of a path still collision-free?). Only plans the planner verified
   (Plan.success) are ever sent to the robot: the executive never moves along an unchecked path.
 - robot: joint_positions(), follow(path) -> token, hold(), motion_done(), elapsed(),
@@ -84,14 +84,14 @@ class Executive:
         self.obstacle_cause = cause
         if self.path is not None and not self.robot.motion_done():
             if not self.planner.valid(self.path, self.robot.elapsed(), self.obstacles):
-                self._plan_and_go(now, replan=True)
+                self._plan_and_go(now, replan=True, trigger="obstacle")
 
     def tick(self, now, subtask, sequence_finished=False):
         """Advance the state machine. `subtask`: what the task sequence wants done now ("" when
         nothing); `sequence_finished`: nothing is pending any more."""
         if self.holding_for_failure:
             if now >= self.next_retry:
-                self._plan_and_go(now, replan=self.phase not in (IDLE,))
+                self._plan_and_go(now, replan=self.phase not in (IDLE,), trigger="retry")
             return
         holding_object = self.phase in (LIFT, TRANSPORT, LOWER, RELEASE)
         if self.subtask and subtask != self.subtask and not holding_object \
@@ -166,11 +166,17 @@ class Executive:
         self.goal = np.asarray(self._goal_of(phase), dtype=float)
         self._plan_and_go(now, replan=False)
 
-    def _plan_and_go(self, now, replan):
+    def _plan_and_go(self, now, replan, trigger="phase"):
         start = self.robot.joint_positions()
+        # a replan warm-starts from the rest of the motion it repairs
+        warm = None
+        if trigger == "obstacle" and self.path is not None:
+            k = int(np.searchsorted(self.path.times, self.robot.elapsed(), side="right"))
+            rest = self.path.positions[max(k - 1, 0):]
+            warm = np.vstack([start, rest[1:]]) if len(rest) > 1 else None
         ignore = self._ignore() or ([self._last_subtask] if self.phase == LIFT else [])
         boxes = self.poses.carry.get(self.subtask, []) if self.phase in (LIFT, TRANSPORT) else []
-        plan = self.planner.plan(start, self.goal, self.obstacles, ignore, boxes)
+        plan = self.planner.plan(start, self.goal, self.obstacles, ignore, boxes, warm)
         if not plan.success:
             if not self.holding_for_failure:
                 self.robot.hold()
@@ -184,7 +190,8 @@ class Executive:
         token = self.robot.follow(plan.path)
         self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.phase,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
-                   cause=self.obstacle_cause if replan else None, token=token)
+                   trigger=trigger,
+                   cause=self.obstacle_cause if trigger == "obstacle" else None, token=token)
         return True
 
     def _emit(self, now, kind, subtask="", **detail):

@@ -49,9 +49,9 @@ class LibraryPlanner(_Checker):
         super().__init__(planner or Planner())
         self.time_limit = time_limit
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=()):
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
-                              time_limit=self.time_limit)
+                              warm_start=warm_start, time_limit=self.time_limit)
         if not r.success:
             return Plan(False, reason=r.reason, planning_time=r.planning_time)
         return Plan(True, _path_of(r), "ok", r.planning_time, r.min_clearance)
@@ -60,9 +60,10 @@ class LibraryPlanner(_Checker):
 class ServicePlanner(_Checker):
     """The planner_node's PlanTrajectory service for plans, the library for checks.
 
-    The service request has no field for objects to leave out, so a motion whose goal touches
-    an object (the descent to a grasp, the lift) is sent with `ignore` non-empty: those go to
-    the library planner in this process (same code, same checks), the rest to the service."""
+    The service request has no field for objects to leave out nor for a warm start, so a motion
+    whose goal touches an object (the descent to a grasp, the lift) and a replan warm-started
+    from the motion it repairs go to the library planner in this process (same code, same
+    checks); the rest to the service. Without the service, everything is planned in-process."""
 
     def __init__(self, service="/plan_trajectory", time_limit=0.2):
         import rospy
@@ -74,9 +75,10 @@ class ServicePlanner(_Checker):
         self.service = service
         self.local = LibraryPlanner(self.planner, time_limit)
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=()):
-        if ignore:
-            return self.local.plan(start, goal, spheres, ignore, boxes)
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+        if ignore or warm_start is not None:
+            # the request has no field for left-out objects nor for a warm start: in-process
+            return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
         from bi_msgs.msg import Sphere, VirtualObstacle
         from geometry_msgs.msg import Point
         ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
@@ -90,7 +92,7 @@ class ServicePlanner(_Checker):
                 self.rospy.logwarn(f"executive: planner service {self.service} not available: "
                                    "planning in-process with chomp_lite")
                 self._warned = True
-            return self.local.plan(start, goal, spheres, ignore, boxes)
+            return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
         try:
             resp = self.proxy(joint_names=list(self.planner.joint_names),
                               start=list(map(float, start)), goal=list(map(float, goal)),

@@ -9,12 +9,12 @@ ROS episode node and tests feed it the same way. Definitions:
 - min_clearance_m: smallest simulator clearance seen while the person was present.
 - intent_accuracy_pct: per posterior message, predicted target == the ground truth of that
   frame, over frames whose ground truth is not empty.
-- reaction time: for each replan (the executive replanned because an obstacle cut its motion, or
-  moved on because the task sequence dropped its subtask), the ROS time the simulator started
-  following the new trajectory minus the stamp of the keypoints message behind the obstacle or
-  posterior that caused it. The headline figures use the replans caused by the keypoints message
-  that changed the prediction (`reaction_time_*`); all replans are in
-  `reaction_time_all_replans_*`.
+- reaction time: for each replan the executive made because a new obstacle cut its motion, the
+  ROS time the simulator started following the replanned trajectory minus the stamp of the
+  keypoints message that obstacle (and the posterior behind it) was computed from
+  (`reaction_time_*`). `reaction_time_prediction_change_*` keeps the replans whose keypoints
+  message is one that changed the predicted target. Retries after a planner failure are not
+  reactions and are left out.
 """
 import json
 import math
@@ -167,8 +167,8 @@ class EpisodeRecord:
                                         if c.planning_times else None),
             "intent_accuracy_pct": accuracy,
             "intent_frames": len(acc_frames),
-            "reaction_times_ms": [round(r, 2) for r in reactions_change],
-            "reaction_times_all_replans_ms": [round(r, 2) for r in reactions],
+            "reaction_times_ms": [round(r, 2) for r in reactions],
+            "reaction_times_prediction_change_ms": [round(r, 2) for r in reactions_change],
             "duration_s": c.t_end - c.t_start,
         }
 
@@ -178,7 +178,7 @@ class EpisodeRecord:
         clear = [x for c in allc for x in c.clearances]
         plans = [x for c in allc for x in c.planning_times]
         react = [r for s in cases for r in s["reaction_times_ms"]]
-        react_all = [r for s in cases for r in s["reaction_times_all_replans_ms"]]
+        react_change = [r for s in cases for r in s["reaction_times_prediction_change_ms"]]
         frames = [(p, t) for c in allc for p, t in zip(c.predicted, c.truth) if t]
         out = {
             "scenario": self.scenario,
@@ -196,8 +196,8 @@ class EpisodeRecord:
             "reaction_time_median_ms": _pct(react, 50),
             "reaction_time_p99_ms": _pct(react, 99),
             "reaction_time_samples": len(react),
-            "reaction_time_all_replans_median_ms": _pct(react_all, 50),
-            "reaction_time_all_replans_p99_ms": _pct(react_all, 99),
+            "reaction_time_prediction_change_median_ms": _pct(react_change, 50),
+            "reaction_time_prediction_change_samples": len(react_change),
             "wall_time_s": ((self.wall_end or 0) - (self.wall_start or 0)
                             if self.wall_start is not None else None),
             "cases": cases,
@@ -228,8 +228,8 @@ def write_report(summary, outdir, images=()):
              f"Scenario `{summary.get('scenario')}`, seed {summary.get('seed')}.", "",
              "| key | value |", "| --- | --- |"]
     for k in REPORT_KEYS + ("plan_failures", "reaction_time_samples",
-                            "reaction_time_all_replans_median_ms",
-                            "reaction_time_all_replans_p99_ms"):
+                            "reaction_time_prediction_change_median_ms",
+                            "reaction_time_prediction_change_samples"):
         lines.append(f"| {k} | {_fmt(summary.get(k))} |")
     for c in summary.get("cases", []):
         lines += ["", f"## Case `{c['case']}` (person reaches for {c['person_target']})", "",

@@ -6,7 +6,9 @@ index and pinky knuckles) only. The body the simulator needs is built from them:
 - head: a capsule from the chin up through the eyes, radius HEAD_RADIUS, set back from the
   face by FACE_DEPTH along the face's backward normal (the face points lie on its front);
 - shoulder: below the head by NECK_DROP and SHOULDER_HALF_WIDTH to the side of the working
-  hand, along the eye line (right_eye -> left_eye is the person's left);
+  hand; the body faces `facing` (default -x of the base frame: the person stands at the far end
+  of the table facing the robot, chomp_lite.tabletop), not the eye line, since the head turns
+  toward the objects while the shoulders stay;
 - elbow: two-link inverse kinematics from the shoulder to the wrist with the segment lengths
   UPPER_ARM and FOREARM, the elbow bent downward and outward (a natural reaching pose); when the
   wrist is farther than both segments the arm is straight;
@@ -69,10 +71,13 @@ def elbow_position(shoulder, wrist, lateral, upper=UPPER_ARM, fore=FOREARM):
 class PersonModel:
     """Turns keypoints (base frame, dict name -> xyz or None/NaN) into body capsules."""
 
-    def __init__(self, hand="right"):
+    def __init__(self, hand="right", facing=(-1.0, 0.0, 0.0)):
         if hand not in ("right", "left"):
             raise ValueError(f"hand: expected 'right' or 'left', got {hand!r}")
         self.hand = hand
+        f = np.array(facing, dtype=float)
+        f[2] = 0.0
+        self.forward = _unit(f, [-1.0, 0.0, 0.0])
         self._last = {}
 
     def reset(self):
@@ -92,14 +97,8 @@ class PersonModel:
         face = np.mean([L[n] for n in FACE if n in L], axis=0)
         wrist = L["wrist"]
         up = np.array([0.0, 0.0, 1.0])
-        if "left_eye" in L and "right_eye" in L:
-            left = L["left_eye"] - L["right_eye"]
-        else:
-            left = np.array([0.0, 1.0, 0.0])
-        left[2] = 0.0
-        left = _unit(left, [0.0, 1.0, 0.0])
-        # the face looks along forward = left x up (a right-handed body frame: x fwd, y left)
-        forward = np.cross(left, up)
+        forward = self.forward
+        left = np.cross(up, forward)          # body frame x forward, y left, z up
         centre = face - forward * FACE_DEPTH
         chin = L.get("chin", face - 0.08 * up)
         head_a = centre + (chin - face)[2] * up

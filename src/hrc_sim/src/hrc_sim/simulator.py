@@ -204,6 +204,13 @@ class Simulator:
         self._person_holding_offset = None
         for spec in self.layout.objects:
             body = self.objects[spec.name]
+            # undo a pick (collisions off), a park (mass 0) and a release (arm ignored)
+            pb.changeDynamics(body, -1, mass=spec.mass if spec.mass > 0 else 0.2,
+                              physicsClientId=c)
+            pb.setCollisionFilterGroupMask(body, -1, 1, -1, physicsClientId=c)
+            for link in range(-1, pb.getNumJoints(self.robot, physicsClientId=c)):
+                enable = 0 if self._link_names.get(link) in GRIPPER_LINKS else 1
+                pb.setCollisionFilterPair(self.robot, body, link, -1, enable, physicsClientId=c)
             pb.resetBasePositionAndOrientation(body, list(spec.center), [0, 0, 0, 1],
                                                physicsClientId=c)
             pb.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
@@ -293,10 +300,13 @@ class Simulator:
         return name
 
     # ------------------------------------------------------------------ person
-    def set_person(self, points_base):
+    def set_person(self, points_base, target=None):
         """Move the person's capsules to keypoints given in the base frame (dict name ->
         xyz; None/NaN entries unobserved). None: the person left the scene (they take what
-        they hold with them)."""
+        they hold with them). `target`: the object the simulated person is reaching for (the
+        replay's ground truth); only that one is picked up when the hand arrives; "": the
+        person is not reaching for anything (nothing is picked); None: whichever object the
+        hand arrives at."""
         c = self.cid
         caps = None if points_base is None else self.person_model.update(points_base)
         if caps is None:
@@ -320,15 +330,16 @@ class Simulator:
             pb.resetBasePositionAndOrientation(slot["body"], ((cap.a + cap.b) / 2).tolist(),
                                                _quat_z_to(cap.b - cap.a), physicsClientId=c)
         self._person_hand_point = caps[-1].b
-        self._update_person_object()
+        self._update_person_object(target)
 
-    def _update_person_object(self):
+    def _update_person_object(self, target=None):
         c = self.cid
         hand = self._person_hand_point
         wrist = self.person_model.wrist
-        if not self.person_object:
+        if not self.person_object and target != "":
             for name, body in self.objects.items():
-                if name == self.gripper_object or name in self.moved_by_person:
+                if name == self.gripper_object or name in self.moved_by_person or \
+                        (target is not None and name != target):
                     continue
                 spec = self.layout.object(name)
                 p = self.object_position(name)

@@ -1,0 +1,111 @@
+"""hrc-bench: N randomised episodes, each run with the policies bi, reactive and oblivious.
+
+    ./bin/hrc-bench --episodes 30 --seed 0 --json out/bench/hrc_bench.json
+
+In-process, not through ROS: the same libraries the demo's nodes use (bi_intent's filter,
+ur5_virtual_obstacle's obstacle policy and task sequence, chomp_lite's planner, hrc_sim's
+simulator, hrc_demo's executive), the simulator stepping faster than real time and planning
+synchronous (simulated time waits for the planner). Per episode the draw is: the object the
+person goes for, the trajectory of that object from the dataset's test split, and when the
+person starts (uniform in [0, 8] s after the robot starts). All three policies see the same
+draws.
+"""
+import argparse
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+POLICIES = ("bi", "reactive", "oblivious")
+
+
+def summarise(results):
+    clear = [r.min_clearance for r in results if np.isfinite(r.min_clearance)]
+    allc = [c for r in results for c in r.clearances if np.isfinite(c)]
+    times = [r.task_time for r in results if np.isfinite(r.task_time)]
+    return {
+        "episodes": len(results),
+        "collisions": int(sum(r.collisions for r in results)),
+        "episodes_with_collision": int(sum(r.collisions > 0 for r in results)),
+        "min_clearance_m": float(min(clear)) if clear else None,
+        "median_clearance_m": float(np.median(allc)) if allc else None,
+        "median_episode_min_clearance_m": float(np.median(clear)) if clear else None,
+        "redundant_actions": int(sum(r.redundant_actions for r in results)),
+        "task_completed": int(sum(r.task_completed for r in results)),
+        "task_time_median_s": float(np.median(times)) if times else None,
+        "task_time_max_s": float(max(times)) if times else None,
+        "replans": int(sum(r.replans for r in results)),
+        "plan_failures": int(sum(r.plan_failures for r in results)),
+        "planning_time_median_ms": (1000 * float(np.median([p for r in results for p in r.planning_times]))
+                                    if any(r.planning_times for r in results) else None),
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="hrc-bench", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--episodes", type=int, default=30)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", default="out/bench/hrc_bench.json")
+    ap.add_argument("--dataset", default=None, help="mrl-1 dataset (default: the shipped one)")
+    ap.add_argument("--policies", default=",".join(POLICIES))
+    args = ap.parse_args(argv)
+    from bi_intent.dataset import load_dataset
+    from bi_intent.model_io import load_model
+    from hrc_sim.layout import demo_layout
+    from hrc_sim.simulator import Simulator
+    from hrc_demo.episode import PersonPlan, run_episode
+    from hrc_demo.planning import LibraryPlanner
+    from hrc_demo.poses import task_poses
+    root = pathlib.Path(__file__).resolve().parents[4]
+    ds = load_dataset(args.dataset or root / "src/bi_intent_ros/data/mrl1_default")
+    model = load_model()
+    policies = [p for p in args.policies.split(",") if p]
+    bad = [p for p in policies if p not in POLICIES]
+    if bad:
+        ap.error(f"--policies: unknown {bad} (known: {', '.join(POLICIES)})")
+    rng = np.random.default_rng(args.seed)
+    test = list(ds.splits["test"])
+    draws = []
+    for _ in range(args.episodes):
+        tid = str(rng.choice(test))
+        draws.append(PersonPlan(tid, ds.trajectories[tid].main_target(), float(rng.uniform(0.0, 8.0))))
+    sim = Simulator(demo_layout())
+    planner = LibraryPlanner(time_limit=1.5)
+    poses = task_poses()
+    results = {p: [] for p in policies}
+    t0 = time.time()
+    for i, person in enumerate(draws):
+        for p in policies:
+            r = run_episode(p, person, ds, model, sim, planner, poses)
+            results[p].append(r)
+        print(f"episode {i + 1}/{len(draws)} {person.trajectory} start {person.start:.1f} s: " +
+              ", ".join(f"{p} coll {results[p][-1].collisions} clr {results[p][-1].min_clearance:.3f} "
+                        f"red {results[p][-1].redundant_actions}" for p in policies), flush=True)
+    table = {p: summarise(results[p]) for p in policies}
+    out = {"episodes": args.episodes, "seed": args.seed, "wall_time_s": time.time() - t0,
+           "mode": "in-process (no ROS), simulator faster than real time", "policies": table,
+           "episodes_detail": [{"trajectory": d.trajectory, "target": d.target, "start": d.start,
+                                **{p: {"collisions": results[p][k].collisions,
+                                       "min_clearance": results[p][k].min_clearance,
+                                       "redundant": results[p][k].redundant_actions,
+                                       "task_time": results[p][k].task_time,
+                                       "completed": results[p][k].task_completed}
+                                   for p in policies}} for k, d in enumerate(draws)]}
+    path = pathlib.Path(args.json)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=2, default=float) + "\n")
+    keys = ["collisions", "episodes_with_collision", "min_clearance_m", "median_clearance_m",
+            "redundant_actions", "task_completed", "task_time_median_s"]
+    print("| policy | " + " | ".join(keys) + " |")
+    print("|" + " --- |" * (len(keys) + 1))
+    for p in policies:
+        row = [table[p][k] for k in keys]
+        print(f"| {p} | " + " | ".join(f"{v:.3f}" if isinstance(v, float) else str(v) for v in row) + " |")
+    print(f"wrote {path} ({out['wall_time_s']:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
