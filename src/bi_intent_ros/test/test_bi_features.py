@@ -155,3 +155,24 @@ def test_angles_small_and_large_paths_agree():
 def test_quaternion_convention_is_xyzw():
     R = quat_xyzw_to_matrix([0, 0, math.sin(math.pi / 4), math.cos(math.pi / 4)])   # 90 deg about z
     np.testing.assert_allclose(R @ [1, 0, 0], [0, 1, 0], atol=1e-12)
+
+
+def test_update_survives_odd_input():
+    """A node feeds whatever arrives: odd points and times give unobserved modalities, not errors."""
+    from bi_intent.filter import IntentFilter
+    from bi_intent.model_io import load_model
+    filt = IntentFilter(load_model(), SCENE.objects, SCENE.camera)
+    good = dict(face_points((-1, 0, -0.6)), **hand(20))
+    cases = [
+        {n: np.array([0.5, 0.0, 0.3]) for n in good},            # every point the same
+        {n: [1.0, 2.0] for n in good},                            # 2-vectors
+        {n: "x" for n in good},
+        {},
+        dict(good, wrist=np.array([np.inf, 0, 0])),
+    ]
+    for k, pts in enumerate(cases):
+        post = filt.update(1.0 - 0.1 * k, pts, SCENE.base_T_camera)        # time going backwards too
+        assert abs(post.probabilities.sum() - 1) < 1e-9
+    post = filt.update(2.0, good, None)                                     # no transform: 3-D fit
+    ev = {e.modality: e for e in post.evidence}
+    assert ev["head"].observed and ev["hand_orientation"].observed

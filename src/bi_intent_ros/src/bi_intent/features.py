@@ -111,6 +111,9 @@ class HeadPose:
         """face: list of 6 (x,y,z) base-frame tuples in FACE_POINTS order -> unit 3-tuple or None."""
         pts = self._pts
         pts[:] = face
+        span = pts.max(axis=0) - pts.min(axis=0)
+        if span[0] * span[0] + span[1] * span[1] + span[2] * span[2] < 1e-4:   # < 1 cm: not a face
+            return None
         if self.uses_pnp(base_T_camera):
             if self._T is not base_T_camera:
                 self._T = base_T_camera
@@ -122,7 +125,10 @@ class HeadPose:
             img = self._img
             img[:, 0] = self.K[0, 0] * pc[:, 0] / pc[:, 2] + self.K[0, 2]
             img[:, 1] = self.K[1, 1] * pc[:, 1] / pc[:, 2] + self.K[1, 2]
-            ok, rvec, _ = cv2.solvePnP(FACE_MODEL_ARRAY, img, self.K, None, flags=cv2.SOLVEPNP_SQPNP)
+            try:
+                ok, rvec, _ = cv2.solvePnP(FACE_MODEL_ARRAY, img, self.K, None, flags=cv2.SOLVEPNP_SQPNP)
+            except cv2.error:
+                return None
             if not ok:
                 return None
             R, _ = cv2.Rodrigues(rvec)
@@ -131,7 +137,9 @@ class HeadPose:
             R = kabsch_rotation(FACE_MODEL_ARRAY, pts)
             d = R[:, 2]
         n = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-        return (d[0] / n, d[1] / n, d[2] / n)
+        if not n > 0 or n != n:
+            return None
+        return (float(d[0] / n), float(d[1] / n), float(d[2] / n))
 
 
 def angles_to(origin, vec, positions, positions_np=None):
