@@ -70,7 +70,7 @@ def main(argv=None):
     draws = []
     for _ in range(args.episodes):
         tid = str(rng.choice(test))
-        draws.append(PersonPlan(tid, ds.trajectories[tid].main_target(), float(rng.uniform(0.0, 8.0))))
+        draws.append(PersonPlan(tid, ds.trajectories[tid].main_target, float(rng.uniform(0.0, 8.0))))
     sim = Simulator(demo_layout())
     planner = LibraryPlanner(time_limit=1.5)
     poses = task_poses()

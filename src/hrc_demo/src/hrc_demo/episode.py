@@ -22,6 +22,7 @@ from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy
 from ur5_virtual_obstacle.tasks import TaskSequence
 
 from hrc_demo.executive import DESCEND, Executive
+from hrc_demo.scenario import reach_start
 
 POLICIES = ("bi", "reactive", "oblivious")
 
@@ -100,8 +101,10 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     scene = dataset.scene
     traj = dataset.trajectories[person.trajectory]
     T = scene.base_T_camera
-    pts = {n: apply_T(T, traj.points[n]) for n in traj.points}
-    t_rel = traj.t - traj.t[0]
+    k0 = reach_start(dataset, person.trajectory)
+    pts = {n: apply_T(T, traj.points[n][k0:]) for n in traj.points}
+    t_rel = traj.t[k0:] - traj.t[k0]
+    targets_k = list(traj.target)[k0:]
     fps = scene.fps
     sim.reset(np.asarray(poses.home, float))
     res = EpisodeResult(policy, person)
@@ -161,9 +164,9 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
         if k is not None:
             wrist = frame.get("wrist")
             post = filt.update(float(t), frame, T)
-            if traj.target[k]:
+            if targets_k[k]:
                 res.accuracy_frames += 1
-                res.accuracy_hits += int(post.predicted == traj.target[k])
+                res.accuracy_hits += int(post.predicted == targets_k[k])
             res.predictions.append((round(t, 3), post.predicted, round(post.predicted_probability, 2)))
         # obstacles and task adaptation by policy
         spheres = []

@@ -14,6 +14,24 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def reach_start(dataset, trajectory, margin=0.08):
+    """First frame of the reach proper: some test trajectories begin with the hand still at the
+    object the person held before (the paper's "from the milk straight on to the cereal"); a
+    replay that began there would be read as the person grasping that object (task_node's
+    "grasped": wrist within 0.08 m of its box). The replay starts at the first frame after which
+    the wrist stays farther than `margin` from every other object's box."""
+    from bi_intent.transforms import apply
+    from ur5_virtual_obstacle.tasks import distance_to_box
+    traj = dataset.trajectories[trajectory]
+    target = traj.main_target
+    w = apply(dataset.scene.base_T_camera, traj.points["wrist"])
+    others = [o for o in dataset.scene.objects if o.name != target]
+    near = [bool(np.all(np.isfinite(p)) and min(distance_to_box(p, o.position, o.size)
+                                                 for o in others) <= margin) for p in w]
+    last = max([k for k, n in enumerate(near) if n], default=-1)
+    return last + 1
+
+
 @dataclass
 class Case:
     name: str
@@ -28,9 +46,9 @@ class Case:
 # model mispredicts some test trajectories, e.g. milk_06 stays "banana" throughout)
 SCENARIOS = {
     "paper": [Case("1_banana", "banana", "banana_07", "grasped:milk", 0.2),
-              Case("2_milk", "milk", "milk_08", "started:milk", 0.3)],
+              Case("2_milk", "milk", "milk_07", "started:milk", 0.3)],
     "banana": [Case("1_banana", "banana", "banana_07", "grasped:milk", 0.2)],
-    "milk": [Case("2_milk", "milk", "milk_08", "started:milk", 0.3)],
+    "milk": [Case("2_milk", "milk", "milk_07", "started:milk", 0.3)],
 }
 
 
@@ -44,7 +62,7 @@ def scenario_cases(name, dataset=None, seed=0):
         rng = np.random.default_rng(seed)
         for c in cases:
             ids = [i for i in dataset.splits["test"]
-                   if dataset.trajectories[i].main_target() == c.target]
+                   if dataset.trajectories[i].main_target == c.target]
             if ids:
                 c.trajectory = str(rng.choice(ids))
     return cases
