@@ -74,6 +74,7 @@ class Executive:
         self.events = []
         self.finished = False
         self._last_subtask = ""
+        self._next_trigger = "phase"
         self.closed = set()             # subtasks done or failed: never started again
 
     # ------------------------------------------------------------------ inputs
@@ -99,6 +100,7 @@ class Executive:
             self._emit(now, "abandoned", self.subtask)
             self.report("abandoned", self.subtask)
             self.subtask, self.phase = "", IDLE
+            self._next_trigger = "abandon"        # the next motion is the task adaptation's
         if self.phase in (IDLE, HOME) and subtask and subtask in self.poses.grasp \
                 and subtask not in self.closed:
             self.subtask = subtask
@@ -167,6 +169,9 @@ class Executive:
         self._plan_and_go(now, replan=False)
 
     def _plan_and_go(self, now, replan, trigger="phase"):
+        if trigger == "phase" and self._next_trigger != "phase":
+            trigger, replan = self._next_trigger, True
+        self._next_trigger = "phase"
         start = self.robot.joint_positions()
         # a replan warm-starts from the rest of the motion it repairs
         warm = None
@@ -192,6 +197,7 @@ class Executive:
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
                    trigger=trigger,
                    cause=self.obstacle_cause if trigger == "obstacle" else None, token=token)
+
         return True
 
     def _emit(self, now, kind, subtask="", **detail):

@@ -9,10 +9,12 @@ ROS episode node and tests feed it the same way. Definitions:
 - min_clearance_m: smallest simulator clearance seen while the person was present.
 - intent_accuracy_pct: per posterior message, predicted target == the ground truth of that
   frame, over frames whose ground truth is not empty.
-- reaction time: for each replan the executive made because a new obstacle cut its motion, the
-  ROS time the simulator started following the replanned trajectory minus the stamp of the
-  keypoints message that obstacle (and the posterior behind it) was computed from
-  (`reaction_time_*`). `reaction_time_prediction_change_*` keeps the replans whose keypoints
+- replans: the executive's new motions caused by the person: a new obstacle cut the motion in
+  progress (the stamp of its keypoints message is the cause), or the task sequence dropped the
+  subtask being executed (task adaptation: the cause is the keypoints stamp of the last
+  posterior the recorder saw before task_node's state change, the posterior that made it).
+- reaction time: per replan, the ROS time the simulator started following the new trajectory
+  minus its cause stamp (`reaction_time_*`). `reaction_time_prediction_change_*` keeps the replans whose keypoints
   message is one that changed the predicted target. Retries after a planner failure are not
   reactions and are left out.
 """
