@@ -262,3 +262,30 @@ def test_model_file_of_another_version_or_format(tmp_path):
     p.write_text("[1, 2")
     with pytest.raises(ModelFileError, match="not valid YAML"):
         load_model(p)
+
+
+def test_bn_counting_uses_partial_frames_as_expected_counts():
+    objs = objects(3)
+    names = [o.name for o in objs]
+    rng = np.random.default_rng(5)
+    complete = [frame(3, head=int(rng.integers(3)), state=int(rng.integers(3)), vel=int(rng.integers(3)), rng=rng)
+                for _ in range(60)]
+    labels = [names[int(rng.integers(3))] for _ in complete]
+    plain = DiscreteBN.fit("bayesian_intention", MODALITIES, names, [(complete, labels)])
+    want = np.zeros((3, 3, 3, 3))
+    for f, y in zip(complete, labels):
+        want[(names.index(y),) + discrete_codes(f)] += 1
+    np.testing.assert_array_equal(plain.counts, want)            # complete frames: plain counting
+    partial = [frame(3, head=int(rng.integers(3)), state=None, vel=None, rng=rng) for _ in range(40)]
+    nothing = [frame(3) for _ in range(10)]
+    plabels = [names[int(rng.integers(3))] for _ in partial]
+    em = DiscreteBN.fit("bayesian_intention", MODALITIES, names,
+                        [(complete, labels), (partial, plabels), (nothing, ["obj0"] * 10)])
+    per_t = em.counts.sum(axis=(1, 2, 3))
+    for i, nm in enumerate(names):                               # every informative frame counts once
+        assert per_t[i] == pytest.approx(labels.count(nm) + plabels.count(nm))
+    heads = em.counts.sum(axis=(2, 3))                           # and the observed parent keeps its value
+    for i, nm in enumerate(names):
+        for h in range(3):
+            n_h = sum(1 for f, y in zip(complete + partial, labels + plabels) if y == nm and discrete_codes(f)[0] == h)
+            assert heads[i, h] == pytest.approx(n_h)

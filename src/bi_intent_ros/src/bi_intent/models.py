@@ -4,7 +4,7 @@
 - DiscreteBN: the paper's network (section III-B). Each modality gives a discrete parent node
   T(M): head -> argmin_i theta_i, hand -> hand state, velocity -> argmin_i beta_i. The joint
   table N(T, T(head), T(hand), T(velocity)) is counted on the train split with additive smoothing
-  `alpha`; the likelihood of the observed parents is P(obs | T) = sum over unobserved parents of
+  `alpha` (frames with unobserved parents as expected counts, EM); the likelihood of the observed parents is P(obs | T) = sum over unobserved parents of
   N / sum of N(T, .) (unobserved parents are marginalised); the prior is the previous posterior.
   Tied to the objects it was trained on (any subset of them can be bound).
 - SwitchingModel (switching_intention, ours): per-object evidence in 10-degree angle bins (not
@@ -91,29 +91,47 @@ class DiscreteBN:
             raise ValueError(f"counts: shape {self.counts.shape}, expected {want} for {n} objects and {self.modalities}")
 
     @classmethod
-    def fit(cls, name, modalities, objects, sequences, alpha=1.0, feature_params=None):
-        """sequences: iterable of (frames, labels); counts frames whose used parents are all observed."""
+    def fit(cls, name, modalities, objects, sequences, alpha=1.0, feature_params=None, em_iterations=200):
+        """Count the joint table on the labelled frames of `sequences` ((frames, labels) pairs).
+        A frame whose used parents are only partly observed still counts: its count is spread
+        over the values of its unobserved parents in proportion to the current table (EM for
+        missing data; complete frames are plain counts), so e.g. the hand-at-rest frames, where
+        velocity is unobserved, shape P(head, hand | T) too. Frames with no used parent observed
+        carry no information about the table and are skipped."""
         modalities = parse_modalities(modalities)
         index = {o: i for i, o in enumerate(objects)}
         n = len(objects)
         shape = (n, n if "head" in modalities else 1, N_STATES if "hand" in modalities else 1,
                  n if "velocity" in modalities else 1)
-        counts = np.zeros(shape)
+        groups = {}
         for frames, labels in sequences:
             for f, y in zip(frames, labels):
                 if not y:
                     continue
-                h, o, v = discrete_codes(f)
-                cell = [index[y]]
-                for m, c in zip(MODALITIES, (h, o, v)):
-                    if m in modalities:
-                        if c < 0:
-                            break
-                        cell.append(c)
-                    else:
-                        cell.append(0)
-                else:
-                    counts[tuple(cell)] += 1
+                codes = [c if m in modalities else 0 for m, c in zip(MODALITIES, discrete_codes(f))]
+                if all(c < 0 for m, c in zip(MODALITIES, codes) if m in modalities):
+                    continue
+                key = (index[y],) + tuple(codes)
+                groups[key] = groups.get(key, 0) + 1
+        complete = np.zeros(shape)
+        partial = []
+        for key, cnt in sorted(groups.items()):
+            if min(key[1:]) >= 0:
+                complete[key] += cnt
+            else:
+                sl = (key[0],) + tuple(slice(None) if c < 0 else c for c in key[1:])
+                partial.append((sl, cnt))
+        counts = complete.copy()
+        for _ in range(em_iterations if partial else 0):
+            theta = counts + alpha                          # the table the smoothed CPT uses
+            new = complete.copy()
+            for sl, cnt in partial:
+                w = theta[sl]
+                new[sl] += cnt * w / w.sum()
+            done = np.abs(new - counts).max() < 1e-10
+            counts = new
+            if done:
+                break
         return cls(name, modalities, objects, counts, alpha, feature_params)
 
     def to_dict(self):
