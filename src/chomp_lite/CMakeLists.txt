@@ -3,3 +3,6 @@ project(chomp_lite)
 find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
+catkin_install_python(PROGRAMS nodes/planner_node
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -10,4 +10,8 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>ur5_description</exec_depend>
+  <exec_depend>ur5_virtual_obstacle</exec_depend>  <!-- ellipsoid spheres of the bench scenarios -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <test_depend>rostest</test_depend>
 </package>

@@ -124,7 +124,8 @@ def run_scenario(planner, sc, repeats, peer=None):
             "time_ms_median": med, "time_ms_p90": p90,
             "path_length_rad": float(np.median(pl)) if pl else float("nan"),
             "min_clearance_m": float(np.median(pc)) if pc else float("nan"),
-            "validity_checks_median": float(np.median(pcalls)),
+            "state_checks_median": float(np.median([c[0] for c in pcalls])),
+            "motion_checks_median": float(np.median([c[1] for c in pcalls])),
         }
     return rec
 
@@ -228,7 +229,7 @@ def main(argv=None):
     peer = None
     if not args.no_peer:
         if peer_mod.available():
-            peer = peer_mod.RRTConnectPeer(planner.kin, motion_step=0.02, seed=params.seed)
+            peer = peer_mod.RRTConnectPeer(planner.kin, resolution=params.verify_resolution, seed=params.seed)
         else:
             print(f"chomp-bench: peer skipped, ompl not importable ({peer_mod.OMPL_ERROR})", file=sys.stderr)
     planner.plan(scs[0].start, scs[0].goal)        # warm caches (invariant pairs, metric)

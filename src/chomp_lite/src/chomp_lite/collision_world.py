@@ -216,20 +216,23 @@ class Scene:
 
     # ------------------------------------------------------------ lower bounds (numpy)
     def env_bounds(self, T, cutoff):
-        """Lower bounds (N, P, O) of primitive-obstacle distances; refined below ``cutoff``."""
+        """Lower bounds (N, P, O) of primitive-obstacle distances, and which are refined (the
+        coarse bounding-sphere bound is refined with the body spheres below ``cutoff``)."""
         r = self.robot
         Pc = r.kin.points(T, r.prim_body, r.prim_center)                # (N, P, 3)
         d, _ = self.obstacles.point_distance(Pc, grad=False)
         lb = np.where(self.search_mask[None], d - r.prim_rho[None, :, None], np.inf)
+        refined = ~np.isfinite(lb)
         n, p, o = np.nonzero(lb < cutoff)
         if len(n):
             lb[n, p, o] = np.maximum(lb[n, p, o], self.fine_env(T, n, p, o))
-        return lb
+            refined[n, p, o] = True
+        return lb, refined
 
     def fine_env(self, T, n, p, o):
         """Body-sphere bound of the (sample, primitive, obstacle) triples."""
         r = self.robot
-        sph = r.prim_sph[p]                                             # (M, k)
+        sph = r.prim_sph[p]                                            # (M, k)
         Tb = T[n, r.prim_body[p]]                                       # (M, 4, 4)
         x = np.einsum("mij,mkj->mki", Tb[:, :3, :3], r.spheres.local[sph]) + Tb[:, None, :3, 3]
         d, _ = self.obstacles.pair_distance(x, o)
@@ -248,34 +251,51 @@ class Scene:
 
     # ------------------------------------------------------------ exact queries (FCL)
     @staticmethod
-    def _branch_and_bound(lb, exact, threshold, tolerance):
+    def _branch_and_bound(lb, exact, threshold, tolerance, refine=None, refined=None):
         """min of exact(flat index) over lb's entries, pruned by the bounds.
 
         Every entry with a bound below ``threshold`` is evaluated until one is found below it;
-        beyond that the search stops once the bound is within ``tolerance`` of the best."""
-        flat = lb.reshape(-1)
+        beyond that the search stops once the bound is within ``tolerance`` of the best.
+        ``refine(flat indices) -> tighter bounds`` is applied (in batches) to an entry whose
+        bound is still coarse (``refined`` False) before it may be evaluated exactly."""
+        flat = np.array(lb, float).reshape(-1)
         best, arg, calls = np.inf, -1, 0
         if flat.size == 0:
             return best, arg, calls
-        order = np.flatnonzero(np.isfinite(flat))
-        if not len(order):
-            return best, arg, calls
-        first = int(order[np.argmin(flat[order])])
-        best, arg, calls = exact(first), first, 1
-        if best < threshold:
-            return best, arg, calls
-        cand = np.flatnonzero(flat < best)
-        for f in cand[np.argsort(flat[cand], kind="stable")]:
-            if flat[f] >= best - tolerance and flat[f] >= threshold:
+        done = np.ones(flat.size, bool) if refined is None else np.array(refined).reshape(-1)
+        evaluated = np.zeros(flat.size, bool)
+        while True:
+            if np.isfinite(best):
+                cand = np.flatnonzero((flat < best) & ~evaluated)
+                cand = cand[np.argsort(flat[cand], kind="stable")]
+            else:   # nothing evaluated yet: only the smallest bound matters
+                f = int(np.argmin(np.where(evaluated, np.inf, flat)))
+                cand = np.array([f]) if np.isfinite(flat[f]) else np.zeros(0, int)
+            if not len(cand):
                 break
-            if f == first:
-                continue
-            d = exact(int(f))
-            calls += 1
-            if d < best:
-                best, arg = d, int(f)
-                if best < threshold:
+            restart = False
+            for f in cand:
+                if flat[f] >= best - tolerance and flat[f] >= threshold:
+                    return best, arg, calls
+                if not done[f]:
+                    hi = best if np.isfinite(best) else flat[f] + REFINE_CUTOFF
+                    batch = np.flatnonzero(~done & (flat < hi))
+                    flat[batch] = np.maximum(flat[batch], refine(batch))
+                    done[batch] = True
+                    restart = True
                     break
+                d = exact(int(f))
+                evaluated[f] = True
+                calls += 1
+                if d < best:
+                    best, arg = d, int(f)
+                    if best < threshold:
+                        return best, arg, calls
+                    if not np.isfinite(flat[cand]).all() or len(cand) == 1:
+                        restart = True
+                        break
+            if not restart:
+                break
         return best, arg, calls
 
     def check(self, Q, thresholds=(-np.inf, -np.inf, -np.inf), tolerance=0.002):
@@ -303,10 +323,19 @@ class Scene:
             return r.fcl_distance(r.prim_obj[p], self.env_obj[o])
 
         calls, out = 0, {}
-        lb = self.env_bounds(T, cutoff) if O else np.full((len(Q), P, 0), np.inf)
+        if O:
+            lb, refined = self.env_bounds(T, cutoff)
+        else:
+            lb, refined = np.full((len(Q), P, 0), np.inf), np.ones((len(Q), P, 0), bool)
+
+        def refine(flat_idx):
+            n, rest = np.divmod(flat_idx, P * O)
+            p, o = np.divmod(rest, O)
+            return self.fine_env(T, n, p, o)
+
         for group, thr, mask in (("person", tp, ~self.static), ("static", ts, self.static)):
             glb = np.where(mask[None, None, :], lb, np.inf)
-            best, arg, c = self._branch_and_bound(glb, env_exact, thr, tolerance)
+            best, arg, c = self._branch_and_bound(glb, env_exact, thr, tolerance, refine, refined)
             const = np.where(mask[None, :], self.env_const, np.nan)
             if np.any(~np.isnan(const)) and np.nanmin(const) < best:
                 p, o = np.unravel_index(np.nanargmin(const), const.shape)

@@ -15,22 +15,16 @@ UR5_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
               "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
 
 
+def _skew(v):
+    x, y, z = v
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
 def _axis_rotation(axis, angle):
-    """Rotation matrices (..., 3, 3) about a fixed unit axis by angles (...)."""
-    x, y, z = axis
-    c, s = np.cos(angle), np.sin(angle)
-    C = 1.0 - c
-    R = np.empty(np.shape(angle) + (3, 3))
-    R[..., 0, 0] = c + x * x * C
-    R[..., 0, 1] = x * y * C - z * s
-    R[..., 0, 2] = x * z * C + y * s
-    R[..., 1, 0] = y * x * C + z * s
-    R[..., 1, 1] = c + y * y * C
-    R[..., 1, 2] = y * z * C - x * s
-    R[..., 2, 0] = z * x * C - y * s
-    R[..., 2, 1] = z * y * C + x * s
-    R[..., 2, 2] = c + z * z * C
-    return R
+    """Rotation matrices (..., 3, 3) about a fixed unit axis by angles (...) (Rodrigues)."""
+    K = _skew(axis)
+    angle = np.asarray(angle, float)[..., None, None]
+    return np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K)
 
 
 def _joint_motion(joint, value):
@@ -104,6 +98,10 @@ class Kinematics:
             if self.parent_body[k] != k:
                 raise UrdfError(f"{m.path}: arm joints are not a serial chain in the order {self.joint_names}")
         self.n_bodies = n + 1
+        K = np.array([_skew(a) for a in self.axes])
+        self._pre_I = self.pre[:, :3, :3].copy()
+        self._pre_K = self._pre_I @ K
+        self._pre_K2 = self._pre_I @ K @ K
         self.body_links = [[ln for ln, b in self.link_body.items() if b == i] for i in range(self.n_bodies)]
 
     @property
@@ -119,9 +117,12 @@ class Kinematics:
         T[..., 0, :, :] = np.eye(4)
         M = np.zeros(lead + (4, 4))
         M[..., 3, 3] = 1.0
+        s, c = np.sin(q)[..., None, None], np.cos(q)[..., None, None]
         for k in range(self.dof):
-            M[..., :3, :3] = _axis_rotation(self.axes[k], q[..., k])
-            T[..., k + 1, :, :] = T[..., k, :, :] @ self.pre[k] @ M
+            # pre[k] @ Rot(axis_k, q_k), with Rot = I + s K + (1 - c) K^2 expanded
+            M[..., :3, :3] = self._pre_I[k] + s[..., k, :, :] * self._pre_K[k] + (1.0 - c[..., k, :, :]) * self._pre_K2[k]
+            M[..., :3, 3] = self.pre[k, :3, 3]
+            T[..., k + 1, :, :] = T[..., k, :, :] @ M
         return T
 
     def joint_frames(self, T):

@@ -2,8 +2,10 @@
 checking states through the same FCL Scene as CHOMP.
 
 State validity is ``Scene.in_collision`` with the same clearances the CHOMP planner must meet
-(relaxed at the endpoints the same way), motions are checked every ``motion_step`` rad of
-joint-space distance, and the result is verified with the same dense check as CHOMP's.
+(relaxed at the endpoints the same way). Motions are checked by a MotionValidator that runs
+the same batched dense check CHOMP's verification uses (samples such that no arm point moves
+more than ``resolution`` m), which is much faster from Python than OMPL's default of one
+callback per intermediate state. The benchmark verifies the final path again.
 """
 
 import time
@@ -24,8 +26,21 @@ def available():
     return ob is not None
 
 
+def _motion_validator(si, scene, dof, resolution, thresholds, counter):
+    class DenseMotionValidator(ob.MotionValidator):
+        def checkMotion(self, s1, s2, *rest):
+            counter[1] += 1
+            a = np.array([s1[j] for j in range(dof)])
+            b = np.array([s2[j] for j in range(dof)])
+            Q = scene.robot.dense_path(np.vstack([a, b]), resolution)
+            v = scene.check(Q, thresholds)
+            return bool(v.person_distance > thresholds[0] and v.static_distance > thresholds[1]
+                        and v.self_distance > thresholds[2])
+    return DenseMotionValidator(si)
+
+
 class RRTConnectPeer:
-    def __init__(self, kin, motion_step=0.02, time_limit=5.0, simplify_time=1.0, seed=0):
+    def __init__(self, kin, resolution=0.01, time_limit=5.0, simplify_time=0.5, seed=0):
         if ob is None:
             raise RuntimeError(f"the ompl package is not importable: {OMPL_ERROR}")
         ou.setLogLevel(ou.LOG_WARN if hasattr(ou, "LOG_WARN") else ou.LogLevel.LOG_WARN)
@@ -35,12 +50,12 @@ class RRTConnectPeer:
             except Exception:      # seeding is only allowed once per process
                 pass
         self.kin = kin
-        self.motion_step = motion_step
+        self.resolution = resolution
         self.time_limit = time_limit
         self.simplify_time = simplify_time
 
     def plan(self, scene, start, goal, thresholds):
-        """(path (M, dof) or None, plan+simplify seconds, validity checks)."""
+        """(path (M, dof) or None, plan+simplify seconds, (state checks, motion checks))."""
         dof = self.kin.dof
         space = ob.RealVectorStateSpace(dof)
         bounds = ob.RealVectorBounds(dof)
@@ -49,7 +64,7 @@ class RRTConnectPeer:
             bounds.setHigh(j, float(self.kin.upper[j]))
         space.setBounds(bounds)
         ss = og.SimpleSetup(space)
-        calls = [0]
+        calls = [0, 0]
 
         def valid(state):
             calls[0] += 1
@@ -58,7 +73,8 @@ class RRTConnectPeer:
 
         ss.setStateValidityChecker(valid)
         si = ss.getSpaceInformation()
-        si.setStateValidityCheckingResolution(self.motion_step / space.getMaximumExtent())
+        mv = _motion_validator(si, scene, dof, self.resolution, thresholds, calls)
+        si.setMotionValidator(mv)
         s0, s1 = space.allocState(), space.allocState()
         for j in range(dof):
             s0[j], s1[j] = float(start[j]), float(goal[j])
@@ -67,9 +83,9 @@ class RRTConnectPeer:
         t0 = time.perf_counter()
         solved = ss.solve(self.time_limit)
         if not solved or not ss.haveExactSolutionPath():
-            return None, time.perf_counter() - t0, calls[0]
+            return None, time.perf_counter() - t0, tuple(calls)
         ss.simplifySolution(self.simplify_time)
         dt = time.perf_counter() - t0
         path = ss.getSolutionPath()
         P = np.array([[path.getState(k)[j] for j in range(dof)] for k in range(path.getStateCount())])
-        return P, dt, calls[0]
+        return P, dt, tuple(calls)

@@ -1,0 +1,27 @@
+# Parameters of chomp_lite's planner_node (loaded into its private namespace). Key names follow
+# MoveIt's chomp_planning.yaml where the concept is the same; defaults live in
+# chomp_lite/parameters.py (ChompParameters) and are repeated here for reference.
+planning_time_limit: 0.5              # s, whole request incl. restarts and verification
+max_iterations: 80                    # per attempt
+max_iterations_after_collision_free: 2
+smoothness_cost_weight: 1.0
+obstacle_cost_weight: 4.0
+learning_rate: 0.25
+ridge_factor: 0.0
+joint_update_limit: 0.15              # rad per iteration
+collision_clearance: 0.07             # m, hinge width of the obstacle cost
+trajectory_initialization_method: linear   # linear | quintic-spline
+enable_failure_recovery: true         # random restarts
+max_recovery_attempts: 6
+num_waypoints: 24
+min_clearance: 0.03                   # m, FCL distance to the person's spheres for success
+static_clearance: 0.01                # m, to the table, objects and boxes
+self_clearance: 0.002                 # m, between arm links
+verify_resolution: 0.01               # m, max arm-point motion between verified samples
+velocity_scaling: 0.5                 # of the URDF velocity limits
+acceleration_limit: 2.0               # rad/s^2
+# node
+base_frame: base_link
+replanning: true
+replan_lookahead: 0.1                 # s
+hold_on_failure: true
