@@ -13,7 +13,6 @@ reference implementation measured in the same run on the same frames.
   (arrays built per call, exp per call); its result is checked against `step`.
 """
 import argparse
-import math
 import statistics
 import time
 from pathlib import Path

@@ -1,6 +1,4 @@
 """Shared helpers of the bi_intent tests (unique module name: one pytest run for the workspace)."""
-import math
-
 import numpy as np
 
 from bi_intent.dataset import SceneObject

@@ -1,6 +1,4 @@
 """mrl-1 reading/writing, validation errors, and the generator's determinism."""
-import filecmp
-import math
 from pathlib import Path
 
 import numpy as np

@@ -209,9 +209,6 @@ def test_posterior_and_evidence_fields():
     model = random_bn(3)
     objs = objects(3)
     filt = IntentFilter(model, objs)
-    from bi_intent.generator import default_scene
-    post = filt.posterior(frame(3, head=1, state=2))
-    post = filt.posterior(frame(3, head=1, state=2))
     f = frame(3, head=1, state=2)
     filt.step(f)
     post = filt.posterior(f)

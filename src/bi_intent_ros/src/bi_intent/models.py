@@ -3,16 +3,18 @@
 
 - DiscreteBN: the paper's network (section III-B). Each modality gives a discrete parent node
   T(M): head -> argmin_i theta_i, hand -> hand state, velocity -> argmin_i beta_i. The joint
-  table N(T, T(head), T(hand), T(velocity)) is counted on the train split with additive smoothing
-  `alpha` (frames with unobserved parents as expected counts, EM); the likelihood of the observed parents is P(obs | T) = sum over unobserved parents of
-  N / sum of N(T, .) (unobserved parents are marginalised); the prior is the previous posterior.
-  Tied to the objects it was trained on (any subset of them can be bound).
+  table N(T, T(head), T(hand), T(velocity)) is counted on the train split with additive
+  smoothing `alpha` (frames with unobserved parents as expected counts, EM). The likelihood of
+  the observed parents is P(obs | T) = sum over the unobserved parents of N / sum of N(T, .)
+  (marginalised, never guessed); the prior is the previous posterior. Tied to the objects it was
+  trained on (any subset of them can be bound).
 - SwitchingModel (switching_intention, ours): per-object evidence in 10-degree angle bins (not
   an argmin), object-agnostic. For each object i, the learned log density ratio (target vs not
-  target) of theta_i and of beta_i (per speed band), and P(hand state | affordance of i, hand motion); the prior is a sticky transition
-  (1 - eps) post + eps / n, so an old target is let go when the evidence turns. Weights per term
-  (likelihood tempering for frame-to-frame correlated evidence) and eps are chosen on the train
-  split by maximising the mean log posterior of the true target.
+  target) of theta_i and of beta_i (per speed band), and P(hand state | affordance of i, hand
+  motion); the prior is a sticky transition (1 - eps) post + eps / n, so an old target is let go
+  when the evidence turns. Weights per term (likelihood tempering for frame-to-frame correlated
+  evidence) and eps are chosen on the train split by maximising the mean log posterior of the
+  true target.
 """
 import math
 
@@ -191,10 +193,8 @@ class BoundDiscreteBN:
             self.single[m] = [_normalised(marg[:, k] / total) for k in range(dims[ax])]
         self.uniform = _uniform(n)
 
-    def predict(self, post):
-        return post                                       # the paper: prior = previous posterior
-
     def step(self, post, frame):
+        """The paper's update: prior = previous posterior, times P(observed parents | T)."""
         h, o, v = discrete_codes(frame)
         lik = self.table.get((h if "head" in self.modalities else -1,
                               o if "hand" in self.modalities else -1,
@@ -428,10 +428,6 @@ class BoundSwitching:
         self.keep = 1.0 - model.epsilon
         self.spread = model.epsilon / self.n
         self.small = self.n <= 16
-
-    def predict(self, post):
-        k, s = self.keep, self.spread
-        return [p * k + s for p in post]
 
     def _terms(self, frame):
         """Per-modality factor sequences (lists or arrays) of this frame; absent when unobserved."""
