@@ -62,9 +62,13 @@ def elbow_position(shoulder, wrist, lateral, upper=UPPER_ARM, fore=FOREARM):
     # distance along the axis to the elbow's foot point, and the elbow's offset from the axis
     x = (upper**2 - fore**2 + dist**2) / (2 * dist)
     r = np.sqrt(max(upper**2 - x**2, 0.0))
-    pole = np.array([0.0, 0.0, -1.0]) + 0.5 * lateral
-    pole = pole - axis * np.dot(pole, axis)
-    pole = _unit(pole, np.cross(axis, [0.0, 0.0, 1.0]) if abs(axis[2]) < 0.99 else [1, 0, 0])
+    down = np.array([0.0, 0.0, -1.0])
+    down = down - axis * np.dot(down, axis)
+    side = np.asarray(lateral, dtype=float) - axis * np.dot(lateral, axis)
+    pole = down + 0.5 * side
+    if pole[2] > 0 and np.linalg.norm(down) > 1e-6:
+        pole = down                       # never an elbow raised above the arm's line
+    pole = _unit(pole, side if np.linalg.norm(side) > 1e-6 else [1.0, 0.0, 0.0])
     return shoulder + axis * x + pole * r
 
 
