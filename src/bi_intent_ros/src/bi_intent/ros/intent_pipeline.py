@@ -6,8 +6,8 @@ Semantics (documented in README_ROS.md):
 - no objects: nothing is published (reason "no objects");
 - no camera->base transform: nothing is published (reason "no transform"); the first message
   after the transform arrives is processed normally;
-- a stamp not newer than the last processed one is dropped ("out of order"), one older than
-  `max_age` seconds against ROS now is dropped ("too old"); both are counted;
+- a stamp older than `max_age` seconds against ROS now is dropped ("too old"), else one not
+  newer than the last processed stamp is dropped ("out of order"); both are counted;
 - a new PersonKeypoints.person_id resets the filter first (reset_on_person_change), which is how
   a replay starts each trajectory from the prior exactly like `bi-intent evaluate`;
 - objects added or removed: IntentFilter.set_objects keeps the kept objects' relative mass.
@@ -86,12 +86,12 @@ class IntentPipeline:
     def gate(self, stamp, now):
         """"" if a message stamped `stamp` (s) at ROS time `now` (s) may be processed, else the
         reason it is dropped (counted)."""
-        if self.last_stamp is not None and stamp <= self.last_stamp:
-            self.counts[OUT_OF_ORDER] += 1
-            return OUT_OF_ORDER
         if self.max_age > 0 and now - stamp > self.max_age:
             self.counts[TOO_OLD] += 1
             return TOO_OLD
+        if self.last_stamp is not None and stamp <= self.last_stamp:
+            self.counts[OUT_OF_ORDER] += 1
+            return OUT_OF_ORDER
         return ""
 
     def step(self, stamp, now, points_camera, base_T_camera, person_id="", frame_id=""):
