@@ -33,6 +33,7 @@ class PersonPlan:
     target: str                     # its object
     start: float                    # s of simulated time when the reach starts
     linger: float = 0.8             # s the person stays at the end pose before leaving
+    leave_after: float = None       # s into the reach: the person walks away mid-reach (None: no)
 
 
 @dataclass
@@ -105,6 +106,11 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     pts = {n: apply_T(T, traj.points[n][k0:]) for n in traj.points}
     t_rel = traj.t[k0:] - traj.t[k0]
     targets_k = list(traj.target)[k0:]
+    if person.leave_after is not None:          # the person leaves the scene mid-reach
+        n = max(1, int(np.searchsorted(t_rel, person.leave_after, side="right")))
+        pts = {m: p[:n] for m, p in pts.items()}
+        t_rel, targets_k = t_rel[:n], targets_k[:n]
+        person = PersonPlan(person.trajectory, person.target, person.start, 0.0, person.leave_after)
     fps = scene.fps
     sim.reset(np.asarray(poses.home, float))
     res = EpisodeResult(policy, person)

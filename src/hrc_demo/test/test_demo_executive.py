@@ -1,0 +1,89 @@
+"""The executive on the real simulator and planner: hold and retry on planner failure, the
+person leaving mid-episode, an episode per policy."""
+import numpy as np
+import pytest
+
+from bi_intent.dataset import load_dataset
+from bi_intent.model_io import load_model
+from hrc_sim.layout import demo_layout
+from hrc_sim.simulator import Simulator
+from hrc_demo.episode import PersonPlan, SimRobot, run_episode
+from hrc_demo.executive import APPROACH, DESCEND, Executive
+from hrc_demo.planning import LibraryPlanner
+from hrc_demo.poses import task_poses
+
+
+@pytest.fixture(scope="module")
+def world():
+    sim = Simulator(demo_layout())
+    yield sim, LibraryPlanner(time_limit=1.5), task_poses()
+    sim.close()
+
+
+class Recorder(SimRobot):
+    def __init__(self, sim):
+        super().__init__(sim)
+        self.followed = []
+
+    def follow(self, path):
+        self.followed.append(path)
+        return super().follow(path)
+
+
+def test_planner_failure_holds_position_and_retries(world):
+    sim, planner, poses = world
+    sim.reset(poses.home)
+    robot = Recorder(sim)
+    exe = Executive(planner, robot, poses, retry_period=0.2)
+    # a person's sphere around the milk's pre-grasp: no verified plan can end there
+    from chomp_lite import tabletop as tt
+    pre = np.array(tt.pregrasp_pose("milk")[:3, 3])
+    exe.set_obstacles([(pre, 0.15)])
+    q0 = sim.joint_positions()
+    t = 0.0
+    for _ in range(40):                        # 1.3 s of failing retries
+        exe.tick(t, "milk")
+        sim.step(8)
+        t = sim.time
+    fails = [e for e in exe.events if e.kind == "plan_failed"]
+    assert len(fails) >= 4                     # retried every retry_period
+    assert "goal in collision" in fails[0].detail["reason"]
+    assert robot.followed == []                # nothing unchecked was ever sent
+    assert np.abs(sim.joint_positions() - q0).max() < 1e-3    # held its position
+    exe.set_obstacles([])                      # the person goes away
+    for _ in range(200):
+        exe.tick(t, "milk")
+        sim.step(8)
+        t = sim.time
+        if exe.phase == DESCEND:
+            break
+    assert len(robot.followed) >= 1 and exe.phase in (APPROACH, DESCEND)
+    assert any(e.kind == "replan" and e.detail["trigger"] == "retry" for e in exe.events)
+
+
+@pytest.fixture(scope="module")
+def data():
+    return load_dataset(__import__("pathlib").Path(__file__).resolve().parents[3]
+                        / "src/bi_intent_ros/data/mrl1_default"), load_model()
+
+
+def test_person_leaving_mid_reach(world, data):
+    sim, planner, poses = world
+    ds, model = data
+    # the person starts for the banana and walks away halfway: the robot does all three
+    r = run_episode("bi", PersonPlan("banana_07", "banana", 1.0, leave_after=0.6), ds, model,
+                    sim, planner, poses, max_time=40.0)
+    assert r.collisions == 0
+    assert r.moved_by_person == []
+    assert sorted(r.moved_by_robot) == ["banana", "cereal", "milk"]
+    assert r.task_completed
+
+
+def test_bi_episode_gives_the_banana_to_the_person(world, data):
+    sim, planner, poses = world
+    ds, model = data
+    r = run_episode("bi", PersonPlan("banana_07", "banana", 6.0), ds, model, sim, planner, poses,
+                    max_time=40.0)
+    assert r.collisions == 0 and r.min_clearance > 0.05
+    assert r.moved_by_person == ["banana"] and sorted(r.moved_by_robot) == ["cereal", "milk"]
+    assert r.redundant_actions == 0 and r.task_completed
