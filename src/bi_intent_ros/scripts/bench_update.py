@@ -9,8 +9,9 @@ reference implementation measured in the same run on the same frames.
 - `update`: IntentFilter.update(t, keypoints, base_T_camera), a whole camera frame: features
   (solvePnP head pose, palm normal, velocity, the angles to every object), the step, and the
   Posterior with its Evidence.
-- `reference`: the same posterior update written plainly with numpy from the model's log tables
-  (arrays built per call, exp per call); its result is checked against `step`.
+- `reference`: the same posterior update written plainly with numpy from the model's tables
+  (for the BN: the smoothed joint table marginalised per call; for ours: arrays built and exp
+  taken per call); its result is checked against `step` (max |diff|).
 """
 import argparse
 import statistics
@@ -22,7 +23,7 @@ import numpy as np
 from bi_intent.dataset import SceneObject, load_dataset
 from bi_intent.features import FeatureExtractor
 from bi_intent.filter import IntentFilter
-from bi_intent.models import ANGLE_BINS, SPEED_EDGES
+from bi_intent.models import ANGLE_BINS, MODALITIES, SPEED_EDGES, discrete_codes
 from bi_intent.pipeline import base_points, train
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "mrl1_default"
@@ -50,6 +51,17 @@ def reference_step(model, affordances, post, f):
         b = np.minimum(np.floor(np.array(f.beta) / np.pi * ANGLE_BINS).astype(int), ANGLE_BINS - 1)
         loglik += w["velocity"] * np.asarray(model.vel_lr)[band][b]
     p = prior * np.exp(loglik)
+    return p / p.sum()
+
+
+def reference_bn_step(model, post, f):
+    """Plain numpy version of the paper's update: marginalise the smoothed joint table per call."""
+    joint = model.counts + model.alpha
+    sl = [slice(None)]
+    for m, c in zip(MODALITIES, discrete_codes(f)):
+        sl.append(slice(None) if (m not in model.modalities or c < 0) else c)
+    lik = joint[tuple(sl)].reshape(joint.shape[0], -1).sum(axis=1) / joint.sum(axis=(1, 2, 3))
+    p = np.asarray(post) * lik
     return p / p.sum()
 
 
@@ -87,23 +99,25 @@ def main(argv=None):
         step_us = per_call_us(filt.step, feats, a.repeats)
         filt.reset()
         upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T), frames_in, max(1, a.repeats // 2))
-        ref_txt, diff_txt, ratio = "-", "-", "-"
+        affs = [o.affordance for o in objs]
         if model is sw:
-            affs = [o.affordance for o in objs]
-            state = {"p": np.full(n, 1.0 / n)}
+            ref_fn = lambda p, f: reference_step(model, affs, p, f)
+        else:
+            ref_fn = lambda p, f: reference_bn_step(model, p, f)
+        state = {"p": np.full(n, 1.0 / n)}
 
-            def ref(f):
-                state["p"] = reference_step(model, affs, state["p"], f)
-            ref_us = per_call_us(ref, feats, a.repeats)
-            # agreement over one pass from the uniform prior
-            filt.reset()
-            p_ref = np.full(n, 1.0 / n)
-            worst = 0.0
-            for f in feats:
-                p_lib = np.asarray(filt.step(f))
-                p_ref = reference_step(model, affs, p_ref, f)
-                worst = max(worst, float(np.abs(p_lib - p_ref).max()))
-            ref_txt, diff_txt, ratio = f"{ref_us:10.2f}", f"{worst:11.1e}", f"{ref_us / step_us:8.1f}"
+        def ref(f):
+            state["p"] = ref_fn(state["p"], f)
+        ref_us = per_call_us(ref, feats, a.repeats)
+        # agreement over one pass from the uniform prior
+        filt.reset()
+        p_ref = np.full(n, 1.0 / n)
+        worst = 0.0
+        for f in feats:
+            p_lib = np.asarray(filt.step(f))
+            p_ref = ref_fn(p_ref, f)
+            worst = max(worst, float(np.abs(p_lib - p_ref).max()))
+        ref_txt, diff_txt, ratio = f"{ref_us:10.2f}", f"{worst:11.1e}", f"{ref_us / step_us:8.1f}"
         print(f"{model.name:22s} {n:7d} {step_us:9.2f} {ref_txt:>10s} {ratio:>8s} {upd_us:9.1f} {diff_txt:>11s}")
 
 
