@@ -100,3 +100,15 @@ def test_our_model_beats_the_paper_on_default_split_and_with_switches():
     m = res["methods"]
     assert m["switching_intention"]["accuracy"] > m["bayesian_intention"]["accuracy"]
     assert m["switching_intention"]["f1"] > m["bayesian_intention"]["f1"]
+
+
+@pytest.mark.parametrize("args, expect", [
+    (["--per-object", "0"], "per_object must be >= 1"),
+    (["--set", "p_glance=2"], "p_glance must be in [0, 1]"),
+    (["--set", "nope=1"], "unknown knob 'nope'"),
+    (["--set", "reach_s=fast"], "malformed value 'fast'"),
+])
+def test_generate_rejects_bad_knobs(tmp_path, args, expect):
+    with pytest.raises(SystemExit) as e:
+        cli.main(["generate", str(tmp_path / "g")] + args)
+    assert expect in str(e.value)

@@ -72,6 +72,23 @@ class GeneratorConfig:
     face_scale_sd: float = 0.05            # person-to-person face size variation
     face_shape_sd_m: float = 0.003         # per-point face-shape variation (vs FACE_MODEL)
 
+    def __post_init__(self):
+        bad = []
+        if self.per_object < 1:
+            bad.append("per_object must be >= 1")
+        if self.fps <= 0:
+            bad.append("fps must be > 0")
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name.startswith("p_") and not 0.0 <= v <= 1.0:
+                bad.append(f"{f.name} must be in [0, 1]")
+            if isinstance(v, tuple) and (len(v) != 2 or v[0] > v[1]):
+                bad.append(f"{f.name} must be 'low,high' with low <= high")
+        if self.n_distractors < 0 or self.n_distractors > 40:
+            bad.append("n_distractors must be in 0..40 (they need room on the table)")
+        if bad:
+            raise ValueError("; ".join(bad))
+
     @classmethod
     def knob_names(cls):
         return [f.name for f in fields(cls)]
