@@ -57,7 +57,9 @@ def test_head_fallback_without_intrinsics_and_pnp_requires_them():
     f = ex.extract(0.0, pts)
     assert f.head_ok and len(f.theta) == 3
     with pytest.raises(ValueError, match="intrinsics"):
-        FeatureExtractor(SCENE.objects, None, head_method="pnp").extract(0.0, pts)
+        FeatureExtractor(SCENE.objects, None, head_method="pnp")
+    f = FeatureExtractor(SCENE.objects, SCENE.camera, head_method="pnp").extract(0.0, pts, None)
+    assert not f.head_ok and f.head_reason == "no base_T_camera for solvePnP"
 
 
 def test_theta_is_the_angle_to_each_object():

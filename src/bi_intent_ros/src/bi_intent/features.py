@@ -94,18 +94,13 @@ class HeadPose:
         self.method = method
         if camera is not None:
             self.K = np.array([[camera["fx"], 0, camera["cx"]], [0, camera["fy"], camera["cy"]], [0, 0, 1.0]])
-        self._T = None
-        self._camera_T_base = None
+        elif method == "pnp":
+            raise ValueError("head_method 'pnp' needs camera intrinsics (scene.yaml 'camera')")
         self._img = np.zeros((len(FACE_POINTS), 2))
         self._pts = np.zeros((len(FACE_POINTS), 3))
 
     def uses_pnp(self, base_T_camera):
-        if self.method == "fit":
-            return False
-        ok = self.camera is not None and base_T_camera is not None
-        if self.method == "pnp" and not ok:
-            raise ValueError("head_method 'pnp' needs camera intrinsics and base_T_camera")
-        return ok
+        return self.method != "fit" and self.camera is not None and base_T_camera is not None
 
     def direction(self, face, base_T_camera=None):
         """face: list of 6 (x,y,z) base-frame tuples in FACE_POINTS order -> unit 3-tuple or None."""
@@ -115,11 +110,9 @@ class HeadPose:
         if span[0] * span[0] + span[1] * span[1] + span[2] * span[2] < 1e-4:   # < 1 cm: not a face
             return None
         if self.uses_pnp(base_T_camera):
-            if self._T is not base_T_camera:
-                self._T = base_T_camera
-                self._camera_T_base = np.linalg.inv(base_T_camera)
-            cTb = self._camera_T_base
-            pc = pts @ cTb[:3, :3].T + cTb[:3, 3]
+            # camera frame: p_c = R^T (p_b - t); recomputed per call (the caller may reuse its array)
+            R_bc = base_T_camera[:3, :3]
+            pc = (pts - base_T_camera[:3, 3]) @ R_bc
             if np.any(pc[:, 2] <= 1e-6):
                 return None
             img = self._img
@@ -212,6 +205,8 @@ class FeatureExtractor:
                 f.head_reason = f"{name} missing"
                 break
             face.append(p)
+        if not f.head_reason and self.head.method == "pnp" and base_T_camera is None:
+            f.head_reason = "no base_T_camera for solvePnP"
         if not f.head_reason:
             d = self.head.direction(face, base_T_camera)
             if d is None:
