@@ -169,7 +169,8 @@ def _fmt(v, f="{:.1f}"):
     return "-" if v is None or (isinstance(v, float) and not np.isfinite(v)) else f.format(v)
 
 
-def print_table(recs, summ, out=sys.stdout):
+def print_table(recs, summ, out=None):
+    out = out or sys.stdout
     hdr = (f"{'scenario':<26}{'ok':>4}{'ms med':>8}{'ms p90':>8}{'iter':>6}{'len':>7}{'clear cm':>9}"
            f"{'warm ms':>9}{'peer ms':>9}{'peer len':>9}{'peer cm':>8}")
     print(hdr, file=out)

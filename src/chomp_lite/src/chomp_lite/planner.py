@@ -193,7 +193,7 @@ class Planner:
         inits = [("warm", warm_interior(warm_start, q0, q1, n))] if warm_start is not None else []
         inits.append(("straight", base))
         attempts = 1 + (p.max_recovery_attempts if p.enable_failure_recovery else 0)
-        iterations, best = 0, None
+        iterations, best, tried = 0, None, 0
         thresholds = (need_person, need_static, need_self)
         for k in range(attempts + len(inits) - 1):
             if k > 0 and time.perf_counter() > deadline:
@@ -208,6 +208,7 @@ class Planner:
             xi, its, clear, slack = optimize(xi, q0, q1, cost, metric, p, self.kin.lower,
                                              self.kin.upper, deadline)
             iterations += its
+            tried = k + 1
             if not clear:
                 if best is None or slack > best[0]:
                     best = (slack, f"attempt {k + 1} ({label}) ended {-slack * 100:.1f} cm short of the clearances")
@@ -224,6 +225,6 @@ class Planner:
             best = (-1.0, f"attempt {k + 1} ({label}) failed the dense FCL check: {v.link} vs "
                           f"'{v.obstacle}' at {v.min_distance:.3f} m, self {v.self_distance:.3f} m")
         timed_out = time.perf_counter() > deadline
-        return fail(f"no verified trajectory" + (f" within the planning time limit {limit:.3f} s"
-                                                  if timed_out else f" after {attempts} attempts")
-                    + (f"; best: {best[1]}" if best else ""), iterations=iterations)
+        return fail("no verified trajectory" + (f" within the planning time limit {limit:.3f} s"
+                                                if timed_out else f" after {tried} attempts")
+                    + (f"; best: {best[1]}" if best else ""), iterations=iterations, attempts=tried)
