@@ -112,3 +112,15 @@ def test_generate_rejects_bad_knobs(tmp_path, args, expect):
     with pytest.raises(SystemExit) as e:
         cli.main(["generate", str(tmp_path / "g")] + args)
     assert expect in str(e.value)
+
+
+def test_learned_thresholds_go_into_the_model(data, tmp_path):
+    import math
+    from bi_intent.pipeline import learn_hand_thresholds
+    fp = learn_hand_thresholds(load_dataset(data))
+    assert math.radians(20) <= fp["gamma_h"] < fp["gamma_v"] <= math.radians(165)
+    out = tmp_path / "m.yaml"
+    assert cli.main(["train", str(data), "--out", str(out), "--learn-thresholds"]) == 0
+    m = load_model(out)
+    assert m.feature_params["gamma_h"] == pytest.approx(fp["gamma_h"])
+    assert m.feature_params["gamma_v"] == pytest.approx(fp["gamma_v"])

@@ -66,6 +66,16 @@ def _gen_run(a):
 
 # ----------------------------------------------------------------------------- train
 
+def _thresholds(ds, a, say):
+    if not a.learn_thresholds:
+        return None
+    from .pipeline import learn_hand_thresholds
+    import math
+    fp = learn_hand_thresholds(ds)
+    say(f"learned gamma_h {math.degrees(fp['gamma_h']):.0f} deg, gamma_v {math.degrees(fp['gamma_v']):.0f} deg")
+    return fp
+
+
 def _train_args(p):
     p.add_argument("data", help="mrl-1 dataset directory")
     p.add_argument("--out", required=True, help="model file to write (YAML)")
@@ -73,6 +83,8 @@ def _train_args(p):
     p.add_argument("--method", default="bayesian_intention",
                    help="bayesian_intention (default), head_baseline, hand_orientation_baseline, "
                         "hand_velocity_baseline or switching_intention")
+    p.add_argument("--learn-thresholds", action="store_true",
+                   help="learn gamma_h, gamma_v from the train split instead of the defaults 50/130 deg")
     p.add_argument("--force", action="store_true", help="overwrite an existing model file")
 
 
@@ -85,7 +97,8 @@ def _train_run(a):
     say = Progress()
     ds = load_dataset(a.data)
     say(f"loaded {len(ds.trajectories)} trajectories, training {a.method} on {len(ds.splits['train'])}")
-    model = train(ds, a.method, parse_modalities(a.modalities), progress=say)
+    fp = _thresholds(ds, a, say)
+    model = train(ds, a.method, parse_modalities(a.modalities), feature_params=fp, progress=say)
     save_model(model, a.out)
     print(f"wrote {a.out} ({model.name}, modalities {','.join(model.modalities)})")
     return 0
@@ -100,6 +113,8 @@ def _eval_args(p):
     p.add_argument("--plots", default=None, metavar="DIR", help="write confusion and posterior PNGs here")
     p.add_argument("--train-on", default=None, metavar="DATA2",
                    help="learn on this dataset's train split instead (generalisation to another scene)")
+    p.add_argument("--learn-thresholds", action="store_true",
+                   help="learn gamma_h, gamma_v from the train split for every method")
     p.add_argument("--force", action="store_true", help="overwrite an existing results file / plots")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
@@ -115,7 +130,8 @@ def _eval_run(a):
     ds = load_dataset(a.data)
     say(f"loaded {a.data}: {len(ds.trajectories)} trajectories")
     train_ds = load_dataset(a.train_on) if a.train_on else None
-    result, runs = evaluate(ds, parse_modalities(a.modalities), progress=say, train_ds=train_ds)
+    fp = _thresholds(train_ds or ds, a, say)
+    result, runs = evaluate(ds, parse_modalities(a.modalities), progress=say, train_ds=train_ds, feature_params=fp)
     if a.plots:
         from .plots import write_plots
         for f in write_plots(ds, result, runs, a.plots):

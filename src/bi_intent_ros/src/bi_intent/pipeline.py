@@ -44,6 +44,36 @@ def methods_for(modalities):
     return names
 
 
+def learn_hand_thresholds(ds, step_deg=5.0):
+    """gamma_h, gamma_v (rad) from the train split: on a grid (gamma_h 20-85 deg, gamma_v 95-165
+    deg), the pair whose hand state carries the most information about the target (mutual
+    information of state and target over the labelled frames with the hand observed)."""
+    gammas, labels = [], []
+    for tr in ds.split("train"):
+        for f, y in zip(trajectory_features(ds.scene, tr), tr.target):
+            if y and f.hand_ok:
+                gammas.append(f.gamma)
+                labels.append(y)
+    if not gammas:
+        raise ValueError("learn_hand_thresholds: no labelled frame with the hand observed in the train split")
+    g = np.degrees(np.array(gammas))
+    names = sorted(set(labels))
+    y = np.array([names.index(x) for x in labels])
+    best = None
+    for gh in np.arange(20.0, 85.0 + 1e-9, step_deg):
+        for gv in np.arange(95.0, 165.0 + 1e-9, step_deg):
+            state = np.where(g < gh, 0, np.where(g < gv, 1, 2))
+            joint = np.zeros((3, len(names)))
+            np.add.at(joint, (state, y), 1.0)
+            joint /= joint.sum()
+            ps, py = joint.sum(axis=1, keepdims=True), joint.sum(axis=0, keepdims=True)
+            nz = joint > 0
+            mi = float((joint[nz] * np.log(joint[nz] / (ps @ py)[nz])).sum())
+            if best is None or mi > best[0] + 1e-12:
+                best = (mi, gh, gv)
+    return {"gamma_h": float(np.radians(best[1])), "gamma_v": float(np.radians(best[2]))}
+
+
 def train(ds, method="bayesian_intention", modalities=MODALITIES, feature_params=None, progress=None,
           features=None):
     """Fit one method on the train split. `features`: optional cache id -> frames."""
@@ -88,24 +118,26 @@ def run_memoryless(model, scene, frames):
     return [names[int(np.argmax(bound.step(uni, f)))] for f in frames]
 
 
-def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None):
+def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_params=None):
     """Train every method on the train split, score on the test split (Table I). With
     `train_ds`, the methods learn on that dataset's train split instead (another scene: a
-    method that cannot run on the test scene's objects is listed under 'skipped')."""
+    method that cannot run on the test scene's objects is listed under 'skipped').
+    `feature_params` (e.g. learned thresholds) apply to every method."""
     modalities = parse_modalities(modalities)
     say = progress or (lambda msg: None)
     train_ds = train_ds or ds
     labels = [o.name for o in ds.scene.objects]
     say(f"features of {len(train_ds.splits['train'])} train trajectories")
-    cache = {tr.id: trajectory_features(train_ds.scene, tr) for tr in train_ds.split("train")}
-    test_cache = {tr.id: trajectory_features(ds.scene, tr) for tr in ds.split("test")}
+    fp = dict(DEFAULT_FEATURE_PARAMS, **(feature_params or {}))
+    cache = {tr.id: trajectory_features(train_ds.scene, tr, fp) for tr in train_ds.split("train")}
+    test_cache = {tr.id: trajectory_features(ds.scene, tr, fp) for tr in ds.split("test")}
     result = {"dataset": str(ds.root), "trained_on": str(train_ds.root), "modalities": list(modalities),
               "labels": labels, "train": list(train_ds.splits["train"]), "test": list(ds.splits["test"]),
-              "methods": {}, "confusion": {}, "skipped": {}}
+              "feature_params": fp, "methods": {}, "confusion": {}, "skipped": {}}
     runs = {}
     for name, mods in methods_for(modalities).items():
         say(f"training {name} ({','.join(mods)})")
-        model = train(train_ds, name, mods, progress=say, features=cache)
+        model = train(train_ds, name, mods, feature_params=fp, progress=say, features=cache)
         try:
             model.bind(ds.scene.objects)
         except ValueError as e:
