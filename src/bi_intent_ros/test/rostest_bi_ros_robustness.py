@@ -125,7 +125,8 @@ class Robustness(unittest.TestCase):
         msg = self.frame_msg()
         for kp in msg.points:
             if kp.name == "nose":
-                kp.position.x = float("nan")     # flagged valid, but NaN
+                kp.valid = True                  # flagged valid, but NaN
+                kp.position.x = float("nan")
             if kp.name == "index_mcp":
                 kp.valid = False
         self.send(msg)
