@@ -1,4 +1,5 @@
-"""hrc-bench: N randomised episodes, each run with the policies bi, reactive and oblivious.
+"""hrc-bench: N randomised episodes, each run with the policies bi, reactive and oblivious (and
+bi_hand, bi plus the reactive hand sphere, an extra row).
 
     ./bin/hrc-bench --episodes 30 --seed 0 --json out/bench/hrc_bench.json
 
@@ -18,7 +19,7 @@ import time
 
 import numpy as np
 
-POLICIES = ("bi", "reactive", "oblivious")
+from hrc_demo.episode import POLICIES
 
 
 def summarise(results):

@@ -10,7 +10,9 @@ Policies:
 - bi: intent posterior -> ellipsoid (or the hand-sphere fallback when not confident) and task
   adaptation (the predicted subtask leaves the robot's sequence);
 - reactive: a sphere around the current hand only, the fixed sequence;
-- oblivious: no obstacles, the fixed sequence.
+- oblivious: no obstacles, the fixed sequence;
+- bi_hand (an extra, not the paper's): bi plus the reactive hand sphere at all times, so a
+  confident but wrong prediction still leaves the current hand protected.
 """
 from dataclasses import dataclass, field
 
@@ -18,13 +20,14 @@ import numpy as np
 
 from bi_intent.transforms import apply as apply_T
 from chomp_lite import tabletop as tt
+from ur5_virtual_obstacle.policy import KIND_HAND_SPHERE as obst_policy_hand_kind
 from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy
 from ur5_virtual_obstacle.tasks import TaskSequence
 
 from hrc_demo.executive import DESCEND, Executive
 from hrc_demo.scenario import reach_start
 
-POLICIES = ("bi", "reactive", "oblivious")
+POLICIES = ("bi", "reactive", "oblivious", "bi_hand")
 
 
 @dataclass
@@ -161,7 +164,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             pass                                   # stays at the last pose
         elif t > person_done_at and sim.person_present:
             sim.set_person(None)
-        if t > person_done_at and policy == "bi":
+        if t > person_done_at and policy in ("bi", "bi_hand"):
             # the person left: no evidence for any object any more; a claim the person never
             # grasped goes back to the robot (task_node gets no posterior once nobody is seen,
             # see README: robustness)
@@ -176,7 +179,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             res.predictions.append((round(t, 3), post.predicted, round(post.predicted_probability, 2)))
         # obstacles and task adaptation by policy
         spheres = []
-        if policy == "bi" and sim.person_present:
+        if policy in ("bi", "bi_hand") and sim.person_present:
             top = post.predicted if k is not None else ""
             prob = post.predicted_probability if k is not None else 0.0
             ob = obst_policy.decide(t, wrist, top, prob, targets)
@@ -185,6 +188,10 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             if k is not None:
                 tasks.on_posterior(dict(zip(post.names, post.probabilities)))
                 tasks.on_wrist(wrist, boxes)
+            w = wrist if wrist is not None else sim.person_model.wrist
+            if policy == "bi_hand" and w is not None and ob.kind != obst_policy_hand_kind:
+                hs = obst_policy.hand_sphere(np.asarray(w, float), "bi_hand")
+                spheres += list(zip(hs.spheres.centers, hs.spheres.radii))
         elif policy == "reactive" and sim.person_present:
             w = wrist if wrist is not None else sim.person_model.wrist
             if w is not None:

@@ -46,6 +46,7 @@ class Poses:
     carry: dict                  # name -> boxes [(center, size)] to avoid while holding it
     drop: dict                   # name -> q above the bowl, the object's bottom over the rim
     home: np.ndarray
+    held: dict = None            # name -> (hang below the tcp, half width) when held, m
 
 
 @dataclass
@@ -84,7 +85,8 @@ class Executive:
         self.obstacles = list(obstacles)
         self.obstacle_cause = cause
         if self.path is not None and not self.robot.motion_done():
-            if not self.planner.valid(self.path, self.robot.elapsed(), self.obstacles):
+            if not self.planner.valid(self.path, self.robot.elapsed(), self._spheres(),
+                                      self.robot.joint_positions()):
                 self._plan_and_go(now, replan=True, trigger="obstacle")
 
     def tick(self, now, subtask, sequence_finished=False):
@@ -148,6 +150,21 @@ class Executive:
         """Objects the planner must not treat as obstacles: the one being grasped/carried."""
         return [self.subtask] if self.subtask else []
 
+    def _spheres(self):
+        """The person's spheres as the planner must see them: while an object hangs below the
+        tcp (LIFT, TRANSPORT), copies raised by half and all of its hang, grown by its half
+        width plus a quarter of the hang (the gaps between copies), so that the gripper
+        staying clear of them keeps the held object clear of the person."""
+        if self.phase not in (LIFT, TRANSPORT) or not self.subtask or not self.obstacles:
+            return self.obstacles
+        hang, half_width = self.poses.held[self.subtask]
+        out = list(self.obstacles)
+        for c, r in self.obstacles:
+            for f in (0.5, 1.0):
+                out.append((np.asarray(c, float) + [0.0, 0.0, f * hang],
+                            float(r) + half_width + hang / 4))
+        return out
+
     def _goal_of(self, phase):
         if phase == APPROACH:
             return self.poses.grasp[self.subtask][0]
@@ -181,7 +198,7 @@ class Executive:
             warm = np.vstack([start, rest[1:]]) if len(rest) > 1 else None
         ignore = self._ignore() or ([self._last_subtask] if self.phase == LIFT else [])
         boxes = self.poses.carry.get(self.subtask, []) if self.phase in (LIFT, TRANSPORT) else []
-        plan = self.planner.plan(start, self.goal, self.obstacles, ignore, boxes, warm)
+        plan = self.planner.plan(start, self.goal, self._spheres(), ignore, boxes, warm)
         if not plan.success:
             if not self.holding_for_failure:
                 self.robot.hold()
@@ -195,7 +212,7 @@ class Executive:
         token = self.robot.follow(plan.path)
         self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.phase,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
-                   trigger=trigger,
+                   trigger=trigger, note=plan.reason,
                    cause=self.obstacle_cause if trigger == "obstacle" else None, token=token)
 
         return True

@@ -6,6 +6,14 @@ valid(path, t_from, spheres): the rest of a path (from t_from s) densely checked
 chomp_lite's FCL scene against the new obstacles; both ports use the library for this check
 (the planner service has no check-only request).
 
+Escape: when the robot already is inside the person's obstacle (the person reaches for the
+place where the gripper is, typically the object it is holding), the planner refuses the start
+("start in collision"). Holding still there would let the person's arm run into the robot, so
+the port plans again without the spheres the start configuration is closer to than the
+planner's required clearance, against all the others, still verified: the robot leaves along a
+path checked against every sphere it is not already inside (Plan.reason says how many were
+left out).
+
 `ignore` names objects of the static world the planner must not avoid: the one the gripper is
 about to grasp or holds (they are excluded from chomp_lite's tabletop boxes).
 """
@@ -25,7 +33,20 @@ class _Checker:
     def __init__(self, planner):
         self.planner = planner
 
-    def valid(self, path, t_from, spheres):
+    def enclosing(self, q, spheres):
+        """Spheres the configuration q is closer to than the planner's required clearance (the
+        robot is already inside them: see Escape)."""
+        need = self.planner.params.min_clearance
+        q = np.asarray(q, float)
+        return [i for i, s in enumerate(spheres)
+                if self.planner.build_scene([s]).check(q).person_distance <= need]
+
+    def valid(self, path, t_from, spheres, q_now=None):
+        """Is the rest of `path` (from t_from) clear of `spheres`, leaving out those the robot
+        is already inside at q_now (an escape in progress stays valid while it gets out)?"""
+        if q_now is not None and spheres:
+            inside = set(self.enclosing(q_now, spheres))
+            spheres = [s for i, s in enumerate(spheres) if i not in inside]
         if not spheres:
             return True
         times, Q = path.times, path.positions
@@ -45,16 +66,28 @@ class _Checker:
 class LibraryPlanner(_Checker):
     """chomp_lite.Planner in this process (the benchmark, or a node without the service)."""
 
-    def __init__(self, planner=None, time_limit=None):
+    def __init__(self, planner=None, time_limit=None, escape=True):
         super().__init__(planner or Planner())
         self.time_limit = time_limit
+        self.escape = escape
 
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
                               warm_start=warm_start, time_limit=self.time_limit)
+        reason = "ok"
+        if not r.success and self.escape and spheres and r.reason.startswith("start in collision") \
+                and "person" in r.reason:
+            inside = set(self.enclosing(start, spheres))
+            keep = [s for i, s in enumerate(spheres) if i not in inside]
+            if len(keep) < len(spheres):
+                t_first = r.planning_time
+                r = self.planner.plan(start, goal, spheres=keep, boxes=boxes,
+                                      exclude_static=tuple(ignore), time_limit=self.time_limit)
+                r.planning_time += t_first
+                reason = f"escape: {len(spheres) - len(keep)} spheres around the start left out"
         if not r.success:
             return Plan(False, reason=r.reason, planning_time=r.planning_time)
-        return Plan(True, _path_of(r), "ok", r.planning_time, r.min_clearance)
+        return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance)
 
 
 class ServicePlanner(_Checker):
@@ -101,6 +134,8 @@ class ServicePlanner(_Checker):
         except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
             return Plan(False, reason=f"planner service {self.service}: {exc}")
         if not resp.success:
+            if resp.reason.startswith("start in collision") and spheres:
+                return self.local.plan(start, goal, spheres, ignore, boxes)   # escape
             return Plan(False, reason=resp.reason, planning_time=resp.planning_time)
         names = list(resp.trajectory.joint_names) or list(self.planner.joint_names)
         order = [names.index(n) for n in self.planner.joint_names]

@@ -28,7 +28,7 @@ def task_poses(objects=tt.OBJECT_NAMES, ik=None):
     home = np.array(tt.HOME_Q, float)
     bowl = np.array(tt.BOWL_POSITION, float)
     bowl_top = bowl[2] + tt.BOWL_SIZE[2] / 2
-    grasp, drop, carry = {}, {}, {}
+    grasp, drop, carry, held = {}, {}, {}, {}
     for name in objects:
         pre_T = tt.pregrasp_pose(name)
         pos = np.array(tt.OBJECT_POSITIONS[name], float)
@@ -46,7 +46,8 @@ def task_poses(objects=tt.OBJECT_NAMES, ik=None):
         grasp[name] = (q_pre, q_grasp)
         drop[name] = q_drop
         carry[name] = carried_object_boxes(name, size, hang)
-    return Poses(grasp=grasp, carry=carry, drop=drop, home=home)
+        held[name] = (float(hang), float(max(size[0], size[1]) / 2))
+    return Poses(grasp=grasp, carry=carry, drop=drop, home=home, held=held)
 
 
 def carried_object_boxes(name, size, hang):

@@ -1,0 +1,47 @@
+#!/usr/bin/env python3
+"""rostest node (not a pytest file): the demo's episode through the real graph completes with zero collisions, the
+simulator publishes /joint_states at >= 100 Hz, and the report carries the issue's keys."""
+import json
+import pathlib
+import time
+import unittest
+
+import rospy
+import rostest
+from sensor_msgs.msg import JointState
+
+from hrc_demo.report import REPORT_KEYS
+
+
+class DemoEpisode(unittest.TestCase):
+    def test_episode_completes_without_collisions(self):
+        rospy.init_node("test_demo_episode", anonymous=True)
+        out = pathlib.Path(rospy.get_param("~out_dir"))
+        report = out / "report.json"
+        if report.exists():
+            report.unlink()
+        stamps = []
+        sub = rospy.Subscriber("/joint_states", JointState,
+                               lambda m: stamps.append(time.monotonic()), queue_size=1000)
+        deadline = time.monotonic() + 100
+        while time.monotonic() < deadline and not report.exists():
+            time.sleep(0.2)
+        sub.unregister()
+        self.assertTrue(report.exists(), f"no report in {out} after 100 s")
+        time.sleep(0.5)                         # written in one go; let it close
+        r = json.loads(report.read_text())
+        for k in REPORT_KEYS:
+            self.assertIn(k, r)
+        self.assertTrue(r["task_completed"], r)
+        self.assertEqual(r["robot_person_collisions"], 0, r)
+        self.assertGreater(r["min_clearance_m"], 0.0)
+        self.assertEqual(r["objects_moved_by_person"], {"1_banana": ["banana"]})
+        self.assertEqual(sorted(r["objects_moved_by_robot"]["1_banana"]), ["cereal", "milk"])
+        # joint_states rate over the episode (the simulator's publisher, >= 100 Hz)
+        span = stamps[-1] - stamps[0]
+        self.assertGreater(len(stamps), 1000)
+        self.assertGreaterEqual((len(stamps) - 1) / span, 100.0)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("hrc_demo", "test_demo_episode", DemoEpisode)
