@@ -31,6 +31,10 @@ class MarkerStyle:
     default_object_size: float = 0.08   # m, used where an object's size is zero or missing
 
 
+def _set_xyz(v, xyz):
+    v.x, v.y, v.z = float(xyz[0]), float(xyz[1]), float(xyz[2])
+
+
 def _colour(rgb, a=1.0):
     return ColorRGBA(float(rgb[0]), float(rgb[1]), float(rgb[2]), float(a))
 
@@ -51,15 +55,22 @@ class MarkerBuilder:
         self.frame_id = frame_id
         self.style = style or MarkerStyle()
         self._last_names = None
+        self._cache = {}
 
     def _marker(self, ns, mid, mtype, stamp, action=Marker.ADD):
-        m = Marker()
-        m.header.frame_id = self.frame_id
+        """A Marker with the given identity, reused from the previous array (rospy serialises
+        on publish, so reusing the objects is safe and saves most of the building time)."""
+        key = (ns, mid, mtype, action)
+        m = self._cache.get(key)
+        if m is None:
+            m = Marker()
+            m.header.frame_id = self.frame_id
+            m.ns, m.id, m.type, m.action = ns, mid, mtype, action
+            m.pose.orientation = Quaternion(0.0, 0.0, 0.0, 1.0)
+            m.scale = Vector3(1.0, 1.0, 1.0)
+            m.color = _colour((1, 1, 1))
+            self._cache[key] = m
         m.header.stamp = stamp
-        m.ns, m.id, m.type, m.action = ns, mid, mtype, action
-        m.pose.orientation = Quaternion(0.0, 0.0, 0.0, 1.0)
-        m.scale = Vector3(1.0, 1.0, 1.0)
-        m.color = _colour((1, 1, 1))
         return m
 
     def delete_all(self, stamp):
@@ -83,16 +94,15 @@ class MarkerBuilder:
             size = np.asarray(o.size if o.size is not None else np.zeros(3), dtype=float)
             size = np.where((size > 0) & np.isfinite(size), size, s.default_object_size)
             body = self._marker(NS_OBJECTS, i, Marker.CUBE, stamp)
-            body.pose.position = Point(*(float(v) for v in o.position))
-            body.scale = Vector3(*(float(v) for v in size))
+            _set_xyz(body.pose.position, o.position)
+            _set_xyz(body.scale, size)
             body.color = probability_colour(0.0 if p is None else p, o.name == predicted)
             out.append(body)
             text = self._marker(NS_PROBABILITY, i, Marker.TEXT_VIEW_FACING, stamp)
             top = np.asarray(o.position, dtype=float) + (0, 0, size[2] / 2 + 1.5 * s.text_height)
-            text.pose.position = Point(*(float(v) for v in top))
+            _set_xyz(text.pose.position, top)
             # rviz reads only scale.z of a text; x, y non-zero keep its zero-scale check quiet
-            text.scale = Vector3(s.text_height, s.text_height, s.text_height)
-            text.color = _colour((1, 1, 1))
+            _set_xyz(text.scale, (s.text_height,) * 3)
             text.text = o.name if p is None else f"{o.name} {p:.2f}"
             out.append(text)
         return out
@@ -111,9 +121,12 @@ class MarkerBuilder:
         d = np.asarray(vector, dtype=float)
         tip = o + length * d / np.linalg.norm(d)
         m = self._marker(ns, 0, Marker.ARROW, stamp)
-        m.points = [Point(*(float(v) for v in o)), Point(*(float(v) for v in tip))]
-        m.scale = Vector3(0.015, 0.03, 0.04)  # shaft diameter, head diameter, head length
-        m.color = _colour(ARROW_COLOURS[modality])
+        if len(m.points) != 2:
+            m.points = [Point(), Point()]
+            _set_xyz(m.scale, (0.015, 0.03, 0.04))  # shaft diameter, head diameter, head length
+            m.color = _colour(ARROW_COLOURS[modality])
+        _set_xyz(m.points[0], o)
+        _set_xyz(m.points[1], tip)
         return m
 
     def build(self, posterior, objects, stamp):
