@@ -17,4 +17,7 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- demo.launch composes the whole system (launch/ = bi_bringup, the demo nodes) -->
+  <exec_depend>bi_bringup</exec_depend>
+  <exec_depend>hrc_demo</exec_depend>
 </package>

@@ -15,12 +15,12 @@
     <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
   </node>
 
-  <node pkg="bi_intent_ros" type="intent_node" name="intent_node" output="screen">
+  <node pkg="bi_intent_ros" type="intent_node" name="intent_node" output="screen" respawn="true" respawn_delay="1">
     <rosparam file="$(find bi_intent_ros)/config/intent.yaml" command="load"/>
     <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
   </node>
 
-  <include file="$(dirname)/../../../launch/hrc_stack.launch">
+  <include file="$(find bi_bringup)/hrc_stack.launch">
     <arg name="planner_node" value="$(arg planner_node)"/>
   </include>
 
@@ -33,8 +33,8 @@
   </node>
 
   <node if="$(eval arg('rviz') and not arg('headless'))" pkg="rviz" type="rviz" name="rviz"
-        args="-d $(dirname)/../../../rviz/demo.rviz"/>
+        args="-d $(find bi_bringup)/../rviz/demo.rviz"/>
   <node if="$(eval arg('rviz') and arg('headless'))" pkg="hrc_demo" type="headless_rviz" name="headless_rviz">
-    <param name="config" value="$(dirname)/../../../rviz/demo.rviz"/>
+    <param name="config" value="$(find bi_bringup)/../rviz/demo.rviz"/>
   </node>
 </launch>
