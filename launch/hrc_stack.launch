@@ -16,11 +16,17 @@
     <remap from="keypoints" to="/person/keypoints"/>
   </node>
 
-  <include file="$(find ur5_virtual_obstacle)/launch/virtual_obstacle.launch"/>
+  <!-- ur5_virtual_obstacle's two nodes with their shipped parameters (written out rather than
+       included: roslaunch's file check cannot follow an include from a file outside a package) -->
+  <rosparam command="load" file="$(find ur5_virtual_obstacle)/config/virtual_obstacle.yaml"/>
+  <node pkg="ur5_virtual_obstacle" type="obstacle_node" name="obstacle_node" output="screen"/>
+  <node pkg="ur5_virtual_obstacle" type="task_node" name="task_node" output="screen"/>
 
   <node if="$(arg planner_node)" pkg="chomp_lite" type="planner_node" name="planner_node" output="screen"/>
 
-  <node pkg="hrc_demo" type="executive" name="executive" output="screen">
+  <!-- respawned when it dies: the new executive picks up the current subtask from task_node's
+       latched state and the simulator's gripper (see src/hrc_demo/README.md, robustness) -->
+  <node pkg="hrc_demo" type="executive" name="executive" output="screen" respawn="true" respawn_delay="1">
     <param name="planner_service" value="$(arg planner_service)"/>
   </node>
 </launch>
