@@ -16,11 +16,7 @@
     <remap from="keypoints" to="/person/keypoints"/>
   </node>
 
-  <!-- ur5_virtual_obstacle's two nodes with their shipped parameters (written out rather than
-       included: roslaunch's file check cannot follow an include from a file outside a package) -->
-  <rosparam command="load" file="$(find ur5_virtual_obstacle)/config/virtual_obstacle.yaml"/>
-  <node pkg="ur5_virtual_obstacle" type="obstacle_node" name="obstacle_node" output="screen"/>
-  <node pkg="ur5_virtual_obstacle" type="task_node" name="task_node" output="screen"/>
+  <include file="$(find ur5_virtual_obstacle)/launch/virtual_obstacle.launch"/>
 
   <node if="$(arg planner_node)" pkg="chomp_lite" type="planner_node" name="planner_node" output="screen"/>
 
