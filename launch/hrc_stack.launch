@@ -2,7 +2,7 @@
   <!-- The robot side of the demo, reusable without the person replay: the UR5 description and
        its TF (robot_state_publisher), the pybullet simulator, the virtual obstacle and task
        nodes, the planner and the robot executive. Included by bi_intent_ros/demo.launch. -->
-  <arg name="planner_node" default="false" doc="start chomp_lite's planner_node (else the executive plans in-process with the same library)"/>
+  <arg name="planner_node" default="true" doc="start chomp_lite's planner_node (else the executive plans in-process with the same library)"/>
   <arg name="planner_service" default="/plan_trajectory" doc="PlanTrajectory service the executive calls"/>
   <arg name="sim_rate" default="240" doc="simulator steps per second"/>
 
@@ -18,7 +18,11 @@
 
   <include file="$(find ur5_virtual_obstacle)/launch/virtual_obstacle.launch"/>
 
-  <node if="$(arg planner_node)" pkg="chomp_lite" type="planner_node" name="planner_node" output="screen"/>
+  <!-- the executive checks its motion against every new obstacle and asks for a new plan
+       itself, so the planner's own replanning mode stays off (one replanner) -->
+  <node if="$(arg planner_node)" pkg="chomp_lite" type="planner_node" name="planner_node" output="screen">
+    <param name="replanning" value="false"/>
+  </node>
 
   <!-- respawned when it dies: the new executive picks up the current subtask from task_node's
        latched state and the simulator's gripper (see src/hrc_demo/README.md, robustness) -->

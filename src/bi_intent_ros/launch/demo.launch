@@ -8,7 +8,7 @@
   <arg name="rviz" default="true" doc="start rviz (under Xvfb when headless)"/>
   <arg name="dataset" default="$(find bi_intent_ros)/data/mrl1_default" doc="mrl-1 dataset of the person"/>
   <arg name="out_dir" default="$(dirname)/../../../out/demo" doc="where the report and images go"/>
-  <arg name="planner_node" default="false" doc="use chomp_lite's planner_node service"/>
+  <arg name="planner_node" default="true" doc="use chomp_lite's planner_node service (false: the executive plans in-process)"/>
   <arg name="case_timeout" default="60" doc="s, a case that takes longer is ended and noted in the report"/>
 
   <node pkg="bi_intent_ros" type="scene_tf_publisher" name="scene_tf_publisher">
