@@ -36,6 +36,7 @@ DEFAULT_SELF_PAIRS = tuple((i, j) for i in range(7) for j in range(i + 2, 7))
 # only turns about the vertical axis, so their distance to the table is fixed by the mounting.
 FIXED_TO_MOUNT_BODIES = (0, 1)
 INVARIANT_TOLERANCE = 1e-5   # m, FCL's own spread on a constant-distance pair (GJK)
+REPORT_TOLERANCE = 0.005   # m, reported minima are within this of the exact FCL minimum
 SELF_REPORT_TOLERANCE = 0.01   # m, the self distance is decided exactly, reported to 1 cm
 REFINE_CUTOFF = 0.05     # m above the largest threshold: coarse bounds beyond it are not refined
 
@@ -164,12 +165,16 @@ class RobotCollision:
     def sphere_centers(self, T):
         return self.kin.points(T, self.spheres.body, self.spheres.local)
 
-    def self_capsule_bounds(self, T):
-        """Lower bounds (N, pairs) of the self pairs' distances from the primitives' capsules."""
+    def self_capsule_bounds(self, T, n=None, k=None):
+        """Lower bounds of the self pairs' distances from the primitives' capsules: (N, pairs),
+        or for the (sample n, pair k) entries given."""
         A = self.kin.points(T, self.prim_body, self.cap_a)
         B = self.kin.points(T, self.prim_body, self.cap_b)
         i, j = self.self_prim_pairs.T
-        return segment_distance(A[:, i], B[:, i], A[:, j], B[:, j]) - self.cap_r[i] - self.cap_r[j]
+        if n is None:
+            return segment_distance(A[:, i], B[:, i], A[:, j], B[:, j]) - self.cap_r[i] - self.cap_r[j]
+        i, j = i[k], j[k]
+        return segment_distance(A[n, i], B[n, i], A[n, j], B[n, j]) - self.cap_r[i] - self.cap_r[j]
 
     def place(self, T, p):
         """Put primitive p's FCL object at body transforms T (n_bodies, 4, 4)."""
@@ -239,14 +244,20 @@ class Scene:
         d = np.where(r.prim_sph_mask[p], d - r.spheres.radius[sph], np.inf)
         return d.min(axis=1)
 
-    def self_bounds(self, T):
+    def self_bounds(self, T, cutoff=np.inf):
         """Lower bounds (N, pairs) of the self-collision primitive pairs (capsules: tighter
         than the body spheres for the arm's cylinders)."""
         r = self.robot
         if not len(r.self_prim_pairs):
             return np.full((len(T), 0), np.inf)
-        lb = r.self_capsule_bounds(T)
+        # coarse filter by bounding spheres, capsule distances for the pairs that pass it
+        Pc = r.kin.points(T, r.prim_body, r.prim_center)
+        i, j = r.self_prim_pairs.T
+        lb = np.linalg.norm(Pc[:, i] - Pc[:, j], axis=-1) - r.prim_rho[i] - r.prim_rho[j]
         lb[:, ~np.isnan(r.self_invariant)] = np.inf
+        n, k = np.nonzero(lb < cutoff)
+        if len(n):
+            lb[n, k] = np.maximum(lb[n, k], r.self_capsule_bounds(T, n, k))
         return lb
 
     # ------------------------------------------------------------ exact queries (FCL)
@@ -256,49 +267,46 @@ class Scene:
 
         Every entry with a bound below ``threshold`` is evaluated until one is found below it;
         beyond that the search stops once the bound is within ``tolerance`` of the best.
-        ``refine(flat indices) -> tighter bounds`` is applied (in batches) to an entry whose
-        bound is still coarse (``refined`` False) before it may be evaluated exactly."""
+        ``refine(flat indices) -> tighter bounds`` is applied to entries whose bound is still
+        coarse (``refined`` False) before they may be evaluated exactly."""
         flat = np.array(lb, float).reshape(-1)
         best, arg, calls = np.inf, -1, 0
         if flat.size == 0:
             return best, arg, calls
         done = np.ones(flat.size, bool) if refined is None else np.array(refined).reshape(-1)
-        evaluated = np.zeros(flat.size, bool)
+        # 1. the smallest bound, refined, evaluated: an upper bound of the minimum
         while True:
-            if np.isfinite(best):
-                cand = np.flatnonzero((flat < best) & ~evaluated)
-                cand = cand[np.argsort(flat[cand], kind="stable")]
-            else:   # nothing evaluated yet: only the smallest bound matters
-                f = int(np.argmin(np.where(evaluated, np.inf, flat)))
-                cand = np.array([f]) if np.isfinite(flat[f]) else np.zeros(0, int)
-            if not len(cand):
+            f = int(np.argmin(flat))
+            if not np.isfinite(flat[f]):
+                return best, arg, calls
+            if done[f]:
                 break
-            restart = False
-            for f in cand:
-                if flat[f] >= best - tolerance and flat[f] >= threshold:
-                    return best, arg, calls
-                if not done[f]:
-                    hi = best if np.isfinite(best) else flat[f] + REFINE_CUTOFF
-                    batch = np.flatnonzero(~done & (flat < hi))
-                    flat[batch] = np.maximum(flat[batch], refine(batch))
-                    done[batch] = True
-                    restart = True
+            batch = np.flatnonzero(~done & (flat < flat[f] + REFINE_CUTOFF))
+            flat[batch] = np.maximum(flat[batch], refine(batch))
+            done[batch] = True
+        best, arg, calls = exact(f), f, 1
+        if best < threshold:
+            return best, arg, calls
+        # 2. only entries whose bound is below that value can matter: refine them, then
+        #    evaluate in increasing order of bound
+        cand = np.flatnonzero(flat < best)
+        cand = cand[cand != f]
+        todo = cand[~done[cand]]
+        if len(todo):
+            flat[todo] = np.maximum(flat[todo], refine(todo))
+            cand = cand[flat[cand] < best]
+        for g in cand[np.argsort(flat[cand], kind="stable")]:
+            if flat[g] >= best - tolerance and flat[g] >= threshold:
+                break
+            d = exact(int(g))
+            calls += 1
+            if d < best:
+                best, arg = d, int(g)
+                if best < threshold:
                     break
-                d = exact(int(f))
-                evaluated[f] = True
-                calls += 1
-                if d < best:
-                    best, arg = d, int(f)
-                    if best < threshold:
-                        return best, arg, calls
-                    if not np.isfinite(flat[cand]).all() or len(cand) == 1:
-                        restart = True
-                        break
-            if not restart:
-                break
         return best, arg, calls
 
-    def check(self, Q, thresholds=(-np.inf, -np.inf, -np.inf), tolerance=0.002):
+    def check(self, Q, thresholds=(-np.inf, -np.inf, -np.inf), tolerance=REPORT_TOLERANCE):
         """Exact-within-``tolerance`` FCL minima over configurations Q (N, dof), per group
         (person, static, self). A group's search stops at the first distance found below its
         threshold (the reported minimum is then an upper bound: enough to reject)."""
@@ -348,7 +356,7 @@ class Scene:
             sample, rest = divmod(closest[1], P * O)
             p, o = divmod(rest, O)
             link, obst = r.prim_link[p], self.obstacles.items[o].name
-        slb = self.self_bounds(T)
+        slb = self.self_bounds(T, max(tself, 0.0) + REFINE_CUTOFF)
         npairs = slb.shape[1]
 
         def self_exact(f):
@@ -364,7 +372,7 @@ class Scene:
         return Verification(float(out["person"][0]), float(out["static"][0]), float(sbest),
                             sample, link, obst, calls + sc, len(Q))
 
-    def verify_path(self, traj, resolution, thresholds, tolerance=0.002):
+    def verify_path(self, traj, resolution, thresholds, tolerance=REPORT_TOLERANCE):
         """check() over the dense interpolation of waypoints ``traj``."""
         return self.check(self.robot.dense_path(traj, resolution), thresholds, tolerance)
 

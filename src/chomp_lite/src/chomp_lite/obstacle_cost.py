@@ -53,18 +53,18 @@ class ObstacleCost:
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
-    def _env_terms(self, T):
+    def _env_terms(self, T, X=None):
         """Flagged triples and their per-sphere distances above offset (M, k) and gradients."""
         r = self.robot
+        if X is None:
+            X = r.sphere_centers(T)
         Pc = self.kin.points(T, r.prim_body, r.prim_center)
         d, _ = self.obstacles.point_distance(Pc, grad=False)
         lb = d - r.prim_rho[None, :, None] - self.offsets
         lb = np.where(self.scene.pair_mask[None], lb, np.inf)
         n, p, o = np.nonzero(lb < self.eps)
         sph = r.prim_sph[p]
-        Tb = T[n, r.prim_body[p]]
-        x = np.einsum("mij,mkj->mki", Tb[:, :3, :3], r.spheres.local[sph]) + Tb[:, None, :3, 3]
-        dd, g = self.obstacles.pair_distance(x, o, grad=True)
+        dd, g = self.obstacles.pair_distance(X[n[:, None], sph], o, grad=True)
         dd = np.where(r.prim_sph_mask[p], dd - self.radius[sph] - self.offsets[o][:, None], np.inf)
         return n, o, sph, dd, g
 
@@ -112,13 +112,13 @@ class ObstacleCost:
         cost_u = np.zeros((n_int, S))
         grad_u = np.zeros((n_int, S, 3))
         slack = np.inf
-        n, o, sph, dd, g = self._env_terms(Ti)
+        X = self.robot.sphere_centers(T)
+        n, o, sph, dd, g = self._env_terms(Ti, X[1:-1])
         if len(n):
             c, dc = hinge(np.where(np.isfinite(dd), dd, 1e9), self.eps)
             np.add.at(cost_u, (n[:, None], sph), c)
             np.add.at(grad_u, (n[:, None], sph), dc[..., None] * g)
             slack = (dd.min(axis=1) - self.floor_env[o]).min()
-        X = self.robot.sphere_centers(T)
         self_grad = np.zeros((n_int, self.kin.dof))
         self_cost = 0.0
         st = self._self_terms(Ti)

@@ -118,13 +118,13 @@ class Planner:
                 bx.append(BoxObstacle(c, s, R, f"boxes[{i}]", "static"))
         return Scene(self.robot, ObstacleSet(sph, bx))
 
-    def requirements(self, ends):
-        """(person, static, self) clearances a path must keep, given the endpoints' check: the
+    def requirements(self, *ends):
+        """(person, static, self) clearances a path must keep, given the endpoints' checks: the
         parameters, lowered to just under an endpoint that is already closer than them."""
         p = self.params
-        return (min(p.min_clearance, 0.999 * ends.person_distance),
-                min(p.static_clearance, 0.999 * ends.static_distance),
-                min(p.self_clearance, 0.999 * ends.self_distance))
+        return (min([p.min_clearance] + [0.999 * e.person_distance for e in ends]),
+                min([p.static_clearance] + [0.999 * e.static_distance for e in ends]),
+                min([p.self_clearance] + [0.999 * e.self_distance for e in ends]))
 
     # ------------------------------------------------------------------ plan
     def plan(self, start, goal, spheres=(), boxes=(), warm_start=None, exclude_static=(),
@@ -164,9 +164,10 @@ class Planner:
                 return fail(f"warm_start must be a finite (M >= 2, {dof}) array, got shape {W.shape}")
 
         # endpoints must be collision-free; a start closer than required relaxes the requirement
-        ends = scene.check(np.vstack([q0, q1]))
+        checks = []
         for label, q in (("start", q0), ("goal", q1)):
             v = scene.check(q, (0.0, 0.0, 0.0))
+            checks.append(v)
             if v.person_distance <= 0:
                 return fail(f"{label} in collision: {v.link} is inside the person's obstacle "
                             f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m); the obstacle "
@@ -178,7 +179,7 @@ class Planner:
                             min_clearance=v.min_distance)
             if v.self_distance <= 0:
                 return fail(f"{label} in self-collision (link distance {v.self_distance:.3f} m)")
-        need_person, need_static, need_self = self.requirements(ends)
+        need_person, need_static, need_self = self.requirements(*checks)
 
         person = np.array([o.group != "static" for o in scene.obstacles.items], bool)
         offsets = np.where(person, need_person, need_static) + p.optimizer_margin
