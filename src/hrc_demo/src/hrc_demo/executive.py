@@ -92,17 +92,19 @@ class Executive:
     def tick(self, now, subtask, sequence_finished=False):
         """Advance the state machine. `subtask`: what the task sequence wants done now ("" when
         nothing); `sequence_finished`: nothing is pending any more."""
+        holding_object = self.phase in (LIFT, TRANSPORT, LOWER, RELEASE)
+        if self.subtask and subtask != self.subtask and not holding_object \
+                and self.phase not in (IDLE, HOME):
+            # also while holding after a planner failure: the subtask is gone, so is the retry
+            self._emit(now, "abandoned", self.subtask)
+            self.report("abandoned", self.subtask)
+            self.subtask, self.phase = "", IDLE
+            self.holding_for_failure = False
+            self._next_trigger = "abandon"        # the next motion is the task adaptation's
         if self.holding_for_failure:
             if now >= self.next_retry:
                 self._plan_and_go(now, replan=self.phase not in (IDLE,), trigger="retry")
             return
-        holding_object = self.phase in (LIFT, TRANSPORT, LOWER, RELEASE)
-        if self.subtask and subtask != self.subtask and not holding_object \
-                and self.phase not in (IDLE, HOME):
-            self._emit(now, "abandoned", self.subtask)
-            self.report("abandoned", self.subtask)
-            self.subtask, self.phase = "", IDLE
-            self._next_trigger = "abandon"        # the next motion is the task adaptation's
         if self.phase in (IDLE, HOME) and subtask and subtask in self.poses.grasp \
                 and subtask not in self.closed:
             self.subtask = subtask
