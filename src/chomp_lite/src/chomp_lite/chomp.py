@@ -87,21 +87,24 @@ def project_limits(xi, lower, upper, Ainv, rounds=10):
     return np.clip(xi, lower, upper)
 
 
-def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=None):
+def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=None,
+             extra_after_clear=None):
     """Run CHOMP from interior waypoints ``xi``.
 
     ``obstacle_fn(full (K, dof)) -> (cost, grad (n, dof), slack)`` where slack is the smallest
     margin of the sphere model above its required clearance (>= 0 means clear).
+    ``extra_after_clear`` overrides params.max_iterations_after_collision_free.
     Returns (xi, iterations, clear, slack)."""
     xi = np.array(xi, float)
     extra = 0
+    n_extra = params.max_iterations_after_collision_free if extra_after_clear is None else extra_after_clear
     it = 0
     slack = -np.inf
     for it in range(1, params.max_iterations + 1):
         full = np.vstack([q0, xi, q1])
         ocost, ograd, slack = obstacle_fn(full)
         if slack >= 0:
-            if extra >= params.max_iterations_after_collision_free:
+            if extra >= n_extra:
                 return xi, it - 1, True, slack
             extra += 1
         _, sgrad = metric.smoothness(xi, q0, q1)

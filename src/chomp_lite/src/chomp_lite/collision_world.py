@@ -186,11 +186,29 @@ class RobotCollision:
 
     def dense_path(self, traj, resolution):
         """Waypoints linearly interpolated so that no point of the arm moves more than
-        ``resolution`` (m) between consecutive samples (lever bound)."""
+        ``resolution`` (m) between consecutive samples.
+
+        Over a segment, a point moves at most sum_j |dq_j| R_j, with R_j its distance to joint
+        j's origin. That distance is only changed by the joints after j, so over the segment
+        R_j <= (its value at the segment's first waypoint) + sum_{k>j} |dq_k| lever_k."""
         traj = np.asarray(traj, float)
+        if len(traj) < 2:
+            return traj.copy()
+        kin = self.kin
+        T = kin.body_transforms(traj)
+        X = self.sphere_centers(T)                                    # (K, S, 3)
+        _, origins = kin.joint_frames(T)                              # (K, dof, 3)
+        d = np.linalg.norm(X[:, :, None, :] - origins[:, None, :, :], axis=-1) + self.spheres.radius[:, None]
+        distal = self.spheres.body[:, None] > np.arange(kin.dof)[None, :]      # (S, dof)
+        reach = np.where(distal[None], d, 0.0).max(axis=1)            # (K, dof)
+        dq = np.abs(np.diff(traj, axis=0))                            # (K-1, dof)
+        moved = dq * self.lever
+        later = np.cumsum(moved[:, ::-1], axis=1)[:, ::-1] - moved    # sum over k > j
+        R = np.minimum(reach[:-1], reach[1:]) + later
+        disp = (dq * R).sum(axis=1)
         out = [traj[:1]]
-        for a, b in zip(traj[:-1], traj[1:]):
-            m = max(1, int(np.ceil(np.abs(b - a) @ self.lever / resolution)))
+        for i, (a, b) in enumerate(zip(traj[:-1], traj[1:])):
+            m = max(1, int(np.ceil(disp[i] / resolution)))
             out.append(a + (np.arange(1, m + 1) / m)[:, None] * (b - a))
         return np.vstack(out)
 

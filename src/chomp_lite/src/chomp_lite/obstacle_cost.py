@@ -115,9 +115,14 @@ class ObstacleCost:
         X = self.robot.sphere_centers(T)
         n, o, sph, dd, g = self._env_terms(Ti, X[1:-1])
         if len(n):
-            c, dc = hinge(np.where(np.isfinite(dd), dd, 1e9), self.eps)
-            np.add.at(cost_u, (n[:, None], sph), c)
-            np.add.at(grad_u, (n[:, None], sph), dc[..., None] * g)
+            c, dc = hinge(np.where(np.isfinite(dd), dd, 1e9), self.eps)   # padding: no cost
+            # scatter-add by bincount (np.add.at is slow): flat index waypoint * S + sphere
+            flat = (n[:, None] * S + sph).ravel()
+            size = n_int * S
+            cost_u += np.bincount(flat, c.ravel(), size).reshape(n_int, S)
+            gw = (dc[..., None] * g).reshape(-1, 3)
+            for ax in range(3):
+                grad_u[..., ax] += np.bincount(flat, gw[:, ax], size).reshape(n_int, S)
             slack = (dd.min(axis=1) - self.floor_env[o]).min()
         self_grad = np.zeros((n_int, self.kin.dof))
         self_cost = 0.0
@@ -135,7 +140,8 @@ class ObstacleCost:
                 Ji = self.kin.point_jacobians_at(Ti[ns], r.prim_body[i], c1)
                 Jj = self.kin.point_jacobians_at(Ti[ns], r.prim_body[j], c2)
                 g = np.einsum("mi,mij->mj", u, Ji) - np.einsum("mi,mij->mj", u, Jj)
-                np.add.at(self_grad, ns, g * dt)
+                for j in range(self.kin.dof):
+                    self_grad[:, j] += np.bincount(ns, g[:, j] * dt, n_int)
                 self_cost = float(self.self_weight * cs.sum() * dt)
             slack = min(slack, ds.min() - self.floor_self)
         active_sph = np.nonzero((cost_u > 0).any(axis=0))[0]

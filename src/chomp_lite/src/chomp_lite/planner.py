@@ -206,8 +206,10 @@ class Planner:
                 z = self._rng.standard_normal((n, dof))
                 xi = base + p.restart_noise * (metric.noise_factor @ z)
                 xi = np.clip(xi, self.kin.lower, self.kin.upper)
+            # a warm start that is already clear goes straight to verification
             xi, its, clear, slack = optimize(xi, q0, q1, cost, metric, p, self.kin.lower,
-                                             self.kin.upper, deadline)
+                                             self.kin.upper, deadline,
+                                             extra_after_clear=0 if label == "warm" else None)
             iterations += its
             tried = k + 1
             if not clear:
