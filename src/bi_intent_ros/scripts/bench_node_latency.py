@@ -136,11 +136,9 @@ class Client:
         order = []
         for i in range(n):
             due = t0 + i * period
-            while True:
-                left = due - time.perf_counter()
-                if left <= 0:
-                    break
-                time.sleep(left - 0.001 if left > 0.002 else 0)   # coarse sleep, then spin
+            left = due - time.perf_counter()
+            if left > 0:
+                time.sleep(left)   # no busy-wait: on 2 cores a spinning client starves the node
             pts = self.frames[self.k % len(self.frames)]
             self.k += 1
             ns = max(time.time_ns(), self.last_ns + 1)
