@@ -76,6 +76,7 @@ class Executive:
         self.finished = False
         self._last_subtask = ""
         self._next_trigger = "phase"
+        self._failed = None             # (trigger, cause) of a reaction whose plan failed
         self.closed = set()             # subtasks done or failed: never started again
 
     # ------------------------------------------------------------------ inputs
@@ -191,6 +192,12 @@ class Executive:
         if trigger == "phase" and self._next_trigger != "phase":
             trigger, replan = self._next_trigger, True
         self._next_trigger = "phase"
+        cause = self.obstacle_cause if trigger == "obstacle" else None
+        if trigger == "retry" and self._failed is not None:
+            # a retry that succeeds completes the reaction the failed attempt started
+            trigger, cause = self._failed
+        elif trigger in ("obstacle", "abandon"):
+            self._failed = None
         start = self.robot.joint_positions()
         # a replan warm-starts from the rest of the motion it repairs
         warm = None
@@ -202,6 +209,8 @@ class Executive:
         boxes = self.poses.carry.get(self.subtask, []) if self.phase in (LIFT, TRANSPORT) else []
         plan = self.planner.plan(start, self.goal, self._spheres(), ignore, boxes, warm)
         if not plan.success:
+            if trigger in ("obstacle", "abandon"):
+                self._failed = (trigger, cause)
             if not self.holding_for_failure:
                 self.robot.hold()
             self.holding_for_failure = True
@@ -210,12 +219,13 @@ class Executive:
                        planning_time=plan.planning_time)
             return False
         self.holding_for_failure = False
+        self._failed = None
         self.path = plan.path
         token = self.robot.follow(plan.path)
         self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.phase,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
                    trigger=trigger, note=plan.reason,
-                   cause=self.obstacle_cause if trigger == "obstacle" else None, token=token)
+                   cause=cause, token=token)
 
         return True
 

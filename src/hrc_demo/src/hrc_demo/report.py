@@ -54,6 +54,7 @@ class CaseRecord:
     contact_parts: set = field(default_factory=set)
     _in_contact: bool = False
     replans: list = field(default_factory=list)         # (t, cause stamp, traj stamp)
+    replan_triggers: list = field(default_factory=list)  # "obstacle" or "task" per replan
     planning_times: list = field(default_factory=list)
     plan_failures: int = 0
     received: dict = field(default_factory=dict)        # traj stamp -> received time
@@ -63,6 +64,7 @@ class CaseRecord:
     done_by_robot: list = field(default_factory=list)
     finished: bool = False
     snapshots: list = field(default_factory=list)
+    events: list = field(default_factory=list)          # the executive's, compact strings
 
 
 class EpisodeRecord:
@@ -117,10 +119,15 @@ class EpisodeRecord:
         if traj_stamp:
             c.received.setdefault(traj_stamp, traj_received)
 
-    def replan(self, t, cause_stamp, traj_stamp, planning_time):
+    def replan(self, t, cause_stamp, traj_stamp, planning_time, trigger="obstacle"):
         if self.case is not None:
             self.case.replans.append((t, cause_stamp, traj_stamp))
+            self.case.replan_triggers.append(trigger)
             self.case.planning_times.append(planning_time)
+
+    def event(self, t, text):
+        if self.case is not None:
+            self.case.events.append(f"{t - self.case.t_start:6.2f} s {text}")
 
     def plan(self, planning_time):
         if self.case is not None:
@@ -164,6 +171,8 @@ class EpisodeRecord:
             "contact_parts": sorted(c.contact_parts),
             "min_clearance_m": min(c.clearances) if c.clearances else None,
             "replans": len(c.replans),
+            "replans_for_obstacle": c.replan_triggers.count("obstacle"),
+            "replans_for_task_adaptation": c.replan_triggers.count("task"),
             "plan_failures": c.plan_failures,
             "planning_time_median_ms": (1000 * float(np.median(c.planning_times))
                                         if c.planning_times else None),
@@ -172,6 +181,7 @@ class EpisodeRecord:
             "reaction_times_ms": [round(r, 2) for r in reactions],
             "reaction_times_prediction_change_ms": [round(r, 2) for r in reactions_change],
             "duration_s": c.t_end - c.t_start,
+            "executive_events": c.events,
         }
 
     def summary(self):
@@ -237,8 +247,10 @@ def write_report(summary, outdir, images=()):
         lines += ["", f"## Case `{c['case']}` (person reaches for {c['person_target']})", "",
                   "| key | value |", "| --- | --- |"]
         for k, v in c.items():
-            if k != "case":
+            if k not in ("case", "executive_events"):
                 lines.append(f"| {k} | {_fmt(v)} |")
+        if c.get("executive_events"):
+            lines += ["", "Executive events:", "", "```"] + c["executive_events"] + ["```"]
     if summary.get("notes"):
         lines += ["", "## Notes", ""] + [f"- {n}" for n in summary["notes"]]
     if images:
