@@ -25,6 +25,7 @@ from bi_msgs.msg import IntentPosterior, PersonKeypoints, SceneObjects
 
 from bi_intent import model_io
 from bi_intent.dataset import load_dataset
+from bi_intent.filter import IntentFilter
 from bi_intent.ros import conversions
 
 BASE = "base_link"
@@ -212,7 +213,32 @@ class Robustness(unittest.TestCase):
         self.assertIn("cannot load the model", out)
         self.assertIn(str(bad), out)
 
-    def test_7_every_marker_has_the_base_frame_and_the_node_is_alive(self):
+    def test_7_reset_service_and_topic_restart_from_the_prior(self):
+        from std_msgs.msg import Empty
+        # concentrate the posterior first
+        for _ in range(15):
+            last = self.send(self.frame_msg())
+        before = self.posterior_for(last.header.stamp)
+        self.assertGreater(before.predicted_probability, 0.5)
+        n0 = self.stats().get("reset", 0)
+        res = rospy.ServiceProxy("intent_node/reset", Trigger)()
+        self.assertTrue(res.success)
+        self.assertEqual(self.stats().get("reset", 0), n0 + 1)
+        pub = rospy.Publisher("intent/reset", Empty, queue_size=1)
+        wait_for(lambda: pub.get_num_connections() > 0, 5, "intent_node on intent/reset")
+        pub.publish(Empty())
+        wait_for(lambda: self.stats().get("reset", 0) == n0 + 2, 5, "the reset topic to act")
+        # the next posterior is a fresh filter's on that frame
+        msg = self.send(self.frame_msg())
+        got = self.posterior_for(msg.header.stamp)
+        pts, _ = conversions.keypoints_from_msg(msg)
+        ref = IntentFilter(model_io.load_model(), self.scene.objects, self.scene.camera).update(
+            msg.header.stamp.to_sec(), conversions.transform_points(pts, self.scene.base_T_camera),
+            self.scene.base_T_camera)
+        np.testing.assert_allclose([h.probability for h in got.hypotheses], ref.probabilities,
+                                   atol=1e-9)
+
+    def test_8_every_marker_has_the_base_frame_and_the_node_is_alive(self):
         self.assertTrue(self.markers)
         for a in self.markers:
             for m in a.markers:
