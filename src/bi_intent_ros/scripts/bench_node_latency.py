@@ -16,6 +16,7 @@ nothing dropped, and the median latency of the last fifth of the step is not abo
 of the first fifth plus 1 ms (no queue growth).
 """
 import argparse
+import gc
 import json
 import os
 import socket
@@ -42,7 +43,7 @@ def echo_node():
     import rospy
     from bi_msgs.msg import IntentPosterior, PersonKeypoints
     rospy.init_node("bench_echo")
-    pub = rospy.Publisher("intent/posterior", IntentPosterior, queue_size=1000)
+    pub = rospy.Publisher("intent/posterior", IntentPosterior, queue_size=None)  # as intent_node
 
     def cb(msg):
         out = IntentPosterior()
@@ -98,7 +99,9 @@ class Client:
         from bi_msgs.msg import IntentPosterior, PersonKeypoints
         self.rospy = rospy
         self.frames, self.frame = frames, scene_frame
-        self.pub = rospy.Publisher("person/keypoints", PersonKeypoints, queue_size=100000,
+        # synchronous publish: the message is on the socket when publish() returns (no writer
+        # thread hand-off inside the timed interval)
+        self.pub = rospy.Publisher("person/keypoints", PersonKeypoints, queue_size=None,
                                    tcp_nodelay=True)
         self.sent, self.got = {}, {}
         self.lock = threading.Lock()
@@ -232,6 +235,8 @@ def main(argv=None):
         # peer: echo node (transport floor)
         echo = graph.start([sys.executable, __file__, "--echo-node"])
         client = Client(frames, ds.scene.frame)
+        gc.collect()
+        gc.freeze()   # the measuring process too: no full GC pass inside a timed message
         client.wait_connected()
         client.warm_up()
         lat = client.collect(client.run(30.0, min(10.0, a.duration)))
