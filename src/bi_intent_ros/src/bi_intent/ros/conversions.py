@@ -3,6 +3,8 @@
 Quaternions are ROS's (x, y, z, w) and go through bi_intent.transforms, the library's one place
 for them. Nothing in this module needs a ROS master.
 """
+import math
+
 import numpy as np
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, TransformStamped, Vector3
 
@@ -58,15 +60,20 @@ def pose_to_matrix(pose):
 
 
 def transform_points(points, T):
-    """Apply 4x4 T to every point of a {name: xyz or None} dict (None stays None)."""
-    R, t = T[:3, :3], T[:3, 3]
-    return {name: (None if p is None else R @ p + t) for name, p in points.items()}
+    """Apply 4x4 T to every point of a {name: xyz or None} dict (None stays None); one matrix
+    product for all points (this runs once per keypoints message)."""
+    names = [n for n, p in points.items() if p is not None]
+    out = dict.fromkeys(points)
+    if names:
+        moved = np.array([points[n] for n in names], dtype=float) @ T[:3, :3].T + T[:3, 3]
+        out.update(zip(names, moved))
+    return out
 
 
 # --- keypoints ---------------------------------------------------------------------------
 
 def keypoints_from_msg(msg):
-    """PersonKeypoints -> ({name: np.ndarray(3) or None}, [problems]).
+    """PersonKeypoints -> ({name: (x, y, z) or None}, [problems]).
 
     Every name of KEYPOINT_NAMES is in the dict; a point that is missing, flagged invalid or not
     finite is None (that modality then goes unobserved in the filter). Unknown names and
@@ -80,11 +87,11 @@ def keypoints_from_msg(msg):
             continue
         if not kp.valid:
             continue
-        p = np.array((kp.position.x, kp.position.y, kp.position.z), dtype=float)
-        if not np.all(np.isfinite(p)):
+        x, y, z = kp.position.x, kp.position.y, kp.position.z
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
             problems.append(f"keypoint {kp.name} flagged valid but not finite")
             continue
-        points[kp.name] = p
+        points[kp.name] = (x, y, z)
     return points, problems
 
 
