@@ -11,7 +11,6 @@ from bi_msgs.msg import Sphere, VirtualObstacle
 from bi_msgs.srv import PlanTrajectory, PlanTrajectoryRequest
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from chomp_lite.make_scenarios import pregrasp_configs
 from chomp_lite.planner import Planner
 from chomp_lite.scenarios import load_scenarios
 from chomp_lite.ros_conversions import trajectory_arrays

@@ -105,11 +105,12 @@ def run_scenario(planner, sc, repeats, peer=None):
             "cold_time_ms_median": _stats(wcold)[0],
         }
     if peer is not None:
-        pt, pl, pc, pok, pcalls = [], [], [], [], []
+        pt, pl, pc, ppc, pok, pcalls, split = [], [], [], [], [], [], []
         for _ in range(repeats):
             P, dt, calls = peer.plan(scene, sc.start, sc.goal, thresholds)
             pt.append(dt * 1e3)
             pcalls.append(calls)
+            split.append(peer.last_split)
             if P is None:
                 pok.append(False)
                 continue
@@ -118,12 +119,16 @@ def run_scenario(planner, sc, repeats, peer=None):
             pok.append(bool(free))
             pl.append(_path_length(P))
             pc.append(chk.min_distance)
+            ppc.append(chk.person_distance)
         med, p90 = _stats(pt)
         rec["peer"] = {
             "planner": "ompl.RRTConnect+simplifySolution", "success_rate": float(np.mean(pok)),
             "time_ms_median": med, "time_ms_p90": p90,
             "path_length_rad": float(np.median(pl)) if pl else float("nan"),
             "min_clearance_m": float(np.median(pc)) if pc else float("nan"),
+            "person_clearance_m": float(np.median(ppc)) if ppc else float("nan"),
+            "plan_ms_median": float(np.nanmedian([1e3 * x[0] for x in split])),
+            "simplify_ms_median": float(np.nanmedian([1e3 * x[1] for x in split])),
             "state_checks_median": float(np.median([c[0] for c in pcalls])),
             "motion_checks_median": float(np.median([c[1] for c in pcalls])),
         }
@@ -152,15 +157,15 @@ def summarize(recs):
         pt = np.array([r["peer"]["time_ms_median"] for r in pr])
         cl = np.array([r["path_length_rad"] for r in pr])
         pl = np.array([r["peer"]["path_length_rad"] for r in pr])
-        cc = np.array([r["min_clearance_m"] for r in pr])
-        pc = np.array([r["peer"]["min_clearance_m"] for r in pr])
+        cc = np.array([r["person_clearance_m"] for r in pr])
+        pc = np.array([r["peer"]["person_clearance_m"] for r in pr])
         out["peer"] = {
             "success_rate": float(np.mean([r["peer"]["success_rate"] for r in pr])),
             "time_ms_median": float(np.median(pt)),
             "speedup_median": float(np.nanmedian(pt / ct)),            # peer time / CHOMP time
             "time_ratio_median": float(np.nanmedian(ct / pt)),         # CHOMP / peer
             "path_length_ratio_median": float(np.nanmedian(cl / pl)),  # CHOMP / peer
-            "clearance_ratio_median": float(np.nanmedian(cc / pc)),    # CHOMP / peer
+            "person_clearance_ratio_median": float(np.nanmedian(cc / pc)),   # CHOMP / peer
         }
     return out
 
@@ -171,17 +176,19 @@ def _fmt(v, f="{:.1f}"):
 
 def print_table(recs, summ, out=None):
     out = out or sys.stdout
-    hdr = (f"{'scenario':<26}{'ok':>4}{'ms med':>8}{'ms p90':>8}{'iter':>6}{'len':>7}{'clear cm':>9}"
+    # clearances in the table: to the person's spheres (the static minimum, 2.9 cm between the
+    # upper-arm housing and the table whatever the path, is in the summary line and the JSON)
+    hdr = (f"{'scenario':<36}{'ok':>4}{'ms med':>8}{'ms p90':>8}{'iter':>6}{'len':>7}{'pers cm':>9}"
            f"{'warm ms':>9}{'peer ms':>9}{'peer len':>9}{'peer cm':>8}")
     print(hdr, file=out)
     for r in recs:
         w = r.get("replans", {})
         pe = r.get("peer", {})
-        print(f"{r['name']:<26}{'yes' if r['success'] else 'NO':>4}{_fmt(r['time_ms_median']):>8}"
+        print(f"{r['name']:<36}{'yes' if r['success'] else 'NO':>4}{_fmt(r['time_ms_median']):>8}"
               f"{_fmt(r['time_ms_p90']):>8}{r['iterations']:>6}{_fmt(r['path_length_rad'], '{:.2f}'):>7}"
-              f"{_fmt(100 * r['min_clearance_m']):>9}{_fmt(w.get('time_ms_median')):>9}"
+              f"{_fmt(100 * r['person_clearance_m']):>9}{_fmt(w.get('time_ms_median')):>9}"
               f"{_fmt(pe.get('time_ms_median')):>9}{_fmt(pe.get('path_length_rad'), '{:.2f}'):>9}"
-              f"{_fmt(100 * pe['min_clearance_m'] if pe else None):>8}", file=out)
+              f"{_fmt(100 * pe['person_clearance_m'] if pe else None):>8}", file=out)
     print(f"CHOMP: success {100 * summ['success_rate']:.0f}%, median plan {summ['time_ms_median']:.1f} ms, "
           f"min clearance {100 * summ['min_clearance_m']:.1f} cm (person {100 * summ['person_clearance_m']:.1f} cm), "
           f"collision-free {summ['collision_free_all']}", file=out)
@@ -195,7 +202,7 @@ def print_table(recs, summ, out=None):
               f"{pe['time_ms_median']:.1f} ms", file=out)
         print(f"ratios CHOMP/peer (median over scenarios): time {pe['time_ratio_median']:.3f} "
               f"(peer {pe['speedup_median']:.1f}x slower), path length {pe['path_length_ratio_median']:.2f}, "
-              f"clearance {pe['clearance_ratio_median']:.2f}", file=out)
+              f"clearance to the person {pe['person_clearance_ratio_median']:.2f}", file=out)
 
 
 def main(argv=None):

@@ -236,6 +236,11 @@ class Scene:
                 self.env_const[:, o] = robot.env_invariant(item, self.env_obj[o])
         self.env_const[~self.pair_mask] = np.nan
         self.search_mask = self.pair_mask & np.isnan(self.env_const)
+        ob = self.obstacles
+        self.sphere_set, self.box_set = ObstacleSet(ob.spheres, []), ObstacleSet([], ob.boxes)
+        if len(ob.spheres):
+            self.union_c = ob.sc.mean(axis=0)
+            self.union_r = float((np.linalg.norm(ob.sc - self.union_c, axis=1) + ob.sr).max())
 
     # ------------------------------------------------------------ lower bounds (numpy)
     def env_bounds(self, T, cutoff):
@@ -243,7 +248,20 @@ class Scene:
         coarse bounding-sphere bound is refined with the body spheres below ``cutoff``)."""
         r = self.robot
         Pc = r.kin.points(T, r.prim_body, r.prim_center)                # (N, P, 3)
-        d, _ = self.obstacles.point_distance(Pc, grad=False)
+        obs = self.obstacles
+        ns = len(obs.spheres)
+        if ns > 4:
+            # the sphere obstacles (the person's many spheres) first as one enclosing sphere:
+            # rows far from it keep that bound, only near rows get the individual distances
+            d = np.empty(Pc.shape[:2] + (len(obs),))
+            d[..., ns:] = self.box_set.point_distance(Pc, grad=False)[0] if len(obs.boxes) else 0.0
+            u = np.linalg.norm(Pc - self.union_c, axis=-1) - self.union_r        # (N, P)
+            d[..., :ns] = u[..., None]
+            near = u - r.prim_rho[None, :] < cutoff
+            if np.any(near):
+                d[near, :ns] = self.sphere_set.point_distance(Pc[near], grad=False)[0]
+        else:
+            d, _ = obs.point_distance(Pc, grad=False)
         lb = np.where(self.search_mask[None], d - r.prim_rho[None, :, None], np.inf)
         refined = ~np.isfinite(lb)
         n, p, o = np.nonzero(lb < cutoff)
@@ -285,8 +303,9 @@ class Scene:
 
         Every entry with a bound below ``threshold`` is evaluated until one is found below it;
         beyond that the search stops once the bound is within ``tolerance`` of the best.
-        ``refine(flat indices) -> tighter bounds`` is applied to entries whose bound is still
-        coarse (``refined`` False) before they may be evaluated exactly."""
+        ``refine(flat indices, hi) -> tighter bounds`` is applied to entries whose bound is still
+        coarse (``refined`` False) before they may be evaluated exactly; it may stop refining
+        an entry once its bound reaches ``hi``."""
         flat = np.array(lb, float).reshape(-1)
         best, arg, calls = np.inf, -1, 0
         if flat.size == 0:
@@ -299,8 +318,9 @@ class Scene:
                 return best, arg, calls
             if done[f]:
                 break
-            batch = np.flatnonzero(~done & (flat < flat[f] + REFINE_CUTOFF))
-            flat[batch] = np.maximum(flat[batch], refine(batch))
+            hi = flat[f] + REFINE_CUTOFF
+            batch = np.flatnonzero(~done & (flat < hi))
+            flat[batch] = np.maximum(flat[batch], refine(batch, hi))
             done[batch] = True
         best, arg, calls = exact(f), f, 1
         if best < threshold:
@@ -311,7 +331,7 @@ class Scene:
         cand = cand[cand != f]
         todo = cand[~done[cand]]
         if len(todo):
-            flat[todo] = np.maximum(flat[todo], refine(todo))
+            flat[todo] = np.maximum(flat[todo], refine(todo, best))
             cand = cand[flat[cand] < best]
         for g in cand[np.argsort(flat[cand], kind="stable")]:
             if flat[g] >= best - tolerance and flat[g] >= threshold:
@@ -342,30 +362,48 @@ class Scene:
                 r.place(T[n], p)
                 placed[p] = n
 
-        def env_exact(f):
-            n, rest = divmod(f, P * O)
-            p, o = divmod(rest, O)
-            put(n, p)
-            return r.fcl_distance(r.prim_obj[p], self.env_obj[o])
-
         calls, out = 0, {}
         if O:
             lb, refined = self.env_bounds(T, cutoff)
         else:
             lb, refined = np.full((len(Q), P, 0), np.inf), np.ones((len(Q), P, 0), bool)
-
-        def refine(flat_idx):
-            n, rest = np.divmod(flat_idx, P * O)
-            p, o = np.divmod(rest, O)
-            return self.fine_env(T, n, p, o)
+        Pc = r.kin.points(T, r.prim_body, r.prim_center)
 
         for group, thr, mask in (("person", tp, ~self.static), ("static", ts, self.static)):
-            glb = np.where(mask[None, None, :], lb, np.inf)
-            best, arg, c = self._branch_and_bound(glb, env_exact, thr, tolerance, refine, refined)
+            cols = np.flatnonzero(mask)               # this group's obstacles only
+            G = len(cols)
+            if not G:
+                out[group] = (np.inf, -1)
+                continue
+
+            def env_exact(f, cols=cols, G=G):
+                n, rest = divmod(f, P * G)
+                p, o = divmod(rest, G)
+                put(n, p)
+                return r.fcl_distance(r.prim_obj[p], self.env_obj[cols[o]])
+
+            def refine(flat_idx, hi, cols=cols, G=G):
+                n, rest = np.divmod(flat_idx, P * G)
+                p, o = np.divmod(rest, G)
+                o = cols[o]
+                # the primitive's own bounding sphere first, its body spheres only where needed
+                d, _ = self.obstacles.pair_distance(Pc[n, p][:, None, :], o)
+                d = d[:, 0] - r.prim_rho[p]
+                low = d < hi
+                if np.any(low):
+                    d[low] = np.maximum(d[low], self.fine_env(T, n[low], p[low], o[low]))
+                return d
+
+            best, arg, c = self._branch_and_bound(lb[:, :, cols], env_exact, thr, tolerance, refine,
+                                                  refined[:, :, cols])
+            if arg >= 0:                              # back to (sample, primitive, obstacle) of all
+                n, rest = divmod(arg, P * G)
+                pp, oo = divmod(rest, G)
+                arg = n * P * O + pp * O + int(cols[oo])
             const = np.where(mask[None, :], self.env_const, np.nan)
             if np.any(~np.isnan(const)) and np.nanmin(const) < best:
-                p, o = np.unravel_index(np.nanargmin(const), const.shape)
-                best, arg = float(const[p, o]), int(p * O + o)     # sample 0
+                pp, oo = np.unravel_index(np.nanargmin(const), const.shape)
+                best, arg = float(const[pp, oo]), int(pp * O + oo)     # sample 0
             out[group] = (best, arg)
             calls += c
         closest = min(out.values(), key=lambda v: v[0])

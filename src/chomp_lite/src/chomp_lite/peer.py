@@ -26,6 +26,9 @@ def available():
     return ob is not None
 
 
+CHUNK = 48      # samples per batched check along a motion
+
+
 def _motion_validator(si, scene, dof, resolution, thresholds, counter):
     class DenseMotionValidator(ob.MotionValidator):
         def checkMotion(self, s1, s2, *rest):
@@ -33,9 +36,12 @@ def _motion_validator(si, scene, dof, resolution, thresholds, counter):
             a = np.array([s1[j] for j in range(dof)])
             b = np.array([s2[j] for j in range(dof)])
             Q = scene.robot.dense_path(np.vstack([a, b]), resolution)
-            v = scene.check(Q, thresholds)
-            return bool(v.person_distance > thresholds[0] and v.static_distance > thresholds[1]
-                        and v.self_distance > thresholds[2])
+            for k in range(0, len(Q), CHUNK):      # from s1 outward: stop at the first collision
+                v = scene.check(Q[k:k + CHUNK], thresholds)
+                if not (v.person_distance > thresholds[0] and v.static_distance > thresholds[1]
+                        and v.self_distance > thresholds[2]):
+                    return False
+            return True
     return DenseMotionValidator(si)
 
 
@@ -53,6 +59,7 @@ class RRTConnectPeer:
         self.resolution = resolution
         self.time_limit = time_limit
         self.simplify_time = simplify_time
+        self.last_split = (float("nan"), float("nan"))   # (plan s, simplify s) of the last call
 
     def plan(self, scene, start, goal, thresholds):
         """(path (M, dof) or None, plan+simplify seconds, (state checks, motion checks))."""
@@ -84,8 +91,10 @@ class RRTConnectPeer:
         solved = ss.solve(self.time_limit)
         if not solved or not ss.haveExactSolutionPath():
             return None, time.perf_counter() - t0, tuple(calls)
+        t1 = time.perf_counter()
         ss.simplifySolution(self.simplify_time)
         dt = time.perf_counter() - t0
+        self.last_split = (t1 - t0, time.perf_counter() - t1)
         path = ss.getSolutionPath()
         P = np.array([[path.getState(k)[j] for j in range(dof)] for k in range(path.getStateCount())])
         return P, dt, tuple(calls)
