@@ -3,7 +3,7 @@
        roslaunch bi_intent_ros demo.launch [headless:=true] [scenario:=paper|banana|milk] [seed:=0] [rviz:=true]
        Ends by itself when the episode ends; outputs in out/demo/ (report.json, report.md, images). -->
   <arg name="headless" default="false" doc="true: no display needed (rviz under Xvfb, screenshots into out/demo)"/>
-  <arg name="scenario" default="paper" doc="paper (both cases in turn), banana or milk (one case)"/>
+  <arg name="scenario" default="paper" doc="paper (both cases in turn), banana or milk (one case), leave (the person walks away mid-reach)"/>
   <arg name="seed" default="0" doc="0: the default trajectories; > 0: drawn from the test split"/>
   <arg name="rviz" default="true" doc="start rviz (under Xvfb when headless)"/>
   <arg name="dataset" default="$(find bi_intent_ros)/data/mrl1_default" doc="mrl-1 dataset of the person"/>

@@ -59,6 +59,7 @@ class EpisodeResult:
     accuracy_hits: int = 0
     events: list = field(default_factory=list)
     predictions: list = field(default_factory=list)
+    person_start: float = None      # s; None: the person never started (see person_may_start)
 
 
 class SimRobot:
@@ -89,6 +90,26 @@ class SimRobot:
 
     def release(self):
         return self.sim.release()
+
+
+START_CLEARANCE = 0.30     # m from the person's first wrist position to the tcp and held object
+
+
+def person_may_start(sim, target, first_wrist):
+    """The replayed person is blind, so the bench keeps their start plausible: a person does
+    not reach for an object that is in the robot's gripper or already at the drop location,
+    and does not begin a reach with the hand where the robot is (START_CLEARANCE from the tcp
+    and the object it holds to the trajectory's first wrist position: some test trajectories begin at another object,
+    where the robot may be working). Until both hold, the person waits; the rule is the same
+    for every policy."""
+    if target == sim.gripper_object or target in sim.moved_by_robot:
+        return False
+    if first_wrist is None:
+        return True
+    points = [sim.tcp_pose()[0]]
+    if sim.gripper_object:
+        points.append(sim.object_position(sim.gripper_object))
+    return min(float(np.linalg.norm(p - first_wrist)) for p in points) > START_CLEARANCE
 
 
 def scene_boxes():
@@ -150,17 +171,23 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     frame_dt = 1.0 / fps
     steps_per_frame = max(1, int(round(frame_dt / sim.dt)))
     t = 0.0
-    person_done_at = person.start + t_rel[-1] + person.linger
+    start = None                       # when the person actually starts (see person_may_start)
+    person_done_at = float("inf")
+    first_wrist = next((p for p in pts["wrist"] if np.all(np.isfinite(p))), None)
     in_contact = False
     while t < max_time:
+        if start is None and t >= person.start and person_may_start(sim, person.target, first_wrist):
+            start = t
+            person_done_at = start + t_rel[-1] + person.linger
+            res.person_start = start
         # the person: the frame due now, or gone
         k = None
-        if person.start <= t <= person.start + t_rel[-1]:
-            k = int(np.searchsorted(t_rel, t - person.start, side="right")) - 1
+        if start is not None and start <= t <= start + t_rel[-1]:
+            k = int(np.searchsorted(t_rel, t - start, side="right")) - 1
         if k is not None:
             frame = {n: (None if not np.all(np.isfinite(p[k])) else p[k]) for n, p in pts.items()}
             sim.set_person(frame, person.target)
-        elif person.start + t_rel[-1] < t <= person_done_at:
+        elif start is not None and start + t_rel[-1] < t <= person_done_at:
             pass                                   # stays at the last pose
         elif t > person_done_at and sim.person_present:
             sim.set_person(None)
@@ -211,7 +238,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             if not in_contact:
                 res.collisions += 1
         in_contact = bool(c.contacts)
-        if exe.finished and t > person_done_at:
+        if exe.finished and (t > person_done_at or start is None):
             break
     res.events = exe.events
     res.task_time = next((ev.t for ev in exe.events if ev.kind == "home"), float("nan"))

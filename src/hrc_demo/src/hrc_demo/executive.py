@@ -17,7 +17,9 @@ pre-grasp) -> TRANSPORT (above the bowl) -> RELEASE. While the object is held, t
 boxes that keep it clear of the other objects (poses.carried_object_boxes). While a motion runs, every new obstacle set is checked
 against the rest of the motion; when it cuts it, the executive replans from where the robot is to
 the same goal. When planning fails the robot holds its position and retries every
-`retry_period` seconds (planner failures are logged as events, never followed). When the
+`retry_period` seconds (planner failures are logged as events, never followed); if it is then
+inside the person's obstacle it backs off toward home instead of holding (a path verified
+against every sphere it is not already inside, see hrc_demo.planning: escape). When the
 subtask being approached is taken by the person, the executive abandons it at once and moves on
 (paper, panels 1c and 2a); once the object is in the gripper the subtask is finished anyway.
 """
@@ -211,9 +213,10 @@ class Executive:
         if not plan.success:
             if trigger in ("obstacle", "abandon"):
                 self._failed = (trigger, cause)
-            if not self.holding_for_failure:
-                self.robot.hold()
+            first = not self.holding_for_failure
             self.holding_for_failure = True
+            if first and not self._escape(now, start):
+                self.robot.hold()
             self.next_retry = now + self.retry_period
             self._emit(now, "plan_failed", self.subtask, phase=self.phase, reason=plan.reason,
                        planning_time=plan.planning_time)
@@ -227,6 +230,21 @@ class Executive:
                    trigger=trigger, note=plan.reason,
                    cause=cause, token=token)
 
+        return True
+
+    def _escape(self, now, start):
+        """After a failed plan, holding still inside the person's obstacle would let the
+        person's arm run into the robot: when the robot is inside some of its spheres, it backs
+        off toward home along a path verified against all the other spheres (retries go on; a
+        successful one replaces the escape)."""
+        esc = getattr(self.planner, "escape", None)
+        plan = esc(start, self.poses.home, self._spheres()) if esc else None
+        if plan is None or not plan.success:
+            return False
+        self.path = plan.path
+        token = self.robot.follow(plan.path)
+        self._emit(now, "escape", self.subtask, phase=self.phase, note=plan.reason,
+                   planning_time=plan.planning_time, token=token)
         return True
 
     def _emit(self, now, kind, subtask="", **detail):

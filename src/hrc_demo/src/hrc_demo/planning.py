@@ -41,6 +41,19 @@ class _Checker:
         return [i for i, s in enumerate(spheres)
                 if self.planner.build_scene([s]).check(q).person_distance <= need]
 
+    def escape(self, start, goal, spheres, time_limit=None):
+        """When the robot is inside some of the person's spheres: a verified plan to `goal`
+        against all the others (Plan), else None (not inside any: nothing to escape)."""
+        inside = set(self.enclosing(start, spheres)) if spheres else set()
+        if not inside:
+            return None
+        keep = [s for i, s in enumerate(spheres) if i not in inside]
+        r = self.planner.plan(start, goal, spheres=keep, time_limit=time_limit or 0.5)
+        if not r.success:
+            return Plan(False, reason=r.reason, planning_time=r.planning_time)
+        return Plan(True, _path_of(r), f"escape: {len(inside)} spheres around the start left out",
+                    r.planning_time, r.min_clearance)
+
     def valid(self, path, t_from, spheres, q_now=None):
         """Is the rest of `path` (from t_from) clear of `spheres`, leaving out those the robot
         is already inside at q_now (an escape in progress stays valid while it gets out)?"""
@@ -69,13 +82,13 @@ class LibraryPlanner(_Checker):
     def __init__(self, planner=None, time_limit=None, escape=True):
         super().__init__(planner or Planner())
         self.time_limit = time_limit
-        self.escape = escape
+        self.escape_start = escape
 
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
                               warm_start=warm_start, time_limit=self.time_limit)
         reason = "ok"
-        if not r.success and self.escape and spheres and r.reason.startswith("start in collision") \
+        if not r.success and self.escape_start and spheres and r.reason.startswith("start in collision") \
                 and "person" in r.reason:
             inside = set(self.enclosing(start, spheres))
             keep = [s for i, s in enumerate(spheres) if i not in inside]

@@ -40,6 +40,7 @@ class Case:
     trigger: str
     delay: float = 0.0
     linger: float = 1.0     # s the person stays at the end pose (holding the object) before leaving
+    leave_after: float = None   # s into the reach the person walks away (None: completes it)
 
 
 # default trajectories: test-split ones the shipped model predicts (see README: the shipped
@@ -49,6 +50,9 @@ SCENARIOS = {
               Case("2_milk", "milk", "milk_07", "started:milk", 0.3)],
     "banana": [Case("1_banana", "banana", "banana_07", "grasped:milk", 0.2)],
     "milk": [Case("2_milk", "milk", "milk_07", "started:milk", 0.3)],
+    # robustness: the person starts for the banana and leaves the scene 0.6 s into the reach
+    "leave": [Case("leave_banana", "banana", "banana_07", "grasped:milk", 0.2, linger=0.0,
+                   leave_after=0.6)],
 }
 
 
