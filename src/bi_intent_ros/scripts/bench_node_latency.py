@@ -24,6 +24,7 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +44,9 @@ def echo_node():
     import rospy
     from bi_msgs.msg import IntentPosterior, PersonKeypoints
     rospy.init_node("bench_echo")
-    pub = rospy.Publisher("intent/posterior", IntentPosterior, queue_size=None)  # as intent_node
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SyntaxWarning)
+        pub = rospy.Publisher("intent/posterior", IntentPosterior, queue_size=None)  # as intent_node
 
     def cb(msg):
         out = IntentPosterior()
@@ -101,8 +104,10 @@ class Client:
         self.frames, self.frame = frames, scene_frame
         # synchronous publish: the message is on the socket when publish() returns (no writer
         # thread hand-off inside the timed interval)
-        self.pub = rospy.Publisher("person/keypoints", PersonKeypoints, queue_size=None,
-                                   tcp_nodelay=True)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SyntaxWarning)
+            self.pub = rospy.Publisher("person/keypoints", PersonKeypoints, queue_size=None,
+                                       tcp_nodelay=True)
         self.sent, self.got = {}, {}
         self.lock = threading.Lock()
         self.last_ns = 0
@@ -227,6 +232,7 @@ def main(argv=None):
     model = model_io.load_model()
     lib_med, lib_p99 = library_call_us(ds, model)
 
+    load_before = os.getloadavg()
     graph = Graph()
     import rospy
     rospy.init_node("bench", disable_signals=True)
@@ -281,7 +287,10 @@ def main(argv=None):
         rospy.signal_shutdown("bench done")
         graph.close()
 
+    result["load_average_1min"] = {"before": load_before[0], "after": os.getloadavg()[0]}
     e, n = result["echo_30hz"], result["intent_node_30hz"]
+    print(f"machine: {os.cpu_count()} cpus, 1-min load average {load_before[0]:.2f} before, "
+          f"{result['load_average_1min']['after']:.2f} after (other processes share the cores)")
     print(f"library IntentFilter.update: median {lib_med:.1f} us, p99 {lib_p99:.1f} us")
     print(f"echo peer (2 hops, no work), 30 Hz: median {e['median_ms']:.3f} ms, "
           f"p99 {e['p99_ms']:.3f} ms ({e['messages']} msgs, {e['missing']} missing)")
