@@ -123,3 +123,26 @@ def test_invariant_pairs_are_really_constant(robot):
         if np.isfinite(robot.self_invariant[k]):
             d = [robot._pair_at(t, i, j) for t in T]
             assert np.ptp(d) < 1e-4
+
+
+def test_adaptive_verification_decides_like_the_full_one(robot):
+    # segments certified from their ends are skipped; a violation found by the full dense
+    # check must still be found, and a pass must still pass
+    rng = np.random.default_rng(6)
+    spheres = [SphereObstacle(np.array([0.5, y, 0.3]), 0.1, f"s{i}") for i, y in enumerate((-0.3, 0.0, 0.3))]
+    table = BoxObstacle(np.array([0.55, 0, -0.025]), np.array([1.6, 1.4, 0.05]), name="table")
+    scene = Scene(robot, ObstacleSet(spheres, [table]))
+    th = (0.03, 0.01, 0.002)
+    agree = {True: 0, False: 0}
+    for _ in range(12):
+        a = np.array([rng.uniform(-1.5, 1.5), -1.6, 1.6, -1.6, -1.57, 0.0]) + rng.normal(scale=0.3, size=6)
+        b = np.array([rng.uniform(-1.5, 1.5), -1.6, 1.6, -1.6, -1.57, 0.0]) + rng.normal(scale=0.3, size=6)
+        W = a + np.linspace(0, 1, 8)[:, None] * (b - a)
+        full = scene.verify_path(W, 0.01, th)
+        fast = scene.verify_path(W, 0.01, th, adaptive=True)
+        ok_full = full.person_distance > th[0] and full.static_distance > th[1] and full.self_distance > th[2]
+        ok_fast = fast.person_distance > th[0] and fast.static_distance > th[1] and fast.self_distance > th[2]
+        assert ok_full == ok_fast
+        assert fast.samples <= full.samples
+        agree[ok_full] += 1
+    assert agree[True] and agree[False]         # both outcomes were exercised

@@ -184,16 +184,13 @@ class RobotCollision:
     def fcl_distance(self, a, b):
         return fcl.distance(a, b, self._req, fcl.DistanceResult())
 
-    def dense_path(self, traj, resolution):
-        """Waypoints linearly interpolated so that no point of the arm moves more than
-        ``resolution`` (m) between consecutive samples.
+    def segment_motion(self, traj):
+        """Upper bound (K-1,) of how far any point of the arm moves along each segment of the
+        waypoints ``traj`` (linear in joint space).
 
-        Over a segment, a point moves at most sum_j |dq_j| R_j, with R_j its distance to joint
-        j's origin. That distance is only changed by the joints after j, so over the segment
-        R_j <= (its value at the segment's first waypoint) + sum_{k>j} |dq_k| lever_k."""
-        traj = np.asarray(traj, float)
-        if len(traj) < 2:
-            return traj.copy()
+        A point moves at most sum_j |dq_j| R_j, with R_j its distance to joint j's origin. That
+        distance is only changed by the joints after j, so over the segment
+        R_j <= (its value at either end) + sum_{k>j} |dq_k| lever_k."""
         kin = self.kin
         T = kin.body_transforms(traj)
         X = self.sphere_centers(T)                                    # (K, S, 3)
@@ -205,10 +202,19 @@ class RobotCollision:
         moved = dq * self.lever
         later = np.cumsum(moved[:, ::-1], axis=1)[:, ::-1] - moved    # sum over k > j
         R = np.minimum(reach[:-1], reach[1:]) + later
-        disp = (dq * R).sum(axis=1)
+        return (dq * R).sum(axis=1)
+
+    def dense_path(self, traj, resolution, segments=None):
+        """Waypoints linearly interpolated so that no point of the arm moves more than
+        ``resolution`` (m) between consecutive samples (see segment_motion). With
+        ``segments`` (bool per segment) only those are subdivided."""
+        traj = np.asarray(traj, float)
+        if len(traj) < 2:
+            return traj.copy()
+        disp = self.segment_motion(traj)
         out = [traj[:1]]
         for i, (a, b) in enumerate(zip(traj[:-1], traj[1:])):
-            m = max(1, int(np.ceil(disp[i] / resolution)))
+            m = max(1, int(np.ceil(disp[i] / resolution))) if segments is None or segments[i] else 1
             out.append(a + (np.arange(1, m + 1) / m)[:, None] * (b - a))
         return np.vstack(out)
 
@@ -280,20 +286,21 @@ class Scene:
         d = np.where(r.prim_sph_mask[p], d - r.spheres.radius[sph], np.inf)
         return d.min(axis=1)
 
-    def self_bounds(self, T, cutoff=np.inf):
+    def self_bounds(self, T, cutoff=np.inf, pairs=None):
         """Lower bounds (N, pairs) of the self-collision primitive pairs (capsules: tighter
-        than the body spheres for the arm's cylinders)."""
+        than the body spheres for the arm's cylinders); ``pairs``: only these pair indices."""
         r = self.robot
-        if not len(r.self_prim_pairs):
+        pairs = np.arange(len(r.self_prim_pairs)) if pairs is None else np.asarray(pairs, int)
+        if not len(pairs):
             return np.full((len(T), 0), np.inf)
         # coarse filter by bounding spheres, capsule distances for the pairs that pass it
         Pc = r.kin.points(T, r.prim_body, r.prim_center)
-        i, j = r.self_prim_pairs.T
+        i, j = r.self_prim_pairs[pairs].T
         lb = np.linalg.norm(Pc[:, i] - Pc[:, j], axis=-1) - r.prim_rho[i] - r.prim_rho[j]
-        lb[:, ~np.isnan(r.self_invariant)] = np.inf
+        lb[:, ~np.isnan(r.self_invariant[pairs])] = np.inf
         n, k = np.nonzero(lb < cutoff)
         if len(n):
-            lb[n, k] = np.maximum(lb[n, k], r.self_capsule_bounds(T, n, k))
+            lb[n, k] = np.maximum(lb[n, k], r.self_capsule_bounds(T, n, pairs[k]))
         return lb
 
     # ------------------------------------------------------------ exact queries (FCL)
@@ -344,10 +351,13 @@ class Scene:
                     break
         return best, arg, calls
 
-    def check(self, Q, thresholds=(-np.inf, -np.inf, -np.inf), tolerance=REPORT_TOLERANCE):
+    def check(self, Q, thresholds=(-np.inf, -np.inf, -np.inf), tolerance=REPORT_TOLERANCE,
+              Q_self=None, self_pairs=None):
         """Exact-within-``tolerance`` FCL minima over configurations Q (N, dof), per group
         (person, static, self). A group's search stops at the first distance found below its
-        threshold (the reported minimum is then an upper bound: enough to reject)."""
+        threshold (the reported minimum is then an upper bound: enough to reject). ``Q_self``:
+        other configurations for the self-collision part (default Q); ``self_pairs``: only
+        these self pair indices are searched there (the others are known to be clear)."""
         Q = np.atleast_2d(np.asarray(Q, float))
         r = self.robot
         T = r.kin.body_transforms(Q)
@@ -412,12 +422,16 @@ class Scene:
             sample, rest = divmod(closest[1], P * O)
             p, o = divmod(rest, O)
             link, obst = r.prim_link[p], self.obstacles.items[o].name
-        slb = self.self_bounds(T, max(tself, 0.0) + REFINE_CUTOFF)
+        if Q_self is not None:
+            T = r.kin.body_transforms(np.atleast_2d(np.asarray(Q_self, float)))
+            placed.clear()
+        spairs = np.arange(len(r.self_prim_pairs)) if self_pairs is None else np.asarray(self_pairs, int)
+        slb = self.self_bounds(T, max(tself, 0.0) + REFINE_CUTOFF, spairs)
         npairs = slb.shape[1]
 
         def self_exact(f):
             n, k = divmod(f, npairs)
-            i, j = r.self_prim_pairs[k]
+            i, j = r.self_prim_pairs[spairs[k]]
             put(n, i)
             put(n, j)
             return r.fcl_distance(r.prim_obj[i], r.prim_obj[j])
@@ -428,9 +442,40 @@ class Scene:
         return Verification(float(out["person"][0]), float(out["static"][0]), float(sbest),
                             sample, link, obst, calls + sc, len(Q))
 
-    def verify_path(self, traj, resolution, thresholds, tolerance=REPORT_TOLERANCE):
-        """check() over the dense interpolation of waypoints ``traj``."""
-        return self.check(self.robot.dense_path(traj, resolution), thresholds, tolerance)
+    def verify_path(self, traj, resolution, thresholds, tolerance=REPORT_TOLERANCE, adaptive=False):
+        """check() over the dense interpolation of waypoints ``traj``.
+
+        ``adaptive``: segments certified from their ends are not subdivided. If every pair of
+        a group is at least d_a and d_b away at a segment's ends and no arm point moves more
+        than D along it, every configuration in between is at least (d_a + d_b - D) / 2 away
+        from static obstacles ((d_a + d_b - 2 D) / 2 between two links). A segment whose bounds
+        exceed all thresholds this way is clear without samples; the others are sampled at
+        ``resolution``. This applies to the robot-obstacle groups; self-collision is checked on
+        all dense samples. The thresholds are decided as strictly as without ``adaptive``; the
+        robot-obstacle minima reported are then over the waypoints and the sampled segments."""
+        traj = np.asarray(traj, float)
+        if not adaptive or len(traj) < 2 or not all(np.isfinite(thresholds)):
+            return self.check(self.robot.dense_path(traj, resolution), thresholds, tolerance)
+        r = self.robot
+        T = r.kin.body_transforms(traj)
+        tp, ts, tself = thresholds
+        D = r.segment_motion(traj)
+        ok = np.ones(len(traj) - 1, bool)
+        if len(self.env_obj):
+            lb, _ = self.env_bounds(T, max(tp, ts, 0.0) + REFINE_CUTOFF)
+            for thr, mask in ((tp, ~self.static), (ts, self.static)):
+                if np.any(mask):
+                    m = lb[:, :, mask].reshape(len(traj), -1).min(axis=1)
+                    ok &= (m[:-1] + m[1:] - D) / 2 > thr
+        # self pairs, each on its own: the relative motion of two links is at most 2 D; pairs
+        # not certified on every segment (some sit millimetres apart by design) are checked on
+        # all dense samples, the others not at all
+        slb = self.self_bounds(T, np.inf)
+        okp = (slb[:-1] + slb[1:] - 2 * D[:, None]) / 2 > tself
+        tight = np.flatnonzero(~okp.all(axis=0) & np.isnan(r.self_invariant))
+        return self.check(r.dense_path(traj, resolution, ~ok), thresholds, tolerance,
+                          Q_self=r.dense_path(traj, resolution) if len(tight) else traj,
+                          self_pairs=tight)
 
     def distance(self, q):
         """Smallest FCL signed distance from the arm at q to any obstacle (m)."""

@@ -217,7 +217,7 @@ class Planner:
                     best = (slack, f"attempt {k + 1} ({label}) ended {-slack * 100:.1f} cm short of the clearances")
                 continue
             traj = np.vstack([q0, xi, q1])
-            v = scene.verify_path(traj, p.verify_resolution, thresholds)
+            v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if v.person_distance > need_person and v.static_distance > need_static and \
                     v.self_distance > need_self:
                 times, vel = time_parameterize(traj, p.velocity_scaling * self.kin.max_velocity,
