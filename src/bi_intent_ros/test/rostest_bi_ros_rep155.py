@@ -45,6 +45,7 @@ class Person:
         self.pos = positions
         self.look, self.reach = look, None
         self.wrist = REST.copy()
+        self.wrist_lost = False
         self.bc = tf2_ros.TransformBroadcaster()
         self.stop = False
         self.thread = threading.Thread(target=self.run, daemon=True)
@@ -61,9 +62,11 @@ class Person:
             wrist = np.eye(4)
             wrist[:3, 3] = self.wrist
             hand = self.hand_pose()
-            self.bc.sendTransform([conversions.transform_stamped(gaze, "base_link", "gaze_f1", now),
-                                   conversions.transform_stamped(wrist, "base_link", "r_wrist_b1", now),
-                                   conversions.transform_stamped(hand, "base_link", "hand_b1", now)])
+            tfs = [conversions.transform_stamped(gaze, "base_link", "gaze_f1", now)]
+            if not self.wrist_lost:
+                tfs += [conversions.transform_stamped(wrist, "base_link", "r_wrist_b1", now),
+                        conversions.transform_stamped(hand, "base_link", "hand_b1", now)]
+            self.bc.sendTransform(tfs)
             time.sleep(1 / 30)
 
     def hand_pose(self):
@@ -113,8 +116,8 @@ class Rep155(unittest.TestCase):
         self.person.look, self.person.reach = second, second
         wait_for(lambda: self.latest().predicted_target == second
                  and self.latest().predicted_probability > 0.9, 10, f"the posterior to follow to {second}")
-        moved = [p for p in self.posts[n:] if {e.modality: e for e in p.evidence}["hand_velocity"].observed]
-        self.assertTrue(moved, "the wrist's motion never reached the filter")
+        wait_for(lambda: any({e.modality: e for e in p.evidence}["hand_velocity"].observed
+                             for p in self.posts[n:]), 5, "the wrist's motion to reach the filter")
         stamps = [p.header.stamp for p in self.posts]
         self.assertEqual(stamps, sorted(stamps))
         self.assertTrue(all(p.header.frame_id == "base_link" for p in self.posts))
@@ -132,6 +135,20 @@ class Rep155(unittest.TestCase):
         z = self.person.hand_pose()[:3, 2]
         self.assertGreater(float(np.dot(f.normal, z)), 0.9999)
         self.assertAlmostEqual(f.gamma, math.radians(30), places=4)
+
+    def test_zz_a_lost_wrist_is_unobserved_not_frozen(self):
+        # a lost body's frames stay in the TF buffer: past ~max_age (0.5 s) the adapter must
+        # report the wrist missing, not keep the last pose (which would read as a still hand)
+        self.person.wrist_lost = True
+        lost = rospy.Time.now() + rospy.Duration(0.6)
+
+        def wrist_missing():
+            p = self.latest()
+            ev = {e.modality: e for e in p.evidence}
+            return p.header.stamp > lost and ev["hand_velocity"].reason == "wrist missing"
+        wait_for(wrist_missing, 5, "the wrist to be reported missing")
+        ev = {e.modality: e for e in self.latest().evidence}
+        self.assertTrue(ev["head"].observed)   # the face is still tracked
 
 
 if __name__ == "__main__":

@@ -88,6 +88,8 @@ class Rep155Params:
     rate: float = 30.0               # Hz at which TF is sampled and keypoints published
     tf_timeout: float = 0.0          # s, per lookup
     use_face_frame: bool = False     # read face_<id> (x forward) instead of gaze_<id> (z forward)
+    max_age: float = 0.5             # s; a frame whose latest transform is older is unobserved
+                                     # (a lost person's frames stay in the TF buffer)
 
     def check(self):
         """[(field, problem)] for values out of range."""
@@ -100,6 +102,8 @@ class Rep155Params:
             w.append(("rate", f"~rate = {self.rate} must be > 0"))
         if not self.tf_timeout >= 0:
             w.append(("tf_timeout", f"~tf_timeout = {self.tf_timeout} must be >= 0"))
+        if not self.max_age > 0:
+            w.append(("max_age", f"~max_age = {self.max_age} must be > 0"))
         return w
 
 
