@@ -183,6 +183,20 @@ class Robustness(unittest.TestCase):
         msg = self.send(self.frame_msg())
         self.assertEqual(len(self.posterior_for(msg.header.stamp).hypotheses), 3)
 
+    def test_4b_an_object_the_model_does_not_know_is_rejected(self):
+        names = [o.name for o in self.scene.objects]
+        msg = self.objects_msg(names)
+        spoon = type(msg.objects[0])()
+        spoon.name, spoon.affordance = "spoon", "flexion"
+        spoon.pose.orientation.w = 1.0
+        msg.objects.append(spoon)
+        self.pub_objects.publish(msg)
+        wait_for(lambda: any("scene/objects rejected" in m.msg and "spoon" in m.msg
+                             for m in self.logs), 5, "the rejection warning")
+        self.assertEqual(self.stats()["objects"], names)
+        k = self.send(self.frame_msg())
+        self.assertEqual(len(self.posterior_for(k.header.stamp).hypotheses), 3)
+
     def test_5_empty_object_list_publishes_no_posterior_and_warns(self):
         self.pub_objects.publish(self.objects_msg([]))
         wait_for(lambda: self.stats()["objects"] == [], 5, "the node to take no objects")

@@ -155,3 +155,14 @@ def test_camera_intrinsics_are_used_only_for_points_in_the_camera_frame():
     assert head.observed
     goal = np.array(F.POSITIONS["milk"]) - F.HEAD
     assert np.dot(head.vector, goal / np.linalg.norm(goal)) > 0.999
+
+
+def test_objects_the_model_does_not_know_are_refused_and_nothing_changes():
+    pipe = P.IntentPipeline(F.diagonal_model(("milk", "banana")), F.objects(("milk", "banana")),
+                            IntentFilter)
+    pts, T = base_frame(2)
+    before = pipe.step(1.0, 1.0, pts, T).posterior.probabilities
+    with pytest.raises(ValueError, match="cereal"):
+        pipe.set_objects(F.objects())
+    assert [o.name for o in pipe.objects] == ["milk", "banana"]
+    np.testing.assert_array_equal(pipe.filter.probabilities, before)
