@@ -28,6 +28,7 @@ def summarise(results):
     times = [r.task_time for r in results if np.isfinite(r.task_time)]
     return {
         "episodes": len(results),
+        "episodes_person_started": int(sum(r.person_start is not None for r in results)),
         "collisions": int(sum(r.collisions for r in results)),
         "episodes_with_collision": int(sum(r.collisions > 0 for r in results)),
         "min_clearance_m": float(min(clear)) if clear else None,
@@ -98,7 +99,8 @@ def main(argv=None):
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(out, indent=2, default=float) + "\n")
     keys = ["collisions", "episodes_with_collision", "min_clearance_m", "median_clearance_m",
-            "redundant_actions", "task_completed", "task_time_median_s"]
+            "redundant_actions", "task_completed", "task_time_median_s", "episodes_person_started",
+            "replans", "plan_failures", "planning_time_median_ms"]
     print("| policy | " + " | ".join(keys) + " |")
     print("|" + " --- |" * (len(keys) + 1))
     for p in policies:

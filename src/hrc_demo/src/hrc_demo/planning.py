@@ -10,9 +10,10 @@ Escape: when the robot already is inside the person's obstacle (the person reach
 place where the gripper is, typically the object it is holding), the planner refuses the start
 ("start in collision"). Holding still there would let the person's arm run into the robot, so
 the port plans again without the spheres the start configuration is closer to than the
-planner's required clearance, against all the others, still verified: the robot leaves along a
-path checked against every sphere it is not already inside (Plan.reason says how many were
-left out).
+planner's required clearance, against all the others, still verified, and accepts the result
+only if it never goes deeper into the left-out spheres than the start (`not_deeper`): the robot
+leaves along a path checked against every sphere. The same rule makes a motion in progress
+invalid when it would take the robot deeper into spheres it is already inside.
 
 `ignore` names objects of the static world the planner must not avoid: the one the gripper is
 about to grasp or holds (they are excluded from chomp_lite's tabletop boxes).
@@ -41,6 +42,17 @@ class _Checker:
         return [i for i, s in enumerate(spheres)
                 if self.planner.build_scene([s]).check(q).person_distance <= need]
 
+    def not_deeper(self, Q, q_now, spheres, tolerance=0.01):
+        """Along the waypoints Q, the robot gets no closer to `spheres` (those it is already
+        inside) than it is at q_now, within `tolerance` m: it is on its way out."""
+        if not spheres or len(Q) < 2:
+            return True
+        scene = self.planner.build_scene(spheres)
+        d_now = scene.check(np.asarray(q_now, float)).person_distance
+        v = scene.verify_path(np.asarray(Q, float), self.planner.params.verify_resolution,
+                              (d_now - tolerance, -np.inf, -np.inf))
+        return v.person_distance >= d_now - tolerance
+
     def escape(self, start, goal, spheres, time_limit=None):
         """When the robot is inside some of the person's spheres: a verified plan to `goal`
         against all the others (Plan), else None (not inside any: nothing to escape)."""
@@ -51,18 +63,26 @@ class _Checker:
         r = self.planner.plan(start, goal, spheres=keep, time_limit=time_limit or 0.5)
         if not r.success:
             return Plan(False, reason=r.reason, planning_time=r.planning_time)
+        if not self.not_deeper(r.trajectory, start, [spheres[i] for i in inside]):
+            return Plan(False, reason="escape path goes deeper into the person's obstacle",
+                        planning_time=r.planning_time)
         return Plan(True, _path_of(r), f"escape: {len(inside)} spheres around the start left out",
                     r.planning_time, r.min_clearance)
 
     def valid(self, path, t_from, spheres, q_now=None):
         """Is the rest of `path` (from t_from) clear of `spheres`, leaving out those the robot
         is already inside at q_now (an escape in progress stays valid while it gets out)?"""
+        times, Q = path.times, path.positions
         if q_now is not None and spheres:
             inside = set(self.enclosing(q_now, spheres))
+            if inside:
+                k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
+                rest = np.vstack([np.asarray(q_now, float), Q[k + 1:]])
+                if not self.not_deeper(rest, q_now, [spheres[i] for i in inside]):
+                    return False
             spheres = [s for i, s in enumerate(spheres) if i not in inside]
         if not spheres:
             return True
-        times, Q = path.times, path.positions
         k = int(np.searchsorted(times, t_from, side="right"))
         k = max(k - 1, 0)
         rest = Q[k:]
@@ -98,6 +118,10 @@ class LibraryPlanner(_Checker):
                                       exclude_static=tuple(ignore), time_limit=self.time_limit)
                 r.planning_time += t_first
                 reason = f"escape: {len(spheres) - len(keep)} spheres around the start left out"
+                if r.success and not self.not_deeper(r.trajectory, start,
+                                                     [spheres[i] for i in sorted(inside)]):
+                    return Plan(False, reason="escape path goes deeper into the person's obstacle",
+                                planning_time=r.planning_time)
         if not r.success:
             return Plan(False, reason=r.reason, planning_time=r.planning_time)
         return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance)

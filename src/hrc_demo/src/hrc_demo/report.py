@@ -278,6 +278,8 @@ def plot_posterior(record, path):
         for i, (tr, _, _) in enumerate(c.replans):
             ax.axvline(tr - t0, color="k", ls="--", lw=0.8, label="replan" if i == 0 else None)
         ax.set_ylim(0, 1.02)
+        if c.t_end > t0:
+            ax.set_xlim(0, c.t_end - t0)
         ax.set_ylabel("posterior")
         ax.set_title(f"{c.name}: person reaches for {c.person_target}")
         ax.legend(loc="upper left", fontsize=8)
