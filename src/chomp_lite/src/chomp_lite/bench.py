@@ -58,9 +58,11 @@ def run_scenario(planner, sc, repeats, peer=None):
     straight = scene.verify_path(np.vstack([sc.start, sc.goal]), p.verify_resolution, thresholds)
     rec = {"name": sc.name, "straight_path_person_clearance_m": straight.person_distance,
            "straight_path_static_clearance_m": straight.static_distance}
-    times, results = [], []
+    times, cpu, results = [], [], []
     for _ in range(repeats):
+        c0 = time.process_time()
         r = planner.plan(sc.start, sc.goal, spheres, boxes)
+        cpu.append((time.process_time() - c0) * 1e3)
         times.append(r.planning_time * 1e3)
         results.append(r)
     r = results[0]
@@ -69,6 +71,7 @@ def run_scenario(planner, sc, repeats, peer=None):
     med, p90 = _stats(times)
     rec.update({
         "success": ok, "reason": r.reason, "time_ms_median": med, "time_ms_p90": p90,
+        "cpu_ms_median": _stats(cpu)[0],
         "iterations": int(r.iterations), "attempts": int(r.attempts),
         "path_length_rad": r.path_length if r.success else float("nan"),
         "min_clearance_m": check.min_distance if check else float("nan"),
@@ -79,13 +82,15 @@ def run_scenario(planner, sc, repeats, peer=None):
     })
     # moving obstacle: warm-started replans
     if sc.replans and r.success:
-        wt, wok, wit, wclear, wcold = [], [], [], [], []
+        wt, wcpu, wok, wit, wclear, wcold = [], [], [], [], [], []
         cur, cur_t, start = r.trajectory, r.times, sc.start
         for i in range(1, sc.replans + 1):
             start = _sample(cur, cur_t, FRAME)
             sp_i, bx_i = sc.spheres_and_boxes(i)
             warm = _remainder(cur, cur_t, FRAME)
+            c0 = time.process_time()
             rw = planner.plan(start, sc.goal, sp_i, bx_i, warm_start=warm)
+            wcpu.append((time.process_time() - c0) * 1e3)
             wt.append(rw.planning_time * 1e3)
             wok.append(rw.success)
             wit.append(rw.iterations)
@@ -99,7 +104,7 @@ def run_scenario(planner, sc, repeats, peer=None):
         med_w, p90_w = _stats(wt)
         rec["replans"] = {
             "count": sc.replans, "success_rate": float(np.mean(wok)),
-            "time_ms_median": med_w, "time_ms_p90": p90_w,
+            "time_ms_median": med_w, "time_ms_p90": p90_w, "cpu_ms_median": _stats(wcpu)[0],
             "iterations_median": float(np.median(wit)),
             "min_clearance_m": float(min(wclear)) if wclear else float("nan"),
             "cold_time_ms_median": _stats(wcold)[0],
@@ -143,12 +148,14 @@ def summarize(recs):
            "success_rate": float(np.mean([r["success"] for r in recs])),
            "time_ms_median": float(np.median(col("time_ms_median"))),
            "time_ms_p90_max": float(np.max(col("time_ms_p90"))),
+           "cpu_ms_median": float(np.median(col("cpu_ms_median"))),
            "min_clearance_m": float(np.nanmin(col("min_clearance_m"))),
            "person_clearance_m": float(np.nanmin(col("person_clearance_m"))),
            "collision_free_all": bool(all(r["collision_free"] for r in recs))}
     w = [r for r in recs if "replans" in r]
     if w:
         out["replan_time_ms_median"] = float(np.median(col("time_ms_median", "replans")))
+        out["replan_cpu_ms_median"] = float(np.median(col("cpu_ms_median", "replans")))
         out["replan_success_rate"] = float(np.mean(col("success_rate", "replans")))
         out["replan_min_clearance_m"] = float(np.nanmin(col("min_clearance_m", "replans")))
     pr = [r for r in recs if "peer" in r]
@@ -162,6 +169,7 @@ def summarize(recs):
         out["peer"] = {
             "success_rate": float(np.mean([r["peer"]["success_rate"] for r in pr])),
             "time_ms_median": float(np.median(pt)),
+            "plan_only_ms_median": float(np.median([r["peer"]["plan_ms_median"] for r in pr])),
             "speedup_median": float(np.nanmedian(pt / ct)),            # peer time / CHOMP time
             "time_ratio_median": float(np.nanmedian(ct / pt)),         # CHOMP / peer
             "path_length_ratio_median": float(np.nanmedian(cl / pl)),  # CHOMP / peer
@@ -189,17 +197,19 @@ def print_table(recs, summ, out=None):
               f"{_fmt(100 * r['person_clearance_m']):>9}{_fmt(w.get('time_ms_median')):>9}"
               f"{_fmt(pe.get('time_ms_median')):>9}{_fmt(pe.get('path_length_rad'), '{:.2f}'):>9}"
               f"{_fmt(100 * pe['person_clearance_m'] if pe else None):>8}", file=out)
-    print(f"CHOMP: success {100 * summ['success_rate']:.0f}%, median plan {summ['time_ms_median']:.1f} ms, "
+    print(f"CHOMP: success {100 * summ['success_rate']:.0f}%, median plan {summ['time_ms_median']:.1f} ms "
+          f"(CPU {summ['cpu_ms_median']:.1f} ms), "
           f"min clearance {100 * summ['min_clearance_m']:.1f} cm (person {100 * summ['person_clearance_m']:.1f} cm), "
           f"collision-free {summ['collision_free_all']}", file=out)
     if "replan_time_ms_median" in summ:
-        print(f"warm replans (moving obstacle): median {summ['replan_time_ms_median']:.1f} ms, success "
+        print(f"warm replans (moving obstacle): median {summ['replan_time_ms_median']:.1f} ms "
+              f"(CPU {summ['replan_cpu_ms_median']:.1f} ms), success "
               f"{100 * summ['replan_success_rate']:.0f}%, min clearance {100 * summ['replan_min_clearance_m']:.1f} cm",
               file=out)
     if "peer" in summ:
         pe = summ["peer"]
         print(f"peer (OMPL RRTConnect + simplify): success {100 * pe['success_rate']:.0f}%, median "
-              f"{pe['time_ms_median']:.1f} ms", file=out)
+              f"{pe['time_ms_median']:.1f} ms (RRTConnect alone {pe['plan_only_ms_median']:.1f} ms)", file=out)
         print(f"ratios CHOMP/peer (median over scenarios): time {pe['time_ratio_median']:.3f} "
               f"(peer {pe['speedup_median']:.1f}x slower), path length {pe['path_length_ratio_median']:.2f}, "
               f"clearance to the person {pe['person_clearance_ratio_median']:.2f}", file=out)
