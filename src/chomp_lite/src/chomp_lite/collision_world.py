@@ -204,14 +204,15 @@ class RobotCollision:
         R = np.minimum(reach[:-1], reach[1:]) + later
         return (dq * R).sum(axis=1)
 
-    def dense_path(self, traj, resolution, segments=None):
+    def dense_path(self, traj, resolution, segments=None, motion=None):
         """Waypoints linearly interpolated so that no point of the arm moves more than
         ``resolution`` (m) between consecutive samples (see segment_motion). With
-        ``segments`` (bool per segment) only those are subdivided."""
+        ``segments`` (bool per segment) only those are subdivided; ``motion``: segment_motion
+        of traj when already computed."""
         traj = np.asarray(traj, float)
         if len(traj) < 2:
             return traj.copy()
-        disp = self.segment_motion(traj)
+        disp = self.segment_motion(traj) if motion is None else motion
         out = [traj[:1]]
         for i, (a, b) in enumerate(zip(traj[:-1], traj[1:])):
             m = max(1, int(np.ceil(disp[i] / resolution))) if segments is None or segments[i] else 1
@@ -473,8 +474,8 @@ class Scene:
         slb = self.self_bounds(T, np.inf)
         okp = (slb[:-1] + slb[1:] - 2 * D[:, None]) / 2 > tself
         tight = np.flatnonzero(~okp.all(axis=0) & np.isnan(r.self_invariant))
-        return self.check(r.dense_path(traj, resolution, ~ok), thresholds, tolerance,
-                          Q_self=r.dense_path(traj, resolution) if len(tight) else traj,
+        return self.check(r.dense_path(traj, resolution, ~ok, D), thresholds, tolerance,
+                          Q_self=r.dense_path(traj, resolution, None, D) if len(tight) else traj,
                           self_pairs=tight)
 
     def distance(self, q):

@@ -180,22 +180,43 @@ class Planner:
             if v.self_distance <= 0:
                 return fail(f"{label} in self-collision (link distance {v.self_distance:.3f} m)")
         need_person, need_static, need_self = self.requirements(*checks)
+        thresholds = (need_person, need_static, need_self)
+        n = p.num_waypoints
+
+        def success(traj, v, iterations, attempts, warm):
+            times, vel = time_parameterize(traj, p.velocity_scaling * self.kin.max_velocity,
+                                           p.acceleration_limit)
+            return PlanResult(True, "ok", traj, times, vel, v.min_distance, v.person_distance,
+                              v.static_distance, v.self_distance, iterations, attempts,
+                              time.perf_counter() - t0, warm, names)
+
+        def passes(v):
+            return (v.person_distance > need_person and v.static_distance > need_static
+                    and v.self_distance > need_self)
+
+        warm_xi = None
+        if warm_start is not None:
+            # the previous trajectory moved onto the new start: if it still passes the dense
+            # check against the moved obstacle it is the answer, with no iteration at all
+            warm_xi = warm_interior(warm_start, q0, q1, n)
+            traj = np.vstack([q0, warm_xi, q1])
+            v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
+            if passes(v):
+                return success(traj, v, 0, 1, True)
 
         person = np.array([o.group != "static" for o in scene.obstacles.items], bool)
         offsets = np.where(person, need_person, need_static) + p.optimizer_margin
         cost = ObstacleCost(scene, offsets, need_self,
                             p.collision_clearance, p.self_collision_weight)
         cost.set_endpoint_floor(q0, q1)
-        n = p.num_waypoints
         metric = self.metric(n)
         limit = p.planning_time_limit if not time_limit else float(time_limit)
         deadline = t0 + limit
         base = initial_trajectory(q0, q1, n, p.trajectory_initialization_method)
-        inits = [("warm", warm_interior(warm_start, q0, q1, n))] if warm_start is not None else []
+        inits = [("warm", warm_xi)] if warm_xi is not None else []
         inits.append(("straight", base))
         attempts = 1 + (p.max_recovery_attempts if p.enable_failure_recovery else 0)
         iterations, best, tried = 0, None, 0
-        thresholds = (need_person, need_static, need_self)
         for k in range(attempts + len(inits) - 1):
             if k > 0 and time.perf_counter() > deadline:
                 break
@@ -206,10 +227,8 @@ class Planner:
                 z = self._rng.standard_normal((n, dof))
                 xi = base + p.restart_noise * (metric.noise_factor @ z)
                 xi = np.clip(xi, self.kin.lower, self.kin.upper)
-            # a warm start that is already clear goes straight to verification
             xi, its, clear, slack = optimize(xi, q0, q1, cost, metric, p, self.kin.lower,
-                                             self.kin.upper, deadline,
-                                             extra_after_clear=0 if label == "warm" else None)
+                                             self.kin.upper, deadline)
             iterations += its
             tried = k + 1
             if not clear:
@@ -218,13 +237,8 @@ class Planner:
                 continue
             traj = np.vstack([q0, xi, q1])
             v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
-            if v.person_distance > need_person and v.static_distance > need_static and \
-                    v.self_distance > need_self:
-                times, vel = time_parameterize(traj, p.velocity_scaling * self.kin.max_velocity,
-                                               p.acceleration_limit)
-                return PlanResult(True, "ok", traj, times, vel, v.min_distance, v.person_distance,
-                                  v.static_distance, v.self_distance, iterations, k + 1,
-                                  time.perf_counter() - t0, label == "warm", names)
+            if passes(v):
+                return success(traj, v, iterations, k + 1, label == "warm")
             best = (-1.0, f"attempt {k + 1} ({label}) failed the dense FCL check: {v.link} vs "
                           f"'{v.obstacle}' at {v.min_distance:.3f} m, self {v.self_distance:.3f} m")
         timed_out = time.perf_counter() > deadline
