@@ -13,8 +13,7 @@ from typing import Dict, List, Optional
 
 import numpy as np
 import yaml
-
-from .transforms import make_transform, matrix_to_quat_xyzw
+from bi_geometry import make_transform, matrix_to_quaternion_xyzw
 
 FORMAT = "mrl-1"
 FACE_POINTS = ("nose", "chin", "left_eye", "right_eye", "left_mouth", "right_mouth")
@@ -165,7 +164,7 @@ def load_scene(path):
 
 
 def scene_to_dict(scene):
-    q = matrix_to_quat_xyzw(scene.base_T_camera[:3, :3])
+    q = matrix_to_quaternion_xyzw(scene.base_T_camera[:3, :3])
     doc = {
         "format": FORMAT,
         "fps": _clean(scene.fps),

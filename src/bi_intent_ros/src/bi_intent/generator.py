@@ -22,10 +22,10 @@ import math
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
+from bi_geometry import apply_transform, invert_transform
 
 from .dataset import FACE_POINTS, KEYPOINT_NAMES, Scene, SceneObject, Trajectory, write_dataset
 from .features import FACE_MODEL_ARRAY
-from .transforms import apply, invert_transform
 
 INCH = 0.0254
 
@@ -367,7 +367,7 @@ def sense(pts_base, rng, cfg, scene):
     sd_coef = cfg.depth_rms_frac_4m * 4.0 / 16.0    # sigma_z = coef * z^2
     out = {}
     for name in KEYPOINT_NAMES:
-        pc = apply(cTb, pts_base[name])
+        pc = apply_transform(cTb, pts_base[name])
         z = pc[:, 2]
         # lateral: pixel jitter back-projected at depth z; depth: stereo error ~ z^2
         lat = rng.normal(0, cfg.pixel_sd, (N, 2)) * (z / fx)[:, None]

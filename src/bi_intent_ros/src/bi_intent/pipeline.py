@@ -2,19 +2,19 @@
 import time
 
 import numpy as np
+from bi_geometry import apply_transform
 
 from .dataset import KEYPOINT_NAMES
 from .features import FeatureExtractor, DEFAULT_FEATURE_PARAMS
 from .filter import IntentFilter
 from .metrics import early_fraction, score
 from .models import METHODS, MODALITIES, OWN_METHOD, DiscreteBN, SwitchingModel, parse_modalities
-from .transforms import apply
 
 
 def base_points(scene, traj):
     """Per frame, dict name -> base-frame point (3,) or None."""
     T = scene.base_T_camera
-    pb = {n: apply(T, traj.points[n]) for n in KEYPOINT_NAMES}
+    pb = {n: apply_transform(T, traj.points[n]) for n in KEYPOINT_NAMES}
     frames = []
     for k in range(len(traj.t)):
         d = {}

@@ -1,53 +1,19 @@
-"""Rotation matrix <-> quaternion, in ROS order (x, y, z, w). The one home for this package."""
-import math
+"""bi_keypoints' rotation helpers, kept under their names; the conversions live in bi_geometry
+(the workspace's one home of quaternion order: ROS (x, y, z, w) here)."""
+from bi_geometry import quaternion_xyzw_to_matrix, rotation_angle
+from bi_geometry import matrix_to_quaternion_xyzw as _matrix_to_quaternion_xyzw
+from bi_geometry import transform_points as _transform_points
 
-import numpy as np
+__all__ = ["matrix_to_quaternion_xyzw", "quaternion_xyzw_to_matrix", "rotation_angle",
+           "transform_points"]
 
 
 def matrix_to_quaternion_xyzw(R):
-    """3x3 rotation matrix -> unit quaternion (x, y, z, w), w >= 0."""
-    R = np.asarray(R, float)
-    tr = R[0, 0] + R[1, 1] + R[2, 2]
-    if tr > 0.0:
-        s = 2.0 * math.sqrt(tr + 1.0)
-        w, x = 0.25 * s, (R[2, 1] - R[1, 2]) / s
-        y, z = (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
-        w, x = (R[2, 1] - R[1, 2]) / s, 0.25 * s
-        y, z = (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s
-    elif R[1, 1] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
-        w, x = (R[0, 2] - R[2, 0]) / s, (R[0, 1] + R[1, 0]) / s
-        y, z = 0.25 * s, (R[1, 2] + R[2, 1]) / s
-    else:
-        s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
-        w, x = (R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s
-        y, z = (R[1, 2] + R[2, 1]) / s, 0.25 * s
-    q = np.array([x, y, z, w])
-    q /= np.linalg.norm(q)
-    return tuple(-q if q[3] < 0 else q)
-
-
-def quaternion_xyzw_to_matrix(q):
-    """Quaternion (x, y, z, w), normalised here -> 3x3 rotation matrix."""
-    x, y, z, w = np.asarray(q, float) / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
-
-
-def rotation_angle(Ra, Rb):
-    """Angle (rad) of the rotation taking Ra to Rb."""
-    c = (np.trace(np.asarray(Ra).T @ np.asarray(Rb)) - 1.0) / 2.0
-    return math.acos(max(-1.0, min(1.0, c)))
+    """3x3 rotation matrix -> unit quaternion (x, y, z, w) as a tuple of floats, w >= 0."""
+    return tuple(float(v) for v in _matrix_to_quaternion_xyzw(R))
 
 
 def transform_points(q_xyzw, translation, points):
     """Apply the transform (rotation q (x, y, z, w), translation) to points (N, 3) -> list of
     (x, y, z) tuples: p' = R p + t (tf2's lookup_transform(target, source) convention)."""
-    pts = np.asarray(points, float).reshape(-1, 3)
-    out = pts @ quaternion_xyzw_to_matrix(q_xyzw).T + np.asarray(translation, float)
-    return [tuple(p) for p in out]
+    return [tuple(p) for p in _transform_points(q_xyzw, translation, points)]

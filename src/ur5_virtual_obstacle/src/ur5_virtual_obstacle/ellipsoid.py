@@ -27,12 +27,16 @@ Degenerate cases:
   |w - T| < 1e-9 m the direction is undefined: ``direction_hint`` (the node passes the previous
   obstacle's axis) or else base x is used.
 
-Plain numpy, no ROS. Quaternions leave this module in ROS order (x, y, z, w) only.
+Plain numpy, no ROS. Quaternions leave this module in ROS order (x, y, z, w) only; the
+conversions are bi_geometry's (``rotation_to_quaternion_xyzw`` and ``quaternion_xyzw_to_rotation``
+stay importable from here under their old names).
 """
 
 from dataclasses import dataclass
 
 import numpy as np
+from bi_geometry import matrix_to_quaternion_xyzw as rotation_to_quaternion_xyzw
+from bi_geometry import quaternion_xyzw_to_matrix as quaternion_xyzw_to_rotation  # noqa: F401
 
 R_B_DEFAULT = 0.5
 R_C_DEFAULT = 1.0 / 3.0
@@ -129,34 +133,3 @@ def ellipsoid_from_reach(wrist, target, r_b=R_B_DEFAULT, r_c=R_C_DEFAULT,
     axes = semi_axes_for(float(np.linalg.norm(t - w)), r_b, r_c, min_semi_major)
     return Ellipsoid(center=(w + t) / 2.0, semi_axes=axes,
                      rotation=reach_frame(w, t, direction_hint))
-
-
-def rotation_to_quaternion_xyzw(rot):
-    """Rotation matrix -> unit quaternion in ROS order (x, y, z, w), w >= 0."""
-    m = np.asarray(rot, float)
-    tr = np.trace(m)
-    if tr > 0.0:
-        s = 2.0 * np.sqrt(tr + 1.0)
-        q = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, s / 4]
-    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-        q = [s / 4, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
-    elif m[1, 1] > m[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
-        q = [(m[0, 1] + m[1, 0]) / s, s / 4, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
-    else:
-        s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
-        q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, s / 4, (m[1, 0] - m[0, 1]) / s]
-    q = np.asarray(q)
-    q /= np.linalg.norm(q)
-    return q if q[3] >= 0 else -q
-
-
-def quaternion_xyzw_to_rotation(q):
-    """Unit quaternion in ROS order (x, y, z, w) -> rotation matrix."""
-    x, y, z, w = np.asarray(q, float) / np.linalg.norm(q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])

@@ -5,11 +5,11 @@ tf2 lookups go through a buffer the node passes in, so these functions test with
 import math
 
 import numpy as np
+from bi_geometry import matrix_to_quaternion_xyzw, quaternion_xyzw_to_matrix
 from bi_msgs.msg import Sphere, TaskState, VirtualObstacle
 from geometry_msgs.msg import Point, Quaternion, Vector3
 from std_msgs.msg import Header
 
-from .ellipsoid import quaternion_xyzw_to_rotation, rotation_to_quaternion_xyzw
 from .policy import KIND_NONE
 
 WRIST = "wrist"
@@ -36,7 +36,7 @@ def transform_matrix(transform_stamped):
     """4x4 homogeneous matrix of a geometry_msgs/TransformStamped (target <- source)."""
     t = transform_stamped.transform
     m = np.eye(4)
-    m[:3, :3] = quaternion_xyzw_to_rotation([t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w])
+    m[:3, :3] = quaternion_xyzw_to_matrix([t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w])
     m[:3, 3] = [t.translation.x, t.translation.y, t.translation.z]
     return m
 
@@ -99,8 +99,8 @@ def scene_in_frame(objects, tf_buffer, source_frame, target_frame, stamp, timeou
     m = transform_matrix(tf_buffer.lookup_transform(target_frame, source_frame, stamp, timeout))
     out = {}
     for name, (c, s, q) in objects.items():
-        rot = m[:3, :3] @ quaternion_xyzw_to_rotation(q)
-        out[name] = (m[:3, :3] @ c + m[:3, 3], s, rotation_to_quaternion_xyzw(rot))
+        rot = m[:3, :3] @ quaternion_xyzw_to_matrix(q)
+        out[name] = (m[:3, :3] @ c + m[:3, 3], s, matrix_to_quaternion_xyzw(rot))
     return out
 
 

@@ -34,8 +34,7 @@ node publishes in TaskState.event. No ROS imports.
 """
 
 import numpy as np
-
-from .ellipsoid import quaternion_xyzw_to_rotation
+from bi_geometry import quaternion_xyzw_to_matrix
 
 DEFAULT_SEQUENCE = ("milk", "banana", "cereal")
 
@@ -52,7 +51,7 @@ def validate_sequence(sequence, name="sequence"):
 
 def distance_to_box(point, center, size, quaternion_xyzw=(0.0, 0.0, 0.0, 1.0)):
     """Euclidean distance (m) from a point to an oriented box (0 inside)."""
-    rot = quaternion_xyzw_to_rotation(quaternion_xyzw)
+    rot = quaternion_xyzw_to_matrix(quaternion_xyzw)
     local = (np.asarray(point, float) - np.asarray(center, float)) @ rot
     outside = np.maximum(np.abs(local) - np.asarray(size, float) / 2.0, 0.0)
     return float(np.linalg.norm(outside))

@@ -1,18 +1,18 @@
 """Conversions between bi_msgs / geometry_msgs messages and the library's plain types.
 
-Quaternions are ROS's (x, y, z, w) and go through bi_intent.transforms, the library's one place
-for them. Nothing in this module needs a ROS master.
+Quaternions are ROS's (x, y, z, w) and go through bi_geometry, the workspace's one place for
+them. Nothing in this module needs a ROS master.
 """
 import math
 
 import numpy as np
+from bi_geometry import matrix_to_quaternion_xyzw, quaternion_xyzw_to_matrix
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, TransformStamped, Vector3
 
 from bi_msgs.msg import (IntentHypothesis, IntentPosterior, Keypoint, ModalityEvidence,
                          PersonKeypoints, SceneObject as SceneObjectMsg, SceneObjects)
 
 from bi_intent.dataset import AFFORDANCES, KEYPOINT_NAMES, SceneObject
-from bi_intent.transforms import matrix_to_quat_xyzw, quat_xyzw_to_matrix
 
 # The library's names, not the bi_msgs string constants: a msg string constant runs to the end
 # of its line, so SceneObject.AFFORDANCE_* and some PersonKeypoints names carry their comments.
@@ -26,7 +26,7 @@ def transform_to_matrix(tf):
         tf = tf.transform
     T = np.eye(4)
     r = tf.rotation
-    T[:3, :3] = quat_xyzw_to_matrix((r.x, r.y, r.z, r.w))
+    T[:3, :3] = quaternion_xyzw_to_matrix((r.x, r.y, r.z, r.w))
     T[:3, 3] = (tf.translation.x, tf.translation.y, tf.translation.z)
     return T
 
@@ -34,7 +34,7 @@ def transform_to_matrix(tf):
 def matrix_to_transform(T):
     """geometry_msgs/Transform of a 4x4 homogeneous matrix."""
     T = np.asarray(T, dtype=float)
-    q = matrix_to_quat_xyzw(T[:3, :3])
+    q = matrix_to_quaternion_xyzw(T[:3, :3])
     return Transform(translation=Vector3(*T[:3, 3]), rotation=Quaternion(*q))
 
 
@@ -54,7 +54,7 @@ def pose_to_matrix(pose):
     if o.x == 0 and o.y == 0 and o.z == 0 and o.w == 0:
         pass  # an unset orientation means identity, as rviz assumes
     else:
-        T[:3, :3] = quat_xyzw_to_matrix((o.x, o.y, o.z, o.w))
+        T[:3, :3] = quaternion_xyzw_to_matrix((o.x, o.y, o.z, o.w))
     T[:3, 3] = (pose.position.x, pose.position.y, pose.position.z)
     return T
 
