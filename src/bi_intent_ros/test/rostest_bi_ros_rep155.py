@@ -12,13 +12,13 @@ from pathlib import Path
 
 import numpy as np
 import rospy
-import rostest
 import tf2_ros
 
 from bi_msgs.msg import IntentPosterior, PersonKeypoints
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bi_ros_fixtures as F  # noqa: E402
+from bi_ros_testnode_util import run_test_node, wait_for  # noqa: E402
 
 from bi_intent.dataset import load_scene  # noqa: E402
 from bi_intent.features import FeatureExtractor  # noqa: E402
@@ -27,15 +27,6 @@ from bi_intent.ros import conversions  # noqa: E402
 HEAD = np.array([1.10, 0.0, 0.55])
 REST = np.array([0.85, 0.10, 0.06])
 SPEED = 0.3   # m/s
-
-
-def wait_for(cond, timeout, what):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if cond():
-            return
-        time.sleep(0.02)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 class Person:
@@ -152,5 +143,4 @@ class Rep155(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("test_bi_ros_rep155")
-    rostest.rosrun("bi_intent_ros", "test_bi_ros_rep155", Rep155, sys.argv)
+    run_test_node("test_bi_ros_rep155", Rep155)

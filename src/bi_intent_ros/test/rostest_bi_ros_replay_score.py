@@ -9,21 +9,19 @@ import signal
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 import xmlrpc.client
 from pathlib import Path
 
 import rosgraph
 import rospy
-import rostest
 from std_msgs.msg import Bool, String
-from std_srvs.srv import Trigger
 
 from bi_msgs.msg import IntentPosterior
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bi_ros_fixtures as F  # noqa: E402
+from bi_ros_testnode_util import run_test_node, stats_client, wait_for  # noqa: E402
 
 from bi_intent import model_io  # noqa: E402
 from bi_intent.bag_score import pair_frames, read_bag  # noqa: E402
@@ -41,16 +39,6 @@ def subscribers_of(node, topic):
     except Exception:
         return set()
     return {c[1] for c in info if c[2] == "o" and c[4] == topic and c[5]} if code == 1 else set()
-
-
-def wait_for(cond, timeout, what):
-    """Poll cond() in wall time (the graph runs on sim time)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if cond():
-            return
-        time.sleep(0.02)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 class ReplayScore(unittest.TestCase):
@@ -78,8 +66,7 @@ class ReplayScore(unittest.TestCase):
                      20, "the recorder's connections")
             rospy.Subscriber("intent/ground_truth", String, lambda m: None, queue_size=10000)
             wait_for(lambda: True in done, 40, "replay/done")
-            rospy.wait_for_service("intent_node/stats", 5)
-            stats = lambda: json.loads(rospy.ServiceProxy("intent_node/stats", Trigger)().message)  # noqa: E731
+            stats = stats_client(5)
             wait_for(lambda: stats().get("received", 0) >= expected, 10,
                      f"{expected} keypoints at the intent node")
             wait_for(lambda: len(posts) >= expected, 10,
@@ -131,5 +118,4 @@ class ReplayScore(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("test_bi_ros_replay_score")
-    rostest.rosrun("bi_intent_ros", "test_bi_ros_replay_score", ReplayScore, sys.argv)
+    run_test_node("test_bi_ros_replay_score", ReplayScore)

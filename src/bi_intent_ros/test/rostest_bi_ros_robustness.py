@@ -3,7 +3,6 @@
 node in a working state: transform not yet available, NaN / invalid keypoints, stale and out of
 order stamps, objects removed and added (markers cleared), an empty object list, a corrupt model
 file (a second node refuses to start), and the node still alive at the end."""
-import json
 import math
 import os
 import subprocess
@@ -15,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import rospy
-import rostest
 import tf2_ros
 from rosgraph_msgs.msg import Log
 from std_srvs.srv import Trigger
@@ -23,21 +21,15 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from bi_msgs.msg import IntentPosterior, PersonKeypoints, SceneObjects
 
-from bi_intent import model_io
-from bi_intent.dataset import load_dataset
-from bi_intent.filter import IntentFilter
-from bi_intent.ros import conversions
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bi_ros_testnode_util import run_test_node, stats_client, wait_for  # noqa: E402
+
+from bi_intent import model_io  # noqa: E402
+from bi_intent.dataset import load_dataset  # noqa: E402
+from bi_intent.filter import IntentFilter  # noqa: E402
+from bi_intent.ros import conversions  # noqa: E402
 
 BASE = "base_link"
-
-
-def wait_for(cond, timeout, what):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if cond():
-            return
-        time.sleep(0.01)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 class Robustness(unittest.TestCase):
@@ -54,15 +46,11 @@ class Robustness(unittest.TestCase):
                          queue_size=1000)
         cls.pub = rospy.Publisher("person/keypoints", PersonKeypoints, queue_size=1000)
         cls.pub_objects = rospy.Publisher("scene/objects", SceneObjects, queue_size=10, latch=True)
-        rospy.wait_for_service("intent_node/stats", 15)
-        cls.stats_srv = rospy.ServiceProxy("intent_node/stats", Trigger)
+        cls.stats = staticmethod(stats_client(15))
         wait_for(lambda: cls.pub.get_num_connections() > 0, 10, "intent_node on person/keypoints")
         wait_for(lambda: cls.pub_objects.get_num_connections() > 0, 10, "intent_node on scene/objects")
 
     # --- helpers ---------------------------------------------------------------------------
-
-    def stats(self):
-        return json.loads(self.stats_srv().message)
 
     def frame_msg(self, stamp=None):
         """The next frame of a test trajectory as a PersonKeypoints (camera frame)."""
@@ -263,5 +251,4 @@ class Robustness(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("test_bi_ros_robustness")
-    rostest.rosrun("bi_intent_ros", "test_bi_ros_robustness", Robustness, sys.argv)
+    run_test_node("test_bi_ros_robustness", Robustness)
