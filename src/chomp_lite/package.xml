@@ -7,6 +7,7 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>bi_msgs</exec_depend>
+  <exec_depend>bi_geometry</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>ur5_description</exec_depend>

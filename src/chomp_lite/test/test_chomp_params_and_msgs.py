@@ -102,8 +102,12 @@ def test_wrong_frame_and_bad_quaternion():
     ob.header.frame_id = "camera_color_optical_frame"
     with pytest.raises(rc.RequestError, match="frame_id"):
         rc.obstacle_spheres([ob], "base_link")
-    with pytest.raises(rc.RequestError, match="quaternion"):
+    with pytest.raises(rc.RequestError, match="norm"):
         rc.quaternion_xyzw_to_matrix([0, 0, 0, 0])
+    with pytest.raises(rc.RequestError, match="norm"):
+        rc.quaternion_xyzw_to_matrix([0, 0, 0, 2.0])
+    with pytest.raises(rc.RequestError, match="quaternion"):
+        rc.quaternion_xyzw_to_matrix([0, 0, np.nan, 1.0])
     ob.header.frame_id = "base_link"
     ob.kind = VirtualObstacle.KIND_NONE
     ob.spheres = []

@@ -2,10 +2,12 @@
 arrays (and quaternions are turned into rotation matrices).
 
 Works on message objects by attribute access; message classes are imported only where a
-message is built, so the rest of chomp_lite never needs ROS.
+message is built, so the rest of chomp_lite never needs ROS. Quaternions go through
+bi_geometry (the rest of chomp_lite only sees rotation matrices; python-fcl gets matrices too).
 """
 
 import numpy as np
+from bi_geometry import quaternion_xyzw_to_matrix as quaternion_xyzw_to_matrix_
 
 from .geometry import BoxObstacle, SphereObstacle
 
@@ -18,19 +20,18 @@ class RequestError(ValueError):
 
 
 def quaternion_xyzw_to_matrix(q, where="orientation"):
-    """Rotation matrix of a ROS (x, y, z, w) quaternion; rejects zero/NaN, normalises |q| != 1."""
+    """Rotation matrix of a ROS (x, y, z, w) quaternion (bi_geometry, the workspace's one home
+    of the conversion); rejects zero/NaN quaternions and norms far from 1, naming the field."""
     q = np.asarray(q, float)
-    n = np.linalg.norm(q)
-    if q.shape != (4,) or not np.all(np.isfinite(q)) or n < 1e-6:
+    if q.shape != (4,) or not np.all(np.isfinite(q)):
         raise RequestError(f"{where}: not a valid quaternion (x, y, z, w): {q.tolist()}")
+    n = np.linalg.norm(q)
     if abs(n - 1.0) > 1e-2:
-        raise RequestError(f"{where}: quaternion norm {n:.4f} is not 1")
-    x, y, z, w = q / n
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+        raise RequestError(f"{where}: quaternion (x, y, z, w) {q.tolist()} has norm {n:.4f}, not 1")
+    try:
+        return quaternion_xyzw_to_matrix_(q)
+    except ValueError as exc:
+        raise RequestError(f"{where}: {exc}") from None
 
 
 def _xyz(p):
