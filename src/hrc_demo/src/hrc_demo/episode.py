@@ -91,6 +91,9 @@ class SimRobot:
     def release(self):
         return self.sim.release()
 
+    def holding(self):
+        return self.sim.gripper_object
+
 
 START_CLEARANCE = 0.30     # m from the person's first wrist position to the tcp and held object
 

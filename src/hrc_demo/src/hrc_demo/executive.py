@@ -7,7 +7,8 @@ A plain state machine, no ROS: the node (nodes/executive) and the in-process ben
   obstacles) -> bool (is the rest of a path still collision-free?). Only plans the planner verified
   (Plan.success) are ever sent to the robot: the executive never moves along an unchecked path.
 - robot: joint_positions(), follow(path) -> token, hold(), motion_done(), elapsed(),
-  grasp(name) -> name or "", release() -> name or "".
+  grasp(name) -> name or "", release() -> name or "", optionally holding() -> name or "" (a
+  restarted executive whose gripper holds the subtask's object carries it on to the bowl).
 - the task sequence: tick() is given the subtask to work on (from task_node's TaskState or the
   benchmark's adapter) and reports progress through the `report(event, subtask)` callback:
   "started", "done", "abandoned" (the person took it), "failed" (it could not be grasped).
@@ -112,6 +113,13 @@ class Executive:
                 and subtask not in self.closed:
             self.subtask = subtask
             self.report("started", subtask)
+            holding = getattr(self.robot, "holding", lambda: "")()
+            if holding == subtask:
+                # a restarted executive whose gripper already holds the object: carry it on
+                self._emit(now, "resumed", subtask)
+                self._last_subtask = subtask
+                self._start_phase(now, TRANSPORT)
+                return
             self._emit(now, "started", subtask)
             self._start_phase(now, APPROACH)
             return
