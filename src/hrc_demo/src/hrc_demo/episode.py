@@ -24,7 +24,7 @@ from ur5_virtual_obstacle.policy import KIND_HAND_SPHERE as obst_policy_hand_kin
 from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy
 from ur5_virtual_obstacle.tasks import TaskSequence
 
-from hrc_demo.executive import DESCEND, Executive
+from hrc_demo.executive import DESCEND, Executive, orphaned_subtasks
 from hrc_demo.scenario import reach_start
 
 POLICIES = ("bi", "reactive", "oblivious", "bi_hand")
@@ -178,6 +178,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     person_done_at = float("inf")
     first_wrist = next((p for p in pts["wrist"] if np.all(np.isfinite(p))), None)
     in_contact = False
+    last_person = 0.0
     while t < max_time:
         if start is None and t >= person.start and person_may_start(sim, person.target, first_wrist):
             start = t
@@ -194,11 +195,8 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             pass                                   # stays at the last pose
         elif t > person_done_at and sim.person_present:
             sim.set_person(None)
-        if t > person_done_at and policy in ("bi", "bi_hand"):
-            # the person left: no evidence for any object any more; a claim the person never
-            # grasped goes back to the robot (task_node gets no posterior once nobody is seen,
-            # see README: robustness)
-            tasks.on_posterior({n: 1.0 / len(tasks.sequence) for n in tasks.sequence})
+        if sim.person_present:
+            last_person = t
         wrist = None
         if k is not None:
             wrist = frame.get("wrist")
@@ -229,7 +227,13 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
                 spheres = list(zip(ob.spheres.centers, ob.spheres.radii))
         tasks.on_robot_holding(sim.gripper_object)
         exe.set_obstacles(spheres, cause=t, now=t)
-        exe.tick(t, tasks.current, tasks.finished)
+        subtask, finished = tasks.current, tasks.finished
+        if finished:            # the same rule as the executive node (person left mid-reach)
+            orphans = orphaned_subtasks(tasks.taken_by_person, sim.moved_by_person,
+                                        t - last_person)
+            if orphans:
+                subtask, finished = orphans[0], False
+        exe.tick(t, subtask, finished)
         sim.step(steps_per_frame)
         t = sim.time
         c = sim.clearance()

@@ -60,6 +60,20 @@ class Event:
     detail: dict = field(default_factory=dict)
 
 
+ORPHAN_TIMEOUT = 3.0     # s without a person before their untouched claims come back
+
+
+def orphaned_subtasks(taken_by_person, moved_by_person, person_absent_for,
+                      timeout=ORPHAN_TIMEOUT):
+    """Subtasks the task sequence gave to the person that the person never picked up, once no
+    person has been seen for `timeout` s (the person left mid-reach: task_node gets no more
+    posteriors, so its claim would never be released). The executive does them itself, in
+    the order given."""
+    if person_absent_for < timeout:
+        return []
+    return [s for s in taken_by_person if s not in moved_by_person]
+
+
 class Executive:
     def __init__(self, planner, robot, poses: Poses, report=None, retry_period=0.25,
                  log=None):
