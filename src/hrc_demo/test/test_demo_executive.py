@@ -87,3 +87,36 @@ def test_bi_episode_gives_the_banana_to_the_person(world, data):
     assert r.collisions == 0 and r.min_clearance > 0.05
     assert r.moved_by_person == ["banana"] and sorted(r.moved_by_robot) == ["cereal", "milk"]
     assert r.redundant_actions == 0 and r.task_completed
+
+
+def test_orphaned_claims_come_back_only_after_the_person_is_gone():
+    from hrc_demo.executive import orphaned_subtasks
+    assert orphaned_subtasks(["banana", "milk"], ["milk"], person_absent_for=1.0) == []
+    assert orphaned_subtasks(["banana", "milk"], ["milk"], person_absent_for=5.0) == ["banana"]
+
+
+def test_a_restarted_executive_carries_on_with_the_held_object(world):
+    sim, planner, poses = world
+    sim.reset(poses.home)
+    # the robot holds the cereal at its pre-grasp, as a killed executive left it
+    from hrc_sim.trajectory import JointPath
+    for q in poses.grasp["cereal"]:
+        sim.follow(JointPath.from_arrays([1.5], [q]))
+        sim.step(400)
+    assert sim.grasp("cereal") == "cereal"
+    sim.follow(JointPath.from_arrays([1.0], [poses.grasp["cereal"][0]]))
+    sim.step(300)
+    done = []
+    exe = Executive(planner, SimRobot(sim), poses, report=lambda e, s: done.append((e, s)))
+    t = sim.time
+    for _ in range(400):
+        exe.tick(t, "cereal")
+        sim.step(8)
+        t = sim.time
+        if ("done", "cereal") in done:
+            break
+    kinds = [e.kind for e in exe.events]
+    assert kinds[0] == "resumed" and "grasped" not in kinds
+    assert ("done", "cereal") in done
+    sim.step(240)
+    assert "cereal" in sim.in_bowl()
