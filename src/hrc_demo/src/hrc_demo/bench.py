@@ -52,6 +52,8 @@ def main(argv=None):
     ap.add_argument("--json", default="out/bench/hrc_bench.json")
     ap.add_argument("--dataset", default=None, help="mrl-1 dataset (default: the shipped one)")
     ap.add_argument("--policies", default=",".join(POLICIES))
+    ap.add_argument("--model", default=None,
+                    help="intent model file from bi-intent train (default: the shipped default.yaml)")
     args = ap.parse_args(argv)
     from bi_intent.dataset import load_dataset
     from bi_intent.model_io import load_model
@@ -62,7 +64,7 @@ def main(argv=None):
     from hrc_demo.poses import task_poses
     root = pathlib.Path(__file__).resolve().parents[4]
     ds = load_dataset(args.dataset or root / "src/bi_intent_ros/data/mrl1_default")
-    model = load_model()
+    model = load_model(args.model)
     policies = [p for p in args.policies.split(",") if p]
     bad = [p for p in policies if p not in POLICIES]
     if bad:
@@ -87,6 +89,7 @@ def main(argv=None):
                         f"red {results[p][-1].redundant_actions}" for p in policies), flush=True)
     table = {p: summarise(results[p]) for p in policies}
     out = {"episodes": args.episodes, "seed": args.seed, "wall_time_s": time.time() - t0,
+           "model": str(args.model or "default (bayesian_intention)"),
            "mode": "in-process (no ROS), simulator faster than real time", "policies": table,
            "episodes_detail": [{"trajectory": d.trajectory, "target": d.target, "start": d.start,
                                 **{p: {"collisions": results[p][k].collisions,
