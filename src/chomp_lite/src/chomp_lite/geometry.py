@@ -94,18 +94,8 @@ class ObstacleSet:
             Rcat = self.bR.transpose(1, 0, 2).reshape(3, 3 * nb)          # x @ R_b for all b
             off = np.einsum("bj,bji->bi", self.bc, self.bR).reshape(-1)
             p = (xf @ Rcat - off).reshape(M, nb, 3)                          # box frames
-            q = np.abs(p) - self.bh
-            qo = np.maximum(q, 0.0)
-            out = np.sqrt(qo[..., 0] ** 2 + qo[..., 1] ** 2 + qo[..., 2] ** 2)
-            qmax = np.maximum(q[..., 0], np.maximum(q[..., 1], q[..., 2]))
-            d[:, ns:] = out + np.minimum(qmax, 0.0)
+            d[:, ns:], g_loc = _box_sdf_local(p, self.bh, grad)
             if grad:
-                sign = np.where(p >= 0, 1.0, -1.0)
-                g_out = sign * qo / np.maximum(out, 1e-12)[..., None]
-                k = q.argmax(-1)
-                g_in = np.zeros_like(p)
-                np.put_along_axis(g_in, k[..., None], np.take_along_axis(sign, k[..., None], -1), -1)
-                g_loc = np.where((out > 0)[..., None], g_out, g_in)
                 g[:, ns:] = np.einsum("bij,mbj->mbi", self.bR, g_loc)
         d = d.reshape(lead + (len(self),))
         return d, (g.reshape(lead + (len(self), 3)) if grad else None)
@@ -131,21 +121,30 @@ class ObstacleSet:
             b = idx[bm] - ns
             R = self.bR[b]
             p = np.einsum("mji,mkj->mki", R, x[bm] - self.bc[b][:, None, :])
-            q = np.abs(p) - self.bh[b][:, None, :]
-            qo = np.maximum(q, 0.0)
-            out = np.sqrt(qo[..., 0] ** 2 + qo[..., 1] ** 2 + qo[..., 2] ** 2)
-            qmax = np.maximum(q[..., 0], np.maximum(q[..., 1], q[..., 2]))
-            d[bm] = out + np.minimum(qmax, 0.0)
+            d[bm], g_loc = _box_sdf_local(p, self.bh[b][:, None, :], grad)
             if grad:
-                sign = np.where(p >= 0, 1.0, -1.0)
-                g_out = sign * qo / np.maximum(out, 1e-12)[..., None]
-                k = q.argmax(-1)
-                g_in = np.zeros_like(p)
-                np.put_along_axis(g_in, k[..., None], np.take_along_axis(sign, k[..., None], -1), -1)
-                g_loc = np.where((out > 0)[..., None], g_out, g_in)
                 g[bm] = np.einsum("mij,mkj->mki", R, g_loc)
         return d, g
 
+
+
+def _box_sdf_local(p, half, grad):
+    """Signed distance of points p (..., 3), given in a box's own frame, to the box with half
+    extents ``half`` (broadcastable), and with ``grad`` its gradient in that frame (else None).
+    Outside: distance to the surface; inside: minus the distance to the nearest face."""
+    q = np.abs(p) - half
+    qo = np.maximum(q, 0.0)
+    out = np.sqrt(qo[..., 0] ** 2 + qo[..., 1] ** 2 + qo[..., 2] ** 2)
+    qmax = np.maximum(q[..., 0], np.maximum(q[..., 1], q[..., 2]))
+    d = out + np.minimum(qmax, 0.0)
+    if not grad:
+        return d, None
+    sign = np.where(p >= 0, 1.0, -1.0)
+    g_out = sign * qo / np.maximum(out, 1e-12)[..., None]
+    k = q.argmax(-1)
+    g_in = np.zeros_like(p)
+    np.put_along_axis(g_in, k[..., None], np.take_along_axis(sign, k[..., None], -1), -1)
+    return d, np.where((out > 0)[..., None], g_out, g_in)
 
 def segment_distance(p1, q1, p2, q2, eps=1e-12, points=False):
     """Distance between segments [p1, q1] and [p2, q2], batched over leading dimensions
