@@ -71,6 +71,9 @@ class SimRobot:
     def joint_positions(self):
         return self.sim.joint_positions()
 
+    def joint_velocities(self):
+        return self.sim.joint_velocities()
+
     def follow(self, path):
         self.sim.follow(path)
         return self.sim.time

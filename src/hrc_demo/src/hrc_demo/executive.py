@@ -17,12 +17,17 @@ Each subtask is APPROACH (to the pre-grasp above the object) -> DESCEND -> GRASP
 pre-grasp) -> TRANSPORT (above the bowl) -> RELEASE. While the object is held, the planner gets
 boxes that keep it clear of the other objects (poses.carried_object_boxes). While a motion runs, every new obstacle set is checked
 against the rest of the motion; when it cuts it, the executive replans from where the robot is to
-the same goal. When planning fails the robot holds its position and retries every
+the same goal, and the replan starts at the arm's current velocity (the planner port's `retime`
+of the same verified waypoints; timed from rest, each replan braked the arm to a stop inside the
+person's reach, see hrc_demo.retiming). When planning fails the robot holds its position and retries every
 `retry_period` seconds (planner failures are logged as events, never followed); if it is then
 inside the person's obstacle it backs off toward home instead of holding (a path verified
 against every sphere it is not already inside, see hrc_demo.planning: escape). When the
 subtask being approached is taken by the person, the executive abandons it at once and moves on
-(paper, panels 1c and 2a); once the object is in the gripper the subtask is finished anyway.
+(paper, panels 1c and 2a); abandoned during the descent (the fingers at the object the person
+is reaching for), it first backs straight up to that object's pre-grasp, since every plan to the
+next object would start against the object's box and fail. Once the object is in the gripper
+the subtask is finished anyway.
 """
 from dataclasses import dataclass, field
 
@@ -116,9 +121,16 @@ class Executive:
             # also while holding after a planner failure: the subtask is gone, so is the retry
             self._emit(now, "abandoned", self.subtask)
             self.report("abandoned", self.subtask)
+            was = self.phase
             self.subtask, self.phase = "", IDLE
             self.holding_for_failure = False
             self._next_trigger = "abandon"        # the next motion is the task adaptation's
+            if was == DESCEND:
+                # the fingers are at the object the person is reaching for: every plan to the
+                # next object would start against its box (and fail, the robot holding there
+                # while the hand arrives), so back straight up to its pre-grasp first
+                self._start_phase(now, LIFT)
+                return
         if self.holding_for_failure:
             if now >= self.next_retry:
                 self._plan_and_go(now, replan=self.phase not in (IDLE,), trigger="retry")
@@ -245,8 +257,9 @@ class Executive:
             return False
         self.holding_for_failure = False
         self._failed = None
-        self.path = plan.path
-        token = self.robot.follow(plan.path)
+        path = self._keep_speed(plan.path) if replan else plan.path
+        self.path = path
+        token = self.robot.follow(path)
         self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.phase,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
                    trigger=trigger, note=plan.reason,
@@ -263,11 +276,22 @@ class Executive:
         plan = esc(start, self.poses.home, self._spheres()) if esc else None
         if plan is None or not plan.success:
             return False
-        self.path = plan.path
-        token = self.robot.follow(plan.path)
+        self.path = self._keep_speed(plan.path)
+        token = self.robot.follow(self.path)
         self._emit(now, "escape", self.subtask, phase=self.phase, note=plan.reason,
                    planning_time=plan.planning_time, token=token)
         return True
+
+    def _keep_speed(self, path):
+        """A motion that replaces another while the arm moves starts at the arm's current
+        velocity (the planner port re-times the same verified waypoints): timed from rest it
+        would brake the arm to a stop where the person's obstacle appeared."""
+        retime = getattr(self.planner, "retime", None)
+        velocities = getattr(self.robot, "joint_velocities", None)
+        if retime is None or velocities is None:
+            return path
+        dq = velocities()
+        return path if dq is None else retime(path, np.asarray(dq, float))
 
     def _emit(self, now, kind, subtask="", **detail):
         ev = Event(now, kind, subtask, detail)

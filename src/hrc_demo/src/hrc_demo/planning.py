@@ -24,6 +24,7 @@ from chomp_lite.planner import Planner
 from hrc_sim.trajectory import JointPath
 
 from hrc_demo.executive import Plan
+from hrc_demo.retiming import retime_from_velocity
 
 
 def _path_of(result):
@@ -68,6 +69,15 @@ class _Checker:
                         planning_time=r.planning_time)
         return Plan(True, _path_of(r), f"escape: {len(inside)} spheres around the start left out",
                     r.planning_time, r.min_clearance)
+
+    def retime(self, path, dq_now):
+        """The same verified waypoints timed to start at the joint velocity dq_now (a replan
+        made while the arm moves keeps it going instead of braking to rest where the obstacle
+        appeared; hrc_demo.retiming); the path unchanged when that does not apply."""
+        p, kin = self.planner.params, self.planner.kin
+        r = retime_from_velocity(path.positions, dq_now, p.velocity_scaling * kin.max_velocity,
+                                 p.acceleration_limit, path.duration)
+        return path if r is None else JointPath.from_arrays(r[0], path.positions, r[1])
 
     def valid(self, path, t_from, spheres, q_now=None):
         """Is the rest of `path` (from t_from) clear of `spheres`, leaving out those the robot
