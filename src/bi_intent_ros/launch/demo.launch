@@ -8,6 +8,8 @@
   <arg name="rviz" default="true" doc="start rviz (under Xvfb when headless)"/>
   <arg name="dataset" default="$(find bi_intent_ros)/data/mrl1_default" doc="mrl-1 dataset of the person"/>
   <arg name="out_dir" default="$(dirname)/../../../out/demo" doc="where the report and images go"/>
+  <arg name="model" default="$(find bi_intent_ros)/models/switching_intention.yaml"
+       doc="intent model file (bi-intent train); the paper's network is models/default.yaml"/>
   <arg name="planner_node" default="true" doc="use chomp_lite's planner_node service (false: the executive plans in-process)"/>
   <arg name="case_timeout" default="60" doc="s, a case that takes longer is ended and noted in the report"/>
 
@@ -18,6 +20,7 @@
   <node pkg="bi_intent_ros" type="intent_node" name="intent_node" output="screen" respawn="true" respawn_delay="1">
     <rosparam file="$(find bi_intent_ros)/config/intent.yaml" command="load"/>
     <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
+    <param name="model" value="$(arg model)"/>
   </node>
 
   <include file="$(find bi_bringup)/hrc_stack.launch">

@@ -53,7 +53,9 @@ def main(argv=None):
     ap.add_argument("--dataset", default=None, help="mrl-1 dataset (default: the shipped one)")
     ap.add_argument("--policies", default=",".join(POLICIES))
     ap.add_argument("--model", default=None,
-                    help="intent model file from bi-intent train (default: the shipped default.yaml)")
+                    help="intent model file from bi-intent train (default: the model demo.launch "
+                         "deploys, models/switching_intention.yaml; the paper's network is "
+                         "models/default.yaml)")
     args = ap.parse_args(argv)
     from bi_intent.dataset import load_dataset
     from bi_intent.model_io import load_model
@@ -64,7 +66,8 @@ def main(argv=None):
     from hrc_demo.poses import task_poses
     root = pathlib.Path(__file__).resolve().parents[4]
     ds = load_dataset(args.dataset or root / "src/bi_intent_ros/data/mrl1_default")
-    model = load_model(args.model)
+    model_path = args.model or root / "src/bi_intent_ros/models/switching_intention.yaml"
+    model = load_model(model_path)
     policies = [p for p in args.policies.split(",") if p]
     bad = [p for p in policies if p not in POLICIES]
     if bad:
@@ -89,7 +92,7 @@ def main(argv=None):
                         f"red {results[p][-1].redundant_actions}" for p in policies), flush=True)
     table = {p: summarise(results[p]) for p in policies}
     out = {"episodes": args.episodes, "seed": args.seed, "wall_time_s": time.time() - t0,
-           "model": str(args.model or "default (bayesian_intention)"),
+           "model": str(model_path),
            "mode": "in-process (no ROS), simulator faster than real time", "policies": table,
            "episodes_detail": [{"trajectory": d.trajectory, "target": d.target, "start": d.start,
                                 **{p: {"collisions": results[p][k].collisions,
