@@ -26,8 +26,11 @@ against every sphere it is not already inside, see hrc_demo.planning: escape). W
 subtask being approached is taken by the person, the executive abandons it at once and moves on
 (paper, panels 1c and 2a); abandoned during the descent (the fingers at the object the person
 is reaching for), it first backs straight up to that object's pre-grasp, since every plan to the
-next object would start against the object's box and fail. Once the object is in the gripper
-the subtask is finished anyway.
+next object would start against the object's box and fail. When the plan for that next object
+fails (its pre-grasp inside the person's obstacle: the objects are 30 cm apart), the robot goes
+to home at once along a verified path instead of holding where it was heading (`_wait_clear`,
+the planner port's optional `plan_now`: no service round trip) and retries the blocked goal.
+Once the object is in the gripper the subtask is finished anyway.
 """
 from dataclasses import dataclass, field
 
@@ -94,6 +97,7 @@ class Executive:
         self.obstacle_cause = None      # opaque tag of the obstacle set (e.g. its stamp)
         self.next_retry = -1.0
         self.holding_for_failure = False
+        self._waiting = False           # on the way to the waiting pose, the goal blocked
         self.events = []
         self.finished = False
         self._last_subtask = ""
@@ -123,7 +127,7 @@ class Executive:
             self.report("abandoned", self.subtask)
             was = self.phase
             self.subtask, self.phase = "", IDLE
-            self.holding_for_failure = False
+            self.holding_for_failure = self._waiting = False
             self._next_trigger = "abandon"        # the next motion is the task adaptation's
             if was == DESCEND:
                 # the fingers are at the object the person is reaching for: every plan to the
@@ -249,13 +253,19 @@ class Executive:
                 self._failed = (trigger, cause)
             first = not self.holding_for_failure
             self.holding_for_failure = True
-            if first and not self._escape(now, start):
-                self.robot.hold()
             self.next_retry = now + self.retry_period
             self._emit(now, "plan_failed", self.subtask, phase=self.phase, reason=plan.reason,
                        planning_time=plan.planning_time)
+            # a new obstacle that cuts a wait (or escape) in progress must not leave the arm on
+            # the cut path: wait, escape or hold again
+            if first or trigger == "obstacle":
+                wait = self.phase == APPROACH and (trigger == "abandon" or self._waiting)
+                if not self._escape(now, start) and not (
+                        wait and self._wait_clear(now, start, trigger, cause, plan.reason)):
+                    self.robot.hold()
             return False
         self.holding_for_failure = False
+        self._waiting = False
         self._failed = None
         path = self._keep_speed(plan.path) if replan else plan.path
         self.path = path
@@ -265,6 +275,26 @@ class Executive:
                    trigger=trigger, note=plan.reason,
                    cause=cause, token=token)
 
+        return True
+
+    def _wait_clear(self, now, start, trigger, cause, why):
+        """The task adaptation's next subtask is blocked (typically its pre-grasp inside the
+        person's obstacle, the objects 30 cm apart): rather than hold where the robot was
+        heading for the object the person took, it goes at once to the waiting pose (home)
+        along a verified path; retries for the blocked goal go on and a successful one replaces
+        the wait. The wait is the reaction: it is logged as the replan with the adaptation's
+        cause, the later retry is not."""
+        plan_now = getattr(self.planner, "plan_now", self.planner.plan)   # optional port
+        plan = plan_now(start, self.poses.home, self._spheres(), [], [], None)
+        if not plan.success:
+            return False
+        self._waiting = True
+        self._failed = None
+        self.path = self._keep_speed(plan.path)
+        token = self.robot.follow(self.path)
+        self._emit(now, "replan", self.subtask, phase=self.phase,
+                   planning_time=plan.planning_time, min_clearance=plan.min_clearance,
+                   trigger=trigger, note=f"waiting at home: {why}", cause=cause, token=token)
         return True
 
     def _escape(self, now, start):

@@ -155,6 +155,11 @@ class ServicePlanner(_Checker):
         self.service = service
         self.local = LibraryPlanner(self.planner, time_limit)
 
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+        """In this process, no service round trip (master lookup, connection): for the
+        executive's reaction that replaces a blocked plan (Executive._wait_clear)."""
+        return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
+
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         if ignore or warm_start is not None:
             # the request has no field for left-out objects nor for a warm start: in-process
