@@ -3,36 +3,10 @@ milk, the banana's pre-grasp 30 cm away is inside their obstacle): the executive
 one plan by going to the waiting pose along a verified path, then takes the blocked subtask up
 when the person has left. Real simulator and planner."""
 import numpy as np
-import pytest
 
 from chomp_lite import tabletop as tt
-from hrc_sim.layout import demo_layout
-from hrc_sim.simulator import Simulator
-from hrc_demo.episode import SimRobot
 from hrc_demo.executive import APPROACH, DESCEND, Executive
-from hrc_demo.planning import LibraryPlanner
-from hrc_demo.poses import task_poses
-
-
-@pytest.fixture(scope="module")
-def world():
-    sim = Simulator(demo_layout())
-    yield sim, LibraryPlanner(time_limit=1.5), task_poses()
-    sim.close()
-
-
-class Recorder(SimRobot):
-    def __init__(self, sim):
-        super().__init__(sim)
-        self.followed, self.held = [], 0
-
-    def follow(self, path):
-        self.followed.append(path)
-        return super().follow(path)
-
-    def hold(self):
-        self.held += 1
-        return super().hold()
+from demo_testlib import Recorder, world  # noqa: F401 (pytest fixture)
 
 
 def run(exe, sim, t, subtask, steps, until=None):

@@ -5,29 +5,9 @@ import pytest
 
 from bi_intent.dataset import load_dataset
 from bi_intent.model_io import load_model
-from hrc_sim.layout import demo_layout
-from hrc_sim.simulator import Simulator
 from hrc_demo.episode import PersonPlan, SimRobot, run_episode
 from hrc_demo.executive import APPROACH, DESCEND, Executive
-from hrc_demo.planning import LibraryPlanner
-from hrc_demo.poses import task_poses
-
-
-@pytest.fixture(scope="module")
-def world():
-    sim = Simulator(demo_layout())
-    yield sim, LibraryPlanner(time_limit=1.5), task_poses()
-    sim.close()
-
-
-class Recorder(SimRobot):
-    def __init__(self, sim):
-        super().__init__(sim)
-        self.followed = []
-
-    def follow(self, path):
-        self.followed.append(path)
-        return super().follow(path)
+from demo_testlib import Recorder, world  # noqa: F401 (pytest fixture)
 
 
 def test_planner_failure_holds_position_and_retries(world):

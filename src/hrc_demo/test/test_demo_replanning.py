@@ -3,17 +3,13 @@
 executive uses it on the simulator; a subtask abandoned with the fingers at its object first
 backs straight up (the next plan would start against the object's box)."""
 import numpy as np
-import pytest
 
 from chomp_lite.timing import time_parameterize
-from hrc_sim.layout import demo_layout
-from hrc_sim.simulator import Simulator
 from hrc_sim.trajectory import JointPath, TrajectoryFollower
 from hrc_demo.episode import SimRobot
 from hrc_demo.executive import APPROACH, DESCEND, LIFT, Executive
-from hrc_demo.planning import LibraryPlanner
-from hrc_demo.poses import task_poses
 from hrc_demo.retiming import retime_from_velocity
+from demo_testlib import world  # noqa: F401 (pytest fixture)
 
 VMAX = np.full(6, 1.5)
 AMAX = 2.0
@@ -48,13 +44,6 @@ def test_does_not_apply_at_rest_or_moving_away_from_the_path():
     assert retime_from_velocity(Q, np.zeros(6), VMAX, AMAX, t_rest) is None
     back = -(Q[1] - Q[0]) / np.linalg.norm(Q[1] - Q[0])
     assert retime_from_velocity(Q, 0.5 * back, VMAX, AMAX, t_rest) is None
-
-
-@pytest.fixture(scope="module")
-def world():
-    sim = Simulator(demo_layout())
-    yield sim, LibraryPlanner(time_limit=1.5), task_poses()
-    sim.close()
 
 
 def test_an_obstacle_replan_in_motion_keeps_the_arm_moving(world):
