@@ -35,6 +35,7 @@ def summarise(results):
         "median_clearance_m": float(np.median(allc)) if allc else None,
         "median_episode_min_clearance_m": float(np.median(clear)) if clear else None,
         "redundant_actions": int(sum(r.redundant_actions for r in results)),
+        "interrupted_reaches": int(sum(r.interrupted_reaches for r in results)),
         "task_completed": int(sum(r.task_completed for r in results)),
         "task_time_median_s": float(np.median(times)) if times else None,
         "task_time_max_s": float(max(times)) if times else None,
@@ -98,6 +99,7 @@ def main(argv=None):
                                 **{p: {"collisions": results[p][k].collisions,
                                        "min_clearance": results[p][k].min_clearance,
                                        "redundant": results[p][k].redundant_actions,
+                                       "interrupted": results[p][k].interrupted_reaches,
                                        "task_time": results[p][k].task_time,
                                        "completed": results[p][k].task_completed}
                                    for p in policies}} for k, d in enumerate(draws)]}
@@ -105,7 +107,7 @@ def main(argv=None):
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(out, indent=2, default=float) + "\n")
     keys = ["collisions", "episodes_with_collision", "min_clearance_m", "median_clearance_m",
-            "redundant_actions", "task_completed", "task_time_median_s", "episodes_person_started",
+            "redundant_actions", "interrupted_reaches", "task_completed", "task_time_median_s", "episodes_person_started",
             "replans", "plan_failures", "planning_time_median_ms"]
     print("| policy | " + " | ".join(keys) + " |")
     print("|" + " --- |" * (len(keys) + 1))

@@ -47,7 +47,8 @@ class EpisodeResult:
     contact_steps: int = 0
     min_clearance: float = float("inf")
     clearances: list = field(default_factory=list)
-    redundant_actions: int = 0
+    redundant_actions: int = 0      # see redundant_and_interrupted
+    interrupted_reaches: int = 0
     task_time: float = float("nan")
     task_completed: bool = False
     replans: int = 0
@@ -99,17 +100,22 @@ class SimRobot:
 
 
 START_CLEARANCE = 0.30     # m from the person's first wrist position to the tcp and held object
+OBJECT_MOVED = 0.05        # m from its place on the table: the object is no longer there
 
 
 def person_may_start(sim, target, first_wrist):
     """The replayed person is blind, so the bench keeps their start plausible: a person does
-    not reach for an object that is in the robot's gripper or already at the drop location,
-    and does not begin a reach with the hand where the robot is (START_CLEARANCE from the tcp
-    and the object it holds to the trajectory's first wrist position: some test trajectories begin at another object,
-    where the robot may be working). Until both hold, the person waits; the rule is the same
-    for every policy."""
+    not reach for an object that is in the robot's gripper or no longer where it stood
+    (OBJECT_MOVED: carried, falling into the bowl, at the drop location), and does not begin a
+    reach with the hand where the robot is
+    (START_CLEARANCE from the tcp and the object it holds to the trajectory's first wrist
+    position: some test trajectories begin at another object, where the robot may be working).
+    Until all hold, the person waits; the rule is the same for every policy."""
     if target == sim.gripper_object or target in sim.moved_by_robot:
         return False
+    home = np.array(tt.OBJECT_POSITIONS[target], float)
+    if float(np.linalg.norm(sim.object_position(target) - home)) > OBJECT_MOVED:
+        return False                   # not where it stood: carried, falling into the bowl
     if first_wrist is None:
         return True
     points = [sim.tcp_pose()[0]]
@@ -161,7 +167,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             res.planning_times.append(ev.detail.get("planning_time", 0.0))
         # a reach completed toward an object the person took (or a grasp that found nothing)
         if ev.kind == "plan" and ev.detail.get("phase") == DESCEND:
-            reached.append(ev.subtask)
+            reached.append((ev.subtask, ev.t))
         if ev.kind == "grasp_failed":
             failed_grasps.append(ev.subtask)
 
@@ -256,6 +262,24 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     res.moved_by_person = list(sim.moved_by_person)
     handled = set(res.moved_by_robot) | set(res.moved_by_person)
     res.task_completed = set(tt.DEFAULT_TASK_SEQUENCE) <= handled
-    res.redundant_actions = sum(1 for n in set(reached) | set(failed_grasps)
-                                if n in res.moved_by_person and n not in res.moved_by_robot)
+    res.redundant_actions, res.interrupted_reaches = redundant_and_interrupted(
+        reached, failed_grasps, res.person_start, res.moved_by_person, res.moved_by_robot)
     return res
+
+
+def redundant_and_interrupted(reaches, failed_grasps, person_start, moved_by_person,
+                              moved_by_robot):
+    """Robot actions spent on objects the person took (and the robot did not end up moving).
+
+    redundant: per object, a reach (the descent to the grasp, `reaches` = [(object, t)])
+    begun once the person's reach was under way (t >= person_start), or a grasp attempt that
+    found the object gone: the robot had the person's motion to go by and still went for it.
+    interrupted: a reach begun before the person started, toward what they then took, and
+    abandoned: no policy can see a reach that has not begun (the paper's case 2, the robot on
+    its way when the person goes for the same object); counted apart."""
+    def taken(n):
+        return n in moved_by_person and n not in moved_by_robot
+    late = {n for n, t in reaches if person_start is not None and t >= person_start}
+    redundant = {n for n in late | set(failed_grasps) if taken(n)}
+    early = {n for n, t in reaches if n not in redundant and taken(n)}
+    return len(redundant), len(early)

@@ -267,7 +267,10 @@ class Executive:
         self.holding_for_failure = False
         self._waiting = False
         self._failed = None
-        path = self._keep_speed(plan.path) if replan else plan.path
+        # retreats from the person: the lift that backs off an abandoned reach, and a plan that
+        # starts inside the person's obstacle (the port's escape, Plan.reason "escape: ...")
+        retreat = (trigger == "abandon" and self.phase == LIFT) or plan.reason.startswith("escape")
+        path = self._keep_speed(plan.path, retreat) if replan else plan.path
         self.path = path
         token = self.robot.follow(path)
         self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.phase,
@@ -290,7 +293,7 @@ class Executive:
             return False
         self._waiting = True
         self._failed = None
-        self.path = self._keep_speed(plan.path)
+        self.path = self._keep_speed(plan.path, retreat=True)
         token = self.robot.follow(self.path)
         self._emit(now, "replan", self.subtask, phase=self.phase,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
@@ -306,22 +309,30 @@ class Executive:
         plan = esc(start, self.poses.home, self._spheres()) if esc else None
         if plan is None or not plan.success:
             return False
-        self.path = self._keep_speed(plan.path)
+        self.path = self._keep_speed(plan.path, retreat=True)
         token = self.robot.follow(self.path)
         self._emit(now, "escape", self.subtask, phase=self.phase, note=plan.reason,
                    planning_time=plan.planning_time, token=token)
         return True
 
-    def _keep_speed(self, path):
+    def _keep_speed(self, path, retreat=False):
         """A motion that replaces another while the arm moves starts at the arm's current
         velocity (the planner port re-times the same verified waypoints): timed from rest it
-        would brake the arm to a stop where the person's obstacle appeared."""
+        would brake the arm to a stop where the person's obstacle appeared. A retreat (backing
+        off from the person) is timed at the port's faster retreat limits (optional port
+        methods `retreat`, `retime(..., retreat=True)`)."""
+        hurry = getattr(self.planner, "retreat", None) if retreat else None
+        if hurry is not None:
+            path = hurry(path)
         retime = getattr(self.planner, "retime", None)
         velocities = getattr(self.robot, "joint_velocities", None)
         if retime is None or velocities is None:
             return path
         dq = velocities()
-        return path if dq is None else retime(path, np.asarray(dq, float))
+        if dq is None:
+            return path
+        dq = np.asarray(dq, float)
+        return retime(path, dq, retreat=True) if hurry is not None else retime(path, dq)
 
     def _emit(self, now, kind, subtask="", **detail):
         ev = Event(now, kind, subtask, detail)

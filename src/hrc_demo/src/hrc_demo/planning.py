@@ -21,10 +21,20 @@ about to grasp or holds (they are excluded from chomp_lite's tabletop boxes).
 import numpy as np
 
 from chomp_lite.planner import Planner
+from chomp_lite.timing import time_parameterize
 from hrc_sim.trajectory import JointPath
 
 from hrc_demo.executive import Plan
 from hrc_demo.retiming import retime_from_velocity
+
+
+# Timing of a retreat (the robot backing off from the person: an abandoned reach, an escape, the
+# wait at home). chomp_lite times every motion at half the URDF velocity limits and 2 rad/s^2,
+# a pace for working beside a person; moving *away* from a hand that arrives within half a
+# second, that pace left the gripper at the object the hand was reaching for (a 10 cm lift
+# took 0.85 s). A UR5's joints allow 3.15 rad/s (the URDF) and far more than 6 rad/s^2.
+RETREAT_VELOCITY_SCALING = 0.8      # fraction of the URDF velocity limits
+RETREAT_ACCELERATION = 6.0          # rad/s^2
 
 
 def _path_of(result):
@@ -70,13 +80,26 @@ class _Checker:
         return Plan(True, _path_of(r), f"escape: {len(inside)} spheres around the start left out",
                     r.planning_time, r.min_clearance)
 
-    def retime(self, path, dq_now):
+    def _limits(self, retreat):
+        p, kin = self.planner.params, self.planner.kin
+        if retreat:
+            return RETREAT_VELOCITY_SCALING * kin.max_velocity, RETREAT_ACCELERATION
+        return p.velocity_scaling * kin.max_velocity, p.acceleration_limit
+
+    def retreat(self, path):
+        """The same verified waypoints timed from rest at the retreat limits (the geometry, and
+        so the FCL verification, is unchanged; only the pace)."""
+        vmax, amax = self._limits(True)
+        times, vel = time_parameterize(path.positions, vmax, amax)
+        return JointPath.from_arrays(times, path.positions, vel)
+
+    def retime(self, path, dq_now, retreat=False):
         """The same verified waypoints timed to start at the joint velocity dq_now (a replan
         made while the arm moves keeps it going instead of braking to rest where the obstacle
-        appeared; hrc_demo.retiming); the path unchanged when that does not apply."""
-        p, kin = self.planner.params, self.planner.kin
-        r = retime_from_velocity(path.positions, dq_now, p.velocity_scaling * kin.max_velocity,
-                                 p.acceleration_limit, path.duration)
+        appeared; hrc_demo.retiming), within the retreat limits when `retreat`; the path
+        unchanged when that does not apply."""
+        vmax, amax = self._limits(retreat)
+        r = retime_from_velocity(path.positions, dq_now, vmax, amax, path.duration)
         return path if r is None else JointPath.from_arrays(r[0], path.positions, r[1])
 
     def valid(self, path, t_from, spheres, q_now=None):

@@ -1,0 +1,75 @@
+"""Retreats from the person (faster timing of the same verified waypoints), the bench's
+person-start rule for an object that left its place, and the redundant / interrupted count."""
+import numpy as np
+
+from chomp_lite import tabletop as tt
+from hrc_demo.episode import person_may_start, redundant_and_interrupted
+from hrc_demo.executive import DESCEND, LIFT, Executive
+from hrc_demo.planning import RETREAT_ACCELERATION, RETREAT_VELOCITY_SCALING
+from demo_testlib import Recorder, world  # noqa: F401 (pytest fixture)
+
+
+def test_retreat_keeps_the_waypoints_and_stays_within_its_limits(world):
+    sim, planner, poses = world
+    q_pre, q_grasp = poses.grasp["milk"]
+    plan = planner.plan(q_grasp, q_pre, [], ["milk"], [], None)
+    assert plan.success
+    fast = planner.retreat(plan.path)
+    np.testing.assert_allclose(fast.positions, plan.path.positions)   # same verified geometry
+    assert fast.duration < 0.75 * plan.path.duration
+    vmax = RETREAT_VELOCITY_SCALING * planner.planner.kin.max_velocity
+    assert np.all(np.abs(fast.velocities) <= vmax * 1.01)
+    # the acceleration between samples stays near the limit (finite differences are coarse)
+    acc = np.diff(fast.velocities, axis=0) / np.diff(fast.times)[:, None]
+    assert np.abs(acc).max() <= 1.5 * RETREAT_ACCELERATION
+
+
+def test_an_abandoned_descent_backs_up_at_the_retreat_pace(world):
+    sim, planner, poses = world
+    sim.reset(poses.home)
+    robot = Recorder(sim)
+    exe = Executive(planner, robot, poses)
+    t = 0.0
+    for _ in range(600):                       # go for the milk until the descent is under way
+        exe.tick(t, "milk")
+        sim.step(8)
+        t = sim.time
+        if exe.phase == DESCEND and robot.elapsed() > 0.5:
+            break
+    assert exe.phase == DESCEND
+    n = len(robot.followed)
+    exe.tick(t, "banana")                      # the person claimed the milk: abandon it
+    assert exe.phase == LIFT and len(robot.followed) == n + 1
+    lift = robot.followed[-1]
+    normal = planner.plan(sim.joint_positions(), poses.grasp["milk"][0], [], ["milk"], [], None)
+    assert normal.success
+    assert lift.duration < 0.75 * normal.path.duration
+    np.testing.assert_allclose(lift.positions[-1], poses.grasp["milk"][0], atol=1e-6)
+
+
+def test_the_person_does_not_reach_for_an_object_that_left_its_place(world):
+    sim, planner, poses = world
+    sim.reset(poses.home)
+    far = np.array([1.1, 0.0, 0.2])            # first wrist position well away from the robot
+    assert person_may_start(sim, "banana", far)
+    import pybullet as pb                      # lift the banana off the table, as if carried
+    lifted = np.array(tt.OBJECT_POSITIONS["banana"]) + [0.0, 0.0, 0.2]
+    pb.resetBasePositionAndOrientation(sim.objects["banana"], lifted.tolist(), [0, 0, 0, 1],
+                                       physicsClientId=sim.cid)
+    assert not person_may_start(sim, "banana", far)
+    assert person_may_start(sim, "milk", far)
+
+
+def test_redundant_counts_reaches_made_after_the_person_started():
+    person_took, robot_moved = ["milk"], ["banana", "cereal"]
+    # a descent onto the milk before the person set off, then abandoned: interrupted only
+    assert redundant_and_interrupted([("milk", 1.9)], [], 2.5, person_took, robot_moved) == (0, 1)
+    # the same descent once the person was on the way: redundant
+    assert redundant_and_interrupted([("milk", 2.6)], [], 2.5, person_took, robot_moved) == (1, 0)
+    # a grasp that found the milk gone is redundant whenever the reach began
+    assert redundant_and_interrupted([("milk", 1.9)], ["milk"], 2.5, person_took,
+                                     robot_moved) == (1, 0)
+    # reaches for what the robot itself moved, or a person who never started: nothing
+    assert redundant_and_interrupted([("banana", 3.0)], [], 2.5, person_took,
+                                     robot_moved) == (0, 0)
+    assert redundant_and_interrupted([("milk", 3.0)], [], None, [], ["milk"]) == (0, 0)
