@@ -7,4 +7,7 @@ string[] done                  # completed by the robot
 string[] taken_by_person       # removed because the person is going for / took its object
 string current                 # the subtask the robot is executing now, "" when idle or finished
 bool finished                  # true when no subtask is pending or current
+string[] contested             # current/pending subtasks the person's reach may still be for
+                               # (P >= ~contest_threshold within the last ~contest_frames
+                               # posteriors): an executor should not start grasping them yet
 string event                   # what changed, human readable, e.g. "person predicted on banana"

@@ -73,3 +73,27 @@ def test_redundant_counts_reaches_made_after_the_person_started():
     assert redundant_and_interrupted([("banana", 3.0)], [], 2.5, person_took,
                                      robot_moved) == (0, 0)
     assert redundant_and_interrupted([("milk", 3.0)], [], None, [], ["milk"]) == (0, 0)
+
+
+def test_the_robot_waits_at_the_pre_grasp_while_the_reach_may_be_for_it(world):
+    sim, planner, poses = world
+    sim.reset(poses.home)
+    robot = Recorder(sim)
+    exe = Executive(planner, robot, poses)
+    t = 0.0
+    for _ in range(600):                       # approach the milk, the person's intent open
+        exe.tick(t, "milk", contested=["milk", "banana"])
+        sim.step(8)
+        t = sim.time
+        if any(e.kind == "yield" for e in exe.events):
+            break
+    n = len(robot.followed)
+    for _ in range(30):                        # a second of an undecided reach: it stays put
+        exe.tick(t, "milk", contested=["milk", "banana"])
+        sim.step(8)
+        t = sim.time
+    assert exe.phase == "approach" and len(robot.followed) == n
+    assert [e.kind for e in exe.events].count("yield") == 1
+    np.testing.assert_allclose(sim.joint_positions(), poses.grasp["milk"][0], atol=0.02)
+    exe.tick(t, "milk", contested=["banana"])  # the intent settled elsewhere: grasp the milk
+    assert exe.phase == DESCEND and len(robot.followed) == n + 1

@@ -21,4 +21,6 @@ task_node:
   release_frames: 5              # consecutive frames under release_threshold to give it back
   grasp_distance: 0.08           # m, wrist to object box for "grasped"
   grasp_frames: 3                # consecutive keypoints frames at the object for "grasped"
+  contest_threshold: 0.15        # P(object) at which the reach may still be for it ("contested")
+  contest_frames: 10             # posteriors it stays contested after the last P over that
   tf_timeout: 0.1

@@ -161,3 +161,30 @@ def test_distance_to_oriented_box():
     # rotated: the box's long side now along y
     assert distance_to_box([0.6, 0, 0], [0, 0, 0], [1, 0.2, 0.2], q) == pytest.approx(0.5)
     assert distance_to_box([0, 0.6, 0], [0, 0, 0], [1, 0.2, 0.2], q) == pytest.approx(0.1)
+
+
+def test_contested_follows_the_recent_posteriors_window():
+    ts = TaskSequence(contest_threshold=0.15, contest_frames=3)
+    assert ts.contested == []                                  # nobody seen yet
+    ts.on_posterior({"milk": 0.34, "banana": 0.33, "cereal": 0.33})
+    assert ts.contested == ["milk", "banana", "cereal"]        # robot-side order
+    feed(ts, {"milk": 0.05, "banana": 0.9, "cereal": 0.05}, 2)
+    assert ts.contested == ["milk", "banana", "cereal"]        # still inside the window
+    ts.on_posterior({"milk": 0.05, "banana": 0.9, "cereal": 0.05})
+    assert ts.contested == ["banana"]                          # the others aged out
+    feed(ts, {"milk": 0.05, "banana": 0.9, "cereal": 0.05}, 2) # claimed: no longer robot-side
+    assert "banana" in ts.taken_by_person and ts.contested == []
+    ts.on_posterior({"milk": 0.2, "banana": 0.75, "cereal": float("nan")})
+    assert ts.contested == ["milk"]                            # NaN is no evidence
+    assert ts.snapshot()["contested"] == ["milk"]
+    ts.reset()
+    assert ts.contested == []
+
+
+def test_contested_parameters_are_checked():
+    with pytest.raises(ValueError, match="contest_threshold"):
+        TaskSequence(threshold=0.7, contest_threshold=0.8)
+    with pytest.raises(ValueError, match="contest_frames"):
+        TaskSequence(contest_frames=-1)
+    assert TaskSequence(contest_frames=0).on_posterior(posterior("milk", 0.5)) == [] and \
+        TaskSequence(contest_frames=0).contested == []

@@ -242,7 +242,8 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
                                         t - last_person)
             if orphans:
                 subtask, finished = orphans[0], False
-        exe.tick(t, subtask, finished)
+        contested = tasks.contested if policy in ("bi", "bi_hand") and sim.person_present else ()
+        exe.tick(t, subtask, finished, contested)
         sim.step(steps_per_frame)
         t = sim.time
         c = sim.clearance()

@@ -30,7 +30,10 @@ next object would start against the object's box and fail. When the plan for tha
 fails (its pre-grasp inside the person's obstacle: the objects are 30 cm apart), the robot goes
 to home at once along a verified path instead of holding where it was heading (`_wait_clear`,
 the planner port's optional `plan_now`: no service round trip) and retries the blocked goal.
-Once the object is in the gripper the subtask is finished anyway.
+Once the object is in the gripper the subtask is finished anyway. While the person's reach
+may still be for the subtask's object (the task sequence's `contested`: intent not settled),
+the robot waits at the pre-grasp rather than descend: a reach committed to on an unsettled
+posterior is how a robot ends up doing what the person does.
 """
 from dataclasses import dataclass, field
 
@@ -98,6 +101,7 @@ class Executive:
         self.next_retry = -1.0
         self.holding_for_failure = False
         self._waiting = False           # on the way to the waiting pose, the goal blocked
+        self._yielding = False          # at a pre-grasp, the person's reach maybe for it
         self.events = []
         self.finished = False
         self._last_subtask = ""
@@ -116,9 +120,12 @@ class Executive:
                                       self.robot.joint_positions()):
                 self._plan_and_go(now, replan=True, trigger="obstacle")
 
-    def tick(self, now, subtask, sequence_finished=False):
+    def tick(self, now, subtask, sequence_finished=False, contested=()):
         """Advance the state machine. `subtask`: what the task sequence wants done now ("" when
-        nothing); `sequence_finished`: nothing is pending any more."""
+        nothing); `sequence_finished`: nothing is pending any more; `contested`: subtasks the
+        person's reach may still be for (the task sequence's `contested`, to pass only while a
+        person is in view): the robot does not start grasping one, it waits at the pre-grasp
+        until the intent settles (the person claims it, or it leaves the set)."""
         holding_object = self.phase in (LIFT, TRANSPORT, LOWER, RELEASE)
         if self.subtask and subtask != self.subtask and not holding_object \
                 and self.phase not in (IDLE, HOME):
@@ -160,6 +167,12 @@ class Executive:
             return
         # the current motion has ended
         if self.phase == APPROACH:
+            if self.subtask in contested:
+                if not self._yielding:
+                    self._yielding = True
+                    self._emit(now, "yield", self.subtask, contested=list(contested))
+                return
+            self._yielding = False
             self._start_phase(now, DESCEND)
         elif self.phase == DESCEND:
             got = self.robot.grasp(self.subtask)

@@ -131,5 +131,6 @@ def task_state_msg(snapshot, event, frame_id, stamp):
     msg.taken_by_person = snapshot["taken_by_person"]
     msg.current = snapshot["current"]
     msg.finished = snapshot["finished"]
+    msg.contested = snapshot.get("contested", [])
     msg.event = event
     return msg

@@ -26,6 +26,11 @@ Transitions:
   stops 1-6 cm from the target's box at the grasp. A grasped subtask is taken for good (no
   release). A hand merely resting near an object it was not predicted to go for (some
   trajectories start next to the banana) takes nothing.
+- contested: a subtask on the robot's side whose object had probability >= ``contest_threshold``
+  in any of the last ``contest_frames`` posteriors: the person's reach may still be going for
+  it. It stays in the sequence (no claim), but an executor should not commit to grasping it
+  yet (hrc_demo's executive waits at the pre-grasp instead of descending). Only meaningful while
+  a person is in view: with no posteriors the window does not move.
 - robot done: the executor reports a subtask finished -> done; current moves on.
 - reset: back to the configured sequence, all counters cleared.
 
@@ -59,7 +64,8 @@ def distance_to_box(point, center, size, quaternion_xyzw=(0.0, 0.0, 0.0, 1.0)):
 
 class TaskSequence:
     def __init__(self, sequence=DEFAULT_SEQUENCE, threshold=0.7, frames=5,
-                 release_threshold=0.4, release_frames=5, grasp_distance=0.08, grasp_frames=3):
+                 release_threshold=0.4, release_frames=5, grasp_distance=0.08, grasp_frames=3,
+                 contest_threshold=0.15, contest_frames=10):
         self.sequence = validate_sequence(sequence)
         if not 0.0 < threshold <= 1.0:
             raise ValueError(f"threshold must be in (0, 1], got {threshold}")
@@ -70,11 +76,17 @@ class TaskSequence:
                          ("grasp_frames", grasp_frames)):
             if int(val) != val or val < 1:
                 raise ValueError(f"{key} must be an integer >= 1, got {val}")
+        if not 0.0 < contest_threshold <= threshold:
+            raise ValueError(f"contest_threshold must be in (0, threshold={threshold}], "
+                             f"got {contest_threshold}")
+        if int(contest_frames) != contest_frames or contest_frames < 0:
+            raise ValueError(f"contest_frames must be an integer >= 0, got {contest_frames}")
         if not grasp_distance >= 0.0:
             raise ValueError(f"grasp_distance must be >= 0, got {grasp_distance}")
         self.threshold, self.frames = float(threshold), int(frames)
         self.release_threshold, self.release_frames = float(release_threshold), int(release_frames)
         self.grasp_distance, self.grasp_frames = float(grasp_distance), int(grasp_frames)
+        self.contest_threshold, self.contest_frames = float(contest_threshold), int(contest_frames)
         self.reset()
 
     # -- state ----------------------------------------------------------------------------
@@ -87,6 +99,7 @@ class TaskSequence:
         self._confident = dict.fromkeys(self.sequence, 0)
         self._away = dict.fromkeys(self.sequence, 0)
         self._at_object = dict.fromkeys(self.sequence, 0)
+        self._contest = dict.fromkeys(self.sequence, 0)   # posteriors left in the window
         return [f"reset: sequence {self.sequence}"]
 
     @property
@@ -98,6 +111,11 @@ class TaskSequence:
         return [s for s, g in self.claimed.items() if g]
 
     @property
+    def contested(self):
+        """Subtasks on the robot's side the person's reach may still be going for."""
+        return [s for s in self._robot_side() if self._contest[s] > 0]
+
+    @property
     def finished(self):
         return not self.current and not self.pending
 
@@ -105,7 +123,7 @@ class TaskSequence:
         return {"sequence": list(self.sequence), "pending": list(self.pending),
                 "done": list(self.done), "taken_by_person": self.taken_by_person,
                 "grasped_by_person": self.grasped_by_person, "current": self.current,
-                "finished": self.finished}
+                "finished": self.finished, "contested": self.contested}
 
     def robot_side(self):
         """Subtasks still on the robot's side: current first, then pending."""
@@ -141,6 +159,8 @@ class TaskSequence:
             p = probabilities.get(name)
             if p is None or not np.isfinite(p):
                 continue                       # no evidence either way for this object
+            self._contest[name] = (self.contest_frames if p >= self.contest_threshold
+                                   else max(self._contest[name] - 1, 0))
             if name in self.claimed:
                 if self.claimed[name]:
                     continue
