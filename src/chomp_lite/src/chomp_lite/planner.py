@@ -77,6 +77,11 @@ class Planner:
         self._metrics = {}
         self._rng = np.random.default_rng(self.params.seed)
 
+    def reseed(self, seed):
+        """Restart the generator of the restarts' perturbations (a benchmark episode that must
+        not depend on how many plans the episodes before it made)."""
+        self._rng = np.random.default_rng(seed)
+
     @property
     def joint_names(self):
         return self.kin.joint_names

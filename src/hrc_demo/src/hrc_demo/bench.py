@@ -86,6 +86,7 @@ def main(argv=None):
     t0 = time.time()
     for i, person in enumerate(draws):
         for p in policies:
+            planner.planner.reseed([args.seed, i])   # the same episode, whatever ran before it
             r = run_episode(p, person, ds, model, sim, planner, poses)
             results[p].append(r)
         print(f"episode {i + 1}/{len(draws)} {person.trajectory} start {person.start:.1f} s: " +
