@@ -44,13 +44,15 @@ def test_blocked_next_subtask_waits_at_home_at_once_then_resumes(world):
     assert "waiting" in react.detail["note"]
     assert len(robot.followed) == n_before + 1 and robot.held == 0
     wait = robot.followed[-1]
-    assert np.allclose(wait.positions[-1], poses.home, atol=1e-6)
+    # home, the tool's roll left as it was (Executive._retreat_home)
+    assert np.allclose(wait.positions[-1][:5], poses.home[:5], atol=1e-6)
+    assert np.isclose(wait.positions[-1][5], wait.positions[0][5], atol=1e-6)
     assert planner.valid(wait, 0.0, spheres)
     # while the person stays, retries fail and the robot keeps waiting (no more reactions)
     t = run(exe, sim, sim.time, "banana", 60)
     assert sum(e.kind == "plan_failed" for e in exe.events) >= 3
     assert [e.detail["trigger"] for e in exe.events if e.kind == "replan"] == ["abandon"]
-    assert np.abs(sim.joint_positions() - poses.home).max() < 0.05
+    assert np.abs(sim.joint_positions()[:5] - poses.home[:5]).max() < 0.05
     # the person leaves: a retry plans to the banana and the subtask goes on
     exe.set_obstacles([])
     run(exe, sim, t, "banana", 300, until=lambda: exe.phase == DESCEND)

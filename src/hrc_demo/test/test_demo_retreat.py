@@ -80,8 +80,10 @@ def test_the_robot_waits_at_the_pre_grasp_while_the_reach_may_be_for_it(world):
     sim.reset(poses.home)
     robot = Recorder(sim)
     exe = Executive(planner, robot, poses)
+    exe.tick(0.0, "milk")                      # sets off for the milk, nobody in view
+    assert exe.phase == "approach"
     t = 0.0
-    for _ in range(600):                       # approach the milk, the person's intent open
+    for _ in range(600):                       # a person appears, their intent open
         exe.tick(t, "milk", contested=["milk", "banana"])
         sim.step(8)
         t = sim.time
@@ -97,3 +99,55 @@ def test_the_robot_waits_at_the_pre_grasp_while_the_reach_may_be_for_it(world):
     np.testing.assert_allclose(sim.joint_positions(), poses.grasp["milk"][0], atol=0.02)
     exe.tick(t, "milk", contested=["banana"])  # the intent settled elsewhere: grasp the milk
     assert exe.phase == DESCEND and len(robot.followed) == n + 1
+
+
+def test_a_contested_next_subtask_is_awaited_at_home(world):
+    sim, planner, poses = world
+    sim.reset(poses.home)
+    robot = Recorder(sim)
+    exe = Executive(planner, robot, poses)
+    exe.tick(0.0, "milk", contested=["milk"])  # at home, the reach may be for the milk: stay
+    assert exe.phase == "idle" and robot.followed == []
+    assert exe.events == []                    # already home: nothing to do, nothing said
+    t = 0.0
+    for _ in range(20):                        # on the way to the milk
+        exe.tick(t, "milk")
+        sim.step(8)
+        t = sim.time
+    assert exe.phase == "approach"
+    exe.tick(t, "banana", contested=["banana"])   # milk claimed, the banana contested
+    kinds = [e.kind for e in exe.events]
+    assert kinds[-3:] == ["abandoned", "yield", "replan"] and exe.phase == "wait"
+    back = robot.followed[-1]
+    np.testing.assert_allclose(back.positions[-1][:5], poses.home[:5], atol=1e-6)
+    for _ in range(400):                       # goes home and waits there
+        exe.tick(t, "banana", contested=["banana"])
+        sim.step(8)
+        t = sim.time
+    assert exe.phase == "idle" and exe.subtask == ""
+    assert np.abs(sim.joint_positions()[:5] - poses.home[:5]).max() < 0.05
+    exe.tick(t, "banana")                      # the intent settled: the banana goes on
+    assert exe.phase == "approach" and exe.subtask == "banana"
+
+
+def test_a_descent_whose_grasp_the_person_s_obstacle_takes_backs_up(world):
+    sim, planner, poses = world
+    sim.reset(poses.home)
+    robot = Recorder(sim)
+    exe = Executive(planner, robot, poses)
+    t = 0.0
+    for _ in range(600):
+        exe.tick(t, "milk")
+        sim.step(8)
+        t = sim.time
+        if exe.phase == DESCEND and robot.elapsed() > 0.3:
+            break
+    assert exe.phase == DESCEND
+    # the person's hand heads for the milk: a sphere over the grasp, short of the pre-grasp
+    grasp_point = np.array(tt.OBJECT_POSITIONS["milk"]) + [0.0, 0.0, 0.10]
+    exe.set_obstacles([(grasp_point, 0.08)], cause=t, now=t)
+    back = [e for e in exe.events if e.kind == "replan"][-1]
+    assert "backing up" in back.detail["note"] and back.detail["cause"] == t
+    assert exe.phase == "approach" and not exe.holding_for_failure
+    np.testing.assert_allclose(robot.followed[-1].positions[-1], poses.grasp["milk"][0], atol=1e-6)
+    assert robot.held == 0

@@ -24,7 +24,7 @@ from ur5_virtual_obstacle.policy import KIND_HAND_SPHERE as obst_policy_hand_kin
 from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy
 from ur5_virtual_obstacle.tasks import TaskSequence
 
-from hrc_demo.executive import DESCEND, Executive, orphaned_subtasks
+from hrc_demo.executive import DESCEND, Executive, contested_in_view, orphaned_subtasks
 from hrc_demo.scenario import reach_start
 
 POLICIES = ("bi", "reactive", "oblivious", "bi_hand")
@@ -242,7 +242,8 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
                                         t - last_person)
             if orphans:
                 subtask, finished = orphans[0], False
-        contested = tasks.contested if policy in ("bi", "bi_hand") and sim.person_present else ()
+        contested = (contested_in_view(tasks.contested, t - last_person)
+                     if policy in ("bi", "bi_hand") and start is not None else [])
         exe.tick(t, subtask, finished, contested)
         sim.step(steps_per_frame)
         t = sim.time

@@ -39,8 +39,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-APPROACH, DESCEND, GRASP, LIFT, TRANSPORT, LOWER, RELEASE, HOME, IDLE = (
-    "approach", "descend", "grasp", "lift", "transport", "lower", "release", "home", "idle")
+APPROACH, DESCEND, GRASP, LIFT, TRANSPORT, LOWER, RELEASE, HOME, IDLE, WAIT = (
+    "approach", "descend", "grasp", "lift", "transport", "lower", "release", "home", "idle",
+    "wait")
 
 
 @dataclass
@@ -85,6 +86,16 @@ def orphaned_subtasks(taken_by_person, moved_by_person, person_absent_for,
     return [s for s in taken_by_person if s not in moved_by_person]
 
 
+CONTESTED_TIMEOUT = 1.0  # s without a person before the contested set no longer counts
+
+
+def contested_in_view(contested, person_absent_for, timeout=CONTESTED_TIMEOUT):
+    """The task sequence's contested subtasks while a person was seen within `timeout` s
+    (the set only moves with posteriors: once the person is gone it would stay frozen; a frame
+    or two without keypoints must not lift it)."""
+    return list(contested) if person_absent_for <= timeout else []
+
+
 class Executive:
     def __init__(self, planner, robot, poses: Poses, report=None, retry_period=0.25,
                  log=None):
@@ -124,8 +135,9 @@ class Executive:
         """Advance the state machine. `subtask`: what the task sequence wants done now ("" when
         nothing); `sequence_finished`: nothing is pending any more; `contested`: subtasks the
         person's reach may still be for (the task sequence's `contested`, to pass only while a
-        person is in view): the robot does not start grasping one, it waits at the pre-grasp
-        until the intent settles (the person claims it, or it leaves the set)."""
+        person is in view): the robot does not set off for one (it waits at home, WAIT) nor
+        start grasping one (it waits at the pre-grasp) until the intent settles (the person
+        claims it, or it leaves the set)."""
         holding_object = self.phase in (LIFT, TRANSPORT, LOWER, RELEASE)
         if self.subtask and subtask != self.subtask and not holding_object \
                 and self.phase not in (IDLE, HOME):
@@ -146,11 +158,14 @@ class Executive:
             if now >= self.next_retry:
                 self._plan_and_go(now, replan=self.phase not in (IDLE,), trigger="retry")
             return
-        if self.phase in (IDLE, HOME) and subtask and subtask in self.poses.grasp \
+        if self.phase in (IDLE, HOME, WAIT) and subtask and subtask in self.poses.grasp \
                 and subtask not in self.closed:
+            holding = getattr(self.robot, "holding", lambda: "")()
+            if subtask in contested and holding != subtask:
+                self._wait_for_intent(now, subtask, contested)
+                return
             self.subtask = subtask
             self.report("started", subtask)
-            holding = getattr(self.robot, "holding", lambda: "")()
             if holding == subtask:
                 # a restarted executive whose gripper already holds the object: carry it on
                 self._emit(now, "resumed", subtask)
@@ -196,6 +211,8 @@ class Executive:
             self.report("done", self.subtask)
             self.closed.add(self.subtask)
             self.subtask, self.phase, self.path = "", IDLE, None
+        elif self.phase == WAIT:
+            self.phase, self.path = IDLE, None
         elif self.phase == HOME:
             self.finished = True
             self.phase, self.path = IDLE, None
@@ -271,6 +288,9 @@ class Executive:
                        planning_time=plan.planning_time)
             # a new obstacle that cuts a wait (or escape) in progress must not leave the arm on
             # the cut path: wait, escape or hold again
+            if self.phase == DESCEND and trigger == "obstacle" and \
+                    self._back_up(now, start, cause, plan.reason):
+                return False
             if first or trigger == "obstacle":
                 wait = self.phase == APPROACH and (trigger == "abandon" or self._waiting)
                 if not self._escape(now, start) and not (
@@ -282,7 +302,8 @@ class Executive:
         self._failed = None
         # retreats from the person: the lift that backs off an abandoned reach, and a plan that
         # starts inside the person's obstacle (the port's escape, Plan.reason "escape: ...")
-        retreat = (trigger == "abandon" and self.phase == LIFT) or plan.reason.startswith("escape")
+        retreat = (trigger == "abandon" and self.phase in (LIFT, WAIT)) or \
+            plan.reason.startswith("escape")
         path = self._keep_speed(plan.path, retreat) if replan else plan.path
         self.path = path
         token = self.robot.follow(path)
@@ -293,6 +314,52 @@ class Executive:
 
         return True
 
+    def _wait_for_intent(self, now, subtask, contested):
+        """The next subtask's object is contested (the person's reach may be for it, typically
+        a claim just given back while the posterior swings between two objects): rather than
+        set off toward the person's hand, the robot goes home (at the retreat pace, the motion
+        in progress kept at its speed) and waits there until the intent settles."""
+        if self.phase == WAIT and self.robot.motion_done():
+            self.phase, self.path = IDLE, None     # arrived: wait here
+        home = self._retreat_home()
+        if self.phase in (WAIT, HOME) or \
+                np.abs(np.asarray(self.robot.joint_positions(), float) - home).max() < 0.05:
+            return                                 # on the way home already, or there
+        self._emit(now, "yield", subtask, contested=list(contested), at="home")
+        self.phase, self.goal = WAIT, home
+        self._plan_and_go(now, replan=True)
+
+    def _back_up(self, now, start, cause, why):
+        """The person's obstacle now encloses the grasp the robot is descending to (the hand is
+        heading for that object): holding still there, the fingers at the object, would wait
+        for the hand. Back straight up to the pre-grasp at the retreat pace (the object left out
+        of the world: the fingers may be around it); from there the normal flow goes on (the
+        descent again once the intent allows it and its plan succeeds, or the next subtask)."""
+        self.phase = APPROACH
+        self.goal = np.asarray(self.poses.grasp[self.subtask][0], float)
+        plan = self.planner.plan(start, self.goal, self._spheres(), [self.subtask], [], None)
+        if not plan.success:
+            self.phase, self.goal = DESCEND, np.asarray(self.poses.grasp[self.subtask][1], float)
+            return False
+        self.holding_for_failure = False
+        self._failed = None
+        self.path = self._keep_speed(plan.path, retreat=True)
+        token = self.robot.follow(self.path)
+        self._emit(now, "replan", self.subtask, phase=self.phase,
+                   planning_time=plan.planning_time, min_clearance=plan.min_clearance,
+                   trigger="obstacle", note=f"backing up to the pre-grasp: {why}", cause=cause,
+                   token=token)
+        return True
+
+    def _retreat_home(self):
+        """Home as the goal of a retreat: the tool's roll (wrist_3) left where it is. Home's own
+        roll is up to 2.3 rad from a grasp's, and that one joint set the pace of the whole
+        motion (timed by its slowest joint): the gripper barely left the object in the first
+        0.3 s. A top-down gripper's roll does not matter for clearance."""
+        home = np.array(self.poses.home, float)
+        home[5] = float(np.asarray(self.robot.joint_positions(), float)[5])
+        return home
+
     def _wait_clear(self, now, start, trigger, cause, why):
         """The task adaptation's next subtask is blocked (typically its pre-grasp inside the
         person's obstacle, the objects 30 cm apart): rather than hold where the robot was
@@ -301,7 +368,7 @@ class Executive:
         the wait. The wait is the reaction: it is logged as the replan with the adaptation's
         cause, the later retry is not."""
         plan_now = getattr(self.planner, "plan_now", self.planner.plan)   # optional port
-        plan = plan_now(start, self.poses.home, self._spheres(), [], [], None)
+        plan = plan_now(start, self._retreat_home(), self._spheres(), [], [], None)
         if not plan.success:
             return False
         self._waiting = True
@@ -319,7 +386,7 @@ class Executive:
         off toward home along a path verified against all the other spheres (retries go on; a
         successful one replaces the escape)."""
         esc = getattr(self.planner, "escape", None)
-        plan = esc(start, self.poses.home, self._spheres()) if esc else None
+        plan = esc(start, self._retreat_home(), self._spheres()) if esc else None
         if plan is None or not plan.success:
             return False
         self.path = self._keep_speed(plan.path, retreat=True)
