@@ -185,3 +185,20 @@ def test_distractors_are_objects_but_never_targets():
     names = [o.name for o in scene.objects]
     assert len(names) == 7 and len(set(names)) == 7
     assert {x for tr in trajs for x in tr.target if x} <= {"milk", "banana", "cereal"}
+
+
+def test_scene_objects_and_person_are_the_shared_layout():
+    # the intent model's targets must be the objects the planner and the simulator use
+    import bi_tabletop as layout
+    from bi_intent.generator import REST_WRIST, SHOULDER, default_scene
+    shipped = load_scene(Path(__file__).resolve().parents[1] / "data" / "mrl1_default" / "scene.yaml")
+    for scene in (default_scene(), shipped):
+        assert [o.name for o in scene.objects] == ["milk", "banana", "cereal"]
+        for o in scene.objects:
+            np.testing.assert_allclose(o.position, layout.OBJECT_POSITIONS[o.name], atol=1e-9)
+            np.testing.assert_allclose(o.size, layout.OBJECT_SIZES[o.name], atol=1e-9)
+            assert o.affordance == layout.OBJECT_AFFORDANCES[o.name]
+    np.testing.assert_array_equal(SHOULDER, layout.PERSON_SHOULDER)
+    np.testing.assert_array_equal(REST_WRIST, layout.PERSON_WRIST_REST)
+    wide = default_scene(GeneratorConfig(spacing_m=0.5))
+    assert [round(float(o.position[1]), 12) for o in wide.objects] == [0.5, 0.0, -0.5]

@@ -21,20 +21,19 @@ The same seed and config give byte-identical files.
 import math
 from dataclasses import dataclass, fields, replace
 
+import bi_tabletop as layout
 import numpy as np
 from bi_geometry import apply_transform, invert_transform
 
 from .dataset import FACE_POINTS, KEYPOINT_NAMES, Scene, SceneObject, Trajectory, write_dataset
 from .features import FACE_MODEL_ARRAY
 
-INCH = 0.0254
-
 
 @dataclass(frozen=True)
 class GeneratorConfig:
     fps: float = 30.0                      # paper IV-B: 30 FPS
     per_object: int = 10                   # paper IV-B: 10 trajectories per object
-    spacing_m: float = 12 * INCH           # paper IV-B: objects 12 inches apart
+    spacing_m: float = layout.OBJECT_SPACING   # paper IV-B: objects 12 inches apart
     # timing
     idle_s: tuple = (0.3, 0.6)             # still time before the intent starts (uniform)
     head_lead_s: float = 0.5               # head onset -> hand onset (mean), s
@@ -119,23 +118,33 @@ class GeneratorConfig:
 
 # ---------------------------------------------------------------------------- the scene
 
+SCENE_OBJECTS = ("milk", "banana", "cereal")   # the targets, in the order trajectories are drawn
+DISTRACTOR_SIZE = (0.08, 0.08, 0.10)
+
+
+def _layout_object(name, spacing):
+    """A target from the shared layout (bi_tabletop); the spacing_m knob scales the row's y."""
+    x, y, z = layout.OBJECT_POSITIONS[name]
+    return SceneObject(name, np.array([x, (y / layout.OBJECT_SPACING) * spacing, z]),
+                       layout.OBJECT_AFFORDANCES[name], np.array(layout.OBJECT_SIZES[name], float))
+
+
 def default_scene(cfg=GeneratorConfig(), seed=0):
     """Base frame: origin at the UR5 base on the table top, x toward the person, y to the
-    person's right, z up. Camera beyond the robot, facing the person, pitched 10 deg down."""
-    s = cfg.spacing_m
-    objects = [
-        SceneObject("milk", np.array([0.50, s, 0.125]), "neutral", np.array([0.10, 0.10, 0.25])),
-        SceneObject("banana", np.array([0.50, 0.0, 0.02]), "flexion", np.array([0.18, 0.04, 0.04])),
-        SceneObject("cereal", np.array([0.50, -s, 0.14]), "both", np.array([0.07, 0.19, 0.28])),
-    ]
+    person's right, z up. The objects are the shared layout's (bi_tabletop, also the planner's
+    and the simulator's). Camera beyond the robot, facing the person, pitched 10 deg down."""
+    objects = [_layout_object(n, cfg.spacing_m) for n in SCENE_OBJECTS]
     if cfg.n_distractors:
         rng = np.random.default_rng([seed, 7])          # own stream: the rest stays unchanged
         affs = ("flexion", "neutral", "both")
+        row_x = layout.OBJECT_ROW_X
+        z = layout.TABLE_TOP_Z + DISTRACTOR_SIZE[2] / 2
         k = 0
         while k < cfg.n_distractors:
-            p = np.array([rng.uniform(0.35, 0.65), rng.uniform(-0.65, 0.65), 0.05])
+            p = np.array([rng.uniform(row_x - 0.15, row_x + 0.15), rng.uniform(-0.65, 0.65), z])
             if all(np.linalg.norm(p[:2] - o.position[:2]) > 0.12 for o in objects):
-                objects.append(SceneObject(f"distractor_{k}", p, affs[int(rng.integers(3))], np.array([0.08, 0.08, 0.1])))
+                objects.append(SceneObject(f"distractor_{k}", p, affs[int(rng.integers(3))],
+                                           np.array(DISTRACTOR_SIZE)))
                 k += 1
     pitch = math.radians(10.0)
     z_c = np.array([math.cos(pitch), 0.0, -math.sin(pitch)])
@@ -149,10 +158,11 @@ def default_scene(cfg=GeneratorConfig(), seed=0):
                  base_T_camera=T, camera=camera, objects=objects)
 
 
-PERSON_NECK = np.array([1.10, 0.0, 0.52])    # head pivot, ~0.8 m above the table top
+# the person's head pivot, right shoulder and resting wrist: the shared layout's
+PERSON_NECK = np.array(layout.PERSON_NECK, float)
 NOSE_FROM_PIVOT = 0.10
-SHOULDER = np.array([1.00, 0.20, 0.35])
-REST_WRIST = np.array([0.85, 0.10, 0.06])
+SHOULDER = np.array(layout.PERSON_SHOULDER, float)
+REST_WRIST = np.array(layout.PERSON_WRIST_REST, float)
 ROBOT_GLANCE = np.array([0.0, 0.0, 0.35])
 
 

@@ -1,47 +1,22 @@
-"""The paper's tabletop layout (section IV-C), in the UR5's base_link frame (metres, x forward).
+"""The paper's tabletop layout (section IV-C) for the planner, in the UR5's base_link frame.
 
-One home for these numbers: the planner's world, the benchmark scenarios and the pybullet
-simulator (hrc_sim) all import them.
-
-- The UR5 stands at one end of a table; base_link is on the table top (z = 0), x points along
-  the table toward the person, who stands at the far end (around x = PERSON_X) facing -x.
-- Three objects the person may reach for stand on a line across the table, 12 inches
-  (0.3048 m) apart, in front of the robot: cereal box (y < 0), banana (centre), milk jug (y > 0).
-- The bowl, the drop location of the robot's task, is beside the robot's base.
+The layout numbers themselves (objects, table, bowl, the person's points) have their one home
+in the pure-Python package bi_tabletop, which the dataset generator (bi_intent_ros) imports as
+well; this module re-exports every one of them unchanged, so the planner's world, the benchmark
+scenarios, the pybullet simulator (hrc_sim) and the demo (hrc_demo) keep importing
+``chomp_lite.tabletop``. What is the robot's own is defined here: the pre-grasp height, the
+task sequence, the home configuration, and the layout as axis-aligned collision boxes.
 
 Each object is given by the centre of its bounding box and its size (x, y, z); the banana is a
 low box, the milk jug a box around the jug. ``OBJECT_POSITIONS`` are the points the intent
-model uses as targets (the bounding box centres).
+model uses as targets (the bounding-box centres).
 """
 
 import numpy as np
-
-OBJECT_SPACING = 0.3048            # 12 inches, the paper's horizontal separation
-TABLE_TOP_Z = 0.0                  # base_link stands on the table top
-TABLE_SIZE = (1.60, 1.40, 0.05)    # x (length), y (width), thickness
-TABLE_CENTER = (0.55, 0.0, TABLE_TOP_Z - TABLE_SIZE[2] / 2)   # spans x in [-0.25, 1.35]
-OBJECT_ROW_X = 0.55                # the objects' line across the table
-
-OBJECT_SIZES = {
-    "cereal": (0.07, 0.19, 0.28),
-    "banana": (0.07, 0.18, 0.04),
-    "milk": (0.10, 0.10, 0.24),
-}
-OBJECT_NAMES = ("cereal", "banana", "milk")
-OBJECT_POSITIONS = {   # bounding-box centres
-    "cereal": (OBJECT_ROW_X, -OBJECT_SPACING, TABLE_TOP_Z + OBJECT_SIZES["cereal"][2] / 2),
-    "banana": (OBJECT_ROW_X, 0.0, TABLE_TOP_Z + OBJECT_SIZES["banana"][2] / 2),
-    "milk": (OBJECT_ROW_X, OBJECT_SPACING, TABLE_TOP_Z + OBJECT_SIZES["milk"][2] / 2),
-}
-OBJECT_AFFORDANCES = {"cereal": "both", "banana": "flexion", "milk": "neutral"}
-
-BOWL_NAME = "bowl"
-BOWL_SIZE = (0.16, 0.16, 0.07)
-BOWL_POSITION = (0.10, -0.42, TABLE_TOP_Z + BOWL_SIZE[2] / 2)   # beside the base, drop location
-
-PERSON_X = 1.30                    # where the person stands (far end of the table)
-PERSON_SHOULDER = (1.25, -0.20, 0.45)   # right shoulder of a person facing -x, above the table
-PERSON_WRIST_REST = (1.05, -0.10, 0.18)  # the working wrist resting before a reach
+from bi_tabletop import (BOWL_NAME, BOWL_POSITION, BOWL_SIZE, OBJECT_AFFORDANCES,  # noqa: F401
+                         OBJECT_NAMES, OBJECT_POSITIONS, OBJECT_ROW_X, OBJECT_SIZES,
+                         OBJECT_SPACING, PERSON_NECK, PERSON_SHOULDER, PERSON_WRIST_REST,
+                         PERSON_X, TABLE_CENTER, TABLE_SIZE, TABLE_TOP_Z)
 
 APPROACH_HEIGHT = 0.10             # tcp height above an object's top for a pre-grasp
 DEFAULT_TASK_SEQUENCE = ("milk", "banana", "cereal")   # each to the bowl, as in the paper's demo

@@ -1,6 +1,7 @@
-"""The simulator's world built from chomp_lite.tabletop, the one home of the layout numbers
-(the planner's collision world uses the same), plus the simulator's own choices: colours (the
-paper's simulator figure: cereal blue, banana green, milk red), masses, the bowl's wall."""
+"""The simulator's world built from chomp_lite.tabletop (which re-exports bi_tabletop, the one
+home of the layout numbers, also used by the planner's collision world and the dataset
+generator), plus the simulator's own choices: colours (the paper's simulator figure: cereal
+blue, banana green, milk red), masses, the bowl's wall."""
 import numpy as np
 
 from chomp_lite import tabletop as tt
