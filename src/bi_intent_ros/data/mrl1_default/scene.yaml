@@ -8,14 +8,14 @@ base_T_camera:
 camera: {width: 1280, height: 800, fx: 640, fy: 640, cx: 640, cy: 400}
 objects:
 - name: milk
-  position: [0.5, 0.3048, 0.125]
+  position: [0.55, 0.3048, 0.12]
   affordance: neutral
-  size: [0.1, 0.1, 0.25]
+  size: [0.1, 0.1, 0.24]
 - name: banana
-  position: [0.5, 0, 0.02]
+  position: [0.55, 0, 0.02]
   affordance: flexion
-  size: [0.18, 0.04, 0.04]
+  size: [0.07, 0.18, 0.04]
 - name: cereal
-  position: [0.5, -0.3048, 0.14]
+  position: [0.55, -0.3048, 0.14]
   affordance: both
   size: [0.07, 0.19, 0.28]
