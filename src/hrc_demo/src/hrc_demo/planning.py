@@ -32,9 +32,10 @@ from hrc_demo.retiming import retime_from_velocity
 # wait at home). chomp_lite times every motion at half the URDF velocity limits and 2 rad/s^2,
 # a pace for working beside a person; moving *away* from a hand that arrives within half a
 # second, that pace left the gripper at the object the hand was reaching for (a 10 cm lift
-# took 0.85 s). A UR5's joints allow 3.15 rad/s (the URDF) and far more than 6 rad/s^2.
+# took 0.85 s). The URDF allows 3.15 rad/s per joint; 8 rad/s^2 is a choice: 6 left 4.6 cm and
+# 10 6.3 cm in the closest bench episode (milk_08, seed 1; 8: 5.5 cm).
 RETREAT_VELOCITY_SCALING = 0.8      # fraction of the URDF velocity limits
-RETREAT_ACCELERATION = 6.0          # rad/s^2
+RETREAT_ACCELERATION = 8.0          # rad/s^2
 
 
 def _path_of(result):
