@@ -24,19 +24,26 @@ def test_retreat_keeps_the_waypoints_and_stays_within_its_limits(world):
     assert np.abs(acc).max() <= 1.5 * RETREAT_ACCELERATION
 
 
-def test_an_abandoned_descent_backs_up_at_the_retreat_pace(world):
+def descending_on_the_milk(world, into=0.5):
+    """(executive, recording robot, time) with the robot `into` s into its descent to the milk."""
     sim, planner, poses = world
     sim.reset(poses.home)
     robot = Recorder(sim)
     exe = Executive(planner, robot, poses)
     t = 0.0
-    for _ in range(600):                       # go for the milk until the descent is under way
+    for _ in range(600):
         exe.tick(t, "milk")
         sim.step(8)
         t = sim.time
-        if exe.phase == DESCEND and robot.elapsed() > 0.5:
+        if exe.phase == DESCEND and robot.elapsed() > into:
             break
     assert exe.phase == DESCEND
+    return exe, robot, t
+
+
+def test_an_abandoned_descent_backs_up_at_the_retreat_pace(world):
+    sim, planner, poses = world
+    exe, robot, t = descending_on_the_milk(world, 0.5)
     n = len(robot.followed)
     exe.tick(t, "banana")                      # the person claimed the milk: abandon it
     assert exe.phase == LIFT and len(robot.followed) == n + 1
@@ -132,17 +139,7 @@ def test_a_contested_next_subtask_is_awaited_at_home(world):
 
 def test_a_descent_whose_grasp_the_person_s_obstacle_takes_backs_up(world):
     sim, planner, poses = world
-    sim.reset(poses.home)
-    robot = Recorder(sim)
-    exe = Executive(planner, robot, poses)
-    t = 0.0
-    for _ in range(600):
-        exe.tick(t, "milk")
-        sim.step(8)
-        t = sim.time
-        if exe.phase == DESCEND and robot.elapsed() > 0.3:
-            break
-    assert exe.phase == DESCEND
+    exe, robot, t = descending_on_the_milk(world, 0.3)
     # the person's hand heads for the milk: a sphere over the grasp, short of the pre-grasp
     grasp_point = np.array(tt.OBJECT_POSITIONS["milk"]) + [0.0, 0.0, 0.10]
     exe.set_obstacles([(grasp_point, 0.08)], cause=t, now=t)

@@ -342,14 +342,18 @@ class Executive:
             self.phase, self.goal = DESCEND, np.asarray(self.poses.grasp[self.subtask][1], float)
             return False
         self.holding_for_failure = False
+        self._follow_retreat(now, plan, "obstacle", cause, f"backing up to the pre-grasp: {why}")
+        return True
+
+    def _follow_retreat(self, now, plan, trigger, cause, note):
+        """Send a verified retreat (at the retreat pace, the arm's speed kept) and log it as the
+        replan that reacts to `cause`."""
         self._failed = None
         self.path = self._keep_speed(plan.path, retreat=True)
         token = self.robot.follow(self.path)
         self._emit(now, "replan", self.subtask, phase=self.phase,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
-                   trigger="obstacle", note=f"backing up to the pre-grasp: {why}", cause=cause,
-                   token=token)
-        return True
+                   trigger=trigger, note=note, cause=cause, token=token)
 
     def _retreat_home(self):
         """Home as the goal of a retreat: the tool's roll (wrist_3) left where it is. Home's own
@@ -372,12 +376,7 @@ class Executive:
         if not plan.success:
             return False
         self._waiting = True
-        self._failed = None
-        self.path = self._keep_speed(plan.path, retreat=True)
-        token = self.robot.follow(self.path)
-        self._emit(now, "replan", self.subtask, phase=self.phase,
-                   planning_time=plan.planning_time, min_clearance=plan.min_clearance,
-                   trigger=trigger, note=f"waiting at home: {why}", cause=cause, token=token)
+        self._follow_retreat(now, plan, trigger, cause, f"waiting at home: {why}")
         return True
 
     def _escape(self, now, start):
