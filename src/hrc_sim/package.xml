@@ -11,6 +11,7 @@
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>ur5_description</exec_depend>
+  <exec_depend>bi_geometry</exec_depend>
   <exec_depend>chomp_lite</exec_depend>  <!-- layout.py: the tabletop layout (chomp_lite.tabletop) -->
   <exec_depend>robot_state_publisher</exec_depend>
 </package>

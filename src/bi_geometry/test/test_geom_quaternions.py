@@ -7,7 +7,7 @@ import fcl
 import numpy as np
 import pytest
 
-from bi_geometry import (matrix_to_quaternion_xyzw, normalize_quaternion_xyzw,
+from bi_geometry import (matrix_to_quaternion_xyzw, normalize_quaternion_xyzw, quaternion_xyzw_z_onto,
                          quaternion_multiply_xyzw, quaternion_xyzw_to_matrix, rotation_angle,
                          same_rotation, wxyz_to_xyzw, xyzw_to_wxyz)
 
@@ -201,3 +201,16 @@ def test_bad_matrices_are_clear_errors():
         matrix_to_quaternion_xyzw(np.full((3, 3), math.nan))
     with pytest.raises(ValueError, match=r"\(w, x, y, z\)"):
         wxyz_to_xyzw([1, 0, 0])
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_z_onto_takes_z_to_the_direction(seed):
+    rng = np.random.default_rng(seed)
+    for v in list(rng.normal(size=(50, 3))) + [np.array([0, 0, 2.0]), np.array([0, 0, -3.0]),
+                                                np.array([1e-9, 0, -1.0])]:
+        R = quaternion_xyzw_to_matrix(quaternion_xyzw_z_onto(v))
+        np.testing.assert_allclose(R @ [0.0, 0.0, 1.0], v / np.linalg.norm(v), atol=1e-9)
+        np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-12)
+    assert quaternion_xyzw_z_onto([0.0, 0.0, 0.0]) == (0.0, 0.0, 0.0, 1.0)
+    with pytest.raises(ValueError, match="direction"):
+        quaternion_xyzw_z_onto([1.0, float("nan"), 0.0])

@@ -6,12 +6,14 @@ a translation and a quaternion, their inverse, applying them to points. Conventi
 quaternions module's docstring and README.md.
 """
 from .quaternions import (matrix_to_quaternion_xyzw, normalize_quaternion_xyzw,
-                          quaternion_multiply_xyzw, quaternion_xyzw_to_matrix, rotation_angle,
+                          quaternion_multiply_xyzw, quaternion_xyzw_to_matrix, quaternion_xyzw_z_onto,
+                          rotation_angle,
                           same_rotation, wxyz_to_xyzw, xyzw_to_wxyz)
 from .rigid import apply_transform, invert_transform, make_transform, transform_points
 
 __all__ = [
     "apply_transform", "invert_transform", "make_transform", "matrix_to_quaternion_xyzw",
     "normalize_quaternion_xyzw", "quaternion_multiply_xyzw", "quaternion_xyzw_to_matrix",
+    "quaternion_xyzw_z_onto",
     "rotation_angle", "same_rotation", "transform_points", "wxyz_to_xyzw", "xyzw_to_wxyz",
 ]

@@ -141,3 +141,23 @@ def wxyz_to_xyzw(q):
     """(w, x, y, z) of python-fcl / pytransform3d -> ROS (x, y, z, w) (reordered, not scaled)."""
     w, x, y, z = _quaternion4(q, "quaternion (w, x, y, z)")
     return np.array([x, y, z, w])
+
+
+def quaternion_xyzw_z_onto(v):
+    """The shortest rotation taking the +z axis onto the direction of v, as (x, y, z, w) (a
+    pybullet capsule or a cylinder marker lies along its z). v = 0 gives the identity; v along
+    -z the half turn about x."""
+    v = np.asarray(v, dtype=float)
+    if v.shape != (3,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"direction must be 3 finite numbers, got {v!r}")
+    n = float(np.linalg.norm(v))
+    if n < 1e-12:
+        return (0.0, 0.0, 0.0, 1.0)
+    v = v / n
+    axis = np.array([-v[1], v[0], 0.0])          # z x v
+    s = float(np.linalg.norm(axis))
+    if s < 1e-12:
+        return (0.0, 0.0, 0.0, 1.0) if v[2] > 0 else (1.0, 0.0, 0.0, 0.0)
+    half = 0.5 * math.atan2(s, float(v[2]))
+    x, y, z = axis / s * math.sin(half)
+    return (float(x), float(y), float(z), math.cos(half))

@@ -20,6 +20,7 @@ import pathlib
 
 import numpy as np
 import pybullet as pb
+from bi_geometry import quaternion_xyzw_z_onto
 
 from hrc_sim.person import PersonModel
 from hrc_sim.trajectory import TrajectoryFollower
@@ -328,7 +329,7 @@ class Simulator:
                 pb.removeBody(slot["body"], physicsClientId=c)
                 slot.update(self._make_capsule(cap.radius, max(length, 1e-3)))
             pb.resetBasePositionAndOrientation(slot["body"], ((cap.a + cap.b) / 2).tolist(),
-                                               _quat_z_to(cap.b - cap.a), physicsClientId=c)
+                                               quaternion_xyzw_z_onto(cap.b - cap.a), physicsClientId=c)
         self._person_hand_point = caps[-1].b
         self._update_person_object(target)
 
@@ -447,20 +448,3 @@ class Simulator:
             pb.disconnect(self.cid)
         self.cid = None
 
-
-def _quat_z_to(v):
-    """Quaternion (x, y, z, w) rotating the z axis onto direction v (pybullet capsules lie
-    along z)."""
-    v = np.asarray(v, dtype=float)
-    n = np.linalg.norm(v)
-    if n < 1e-9:
-        return [0.0, 0.0, 0.0, 1.0]
-    v = v / n
-    z = np.array([0.0, 0.0, 1.0])
-    axis = np.cross(z, v)
-    s = np.linalg.norm(axis)
-    if s < 1e-9:
-        return [0.0, 0.0, 0.0, 1.0] if v[2] > 0 else [1.0, 0.0, 0.0, 0.0]
-    angle = np.arctan2(s, float(np.dot(z, v)))
-    axis = axis / s * np.sin(angle / 2)
-    return [float(axis[0]), float(axis[1]), float(axis[2]), float(np.cos(angle / 2))]
