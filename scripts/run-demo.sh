@@ -6,8 +6,17 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 OUT="$ROOT/out/demo"
 mkdir -p "$OUT"
 rm -f "$OUT/report.json" "$OUT/report.md"
-echo "[demo] roslaunch bi_intent_ros demo.launch headless:=true $*"
-roslaunch bi_intent_ros demo.launch headless:=true out_dir:="$OUT" "$@" 2>&1 | tee "$OUT/launch.log" \
+# A roscore of its own on a free port unless the caller chose a master: on the default port the
+# launch would join whatever ROS graph already runs on this machine (another demo, a test).
+if [ -z "${BI_DEMO_MASTER_URI:-}" ]; then
+  PORT="$(python -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+  export ROS_MASTER_URI="http://127.0.0.1:$PORT"
+else
+  export ROS_MASTER_URI="$BI_DEMO_MASTER_URI"
+  PORT="$(python -c 'import sys, urllib.parse; print(urllib.parse.urlparse(sys.argv[1]).port or 11311)' "$ROS_MASTER_URI")"
+fi
+echo "[demo] roslaunch -p $PORT bi_intent_ros demo.launch headless:=true $*   (ROS_MASTER_URI=$ROS_MASTER_URI)"
+roslaunch -p "$PORT" bi_intent_ros demo.launch headless:=true out_dir:="$OUT" "$@" 2>&1 | tee "$OUT/launch.log" \
   | grep -E "episode_node|executive: planning failed|FATAL|ERROR" || true
 if [ ! -f "$OUT/report.json" ]; then
   echo "[demo] FAILED: no report written (log: $OUT/launch.log)"; exit 1
