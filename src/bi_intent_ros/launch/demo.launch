@@ -5,6 +5,7 @@
   <arg name="headless" default="false" doc="true: no display needed (rviz under Xvfb, screenshots into out/demo)"/>
   <arg name="scenario" default="paper" doc="paper (both cases in turn), banana or milk (one case), leave (the person walks away mid-reach)"/>
   <arg name="seed" default="0" doc="0: the default trajectories; > 0: drawn from the test split"/>
+  <arg name="repeats" default="1" doc="run the scenario's cases this many times in turn (reaction time samples)"/>
   <arg name="rviz" default="true" doc="start rviz (under Xvfb when headless)"/>
   <arg name="dataset" default="$(find bi_intent_ros)/data/mrl1_default" doc="mrl-1 dataset of the person"/>
   <arg name="out_dir" default="$(dirname)/../../../out/demo" doc="where the report and images go"/>
@@ -30,6 +31,7 @@
   <node pkg="hrc_demo" type="episode_node" name="episode" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="repeats" value="$(arg repeats)"/>
     <param name="dataset" value="$(arg dataset)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="case_timeout" value="$(arg case_timeout)"/>

@@ -17,6 +17,10 @@ ROS episode node and tests feed it the same way. Definitions:
   minus its cause stamp (`reaction_time_*`). `reaction_time_prediction_change_*` keeps the replans whose keypoints
   message is one that changed the predicted target. Retries after a planner failure are not
   reactions and are left out.
+- reaction stages: per replan, when each stage of the chain had the cause (ROS times given by
+  the recorder, see REACTION_STAGES), as ms since the cause stamp (`reaction_stages_ms`), and
+  over all replans the median / p99 / max of each stage's own share, the time from the stage
+  before it (`reaction_stage_breakdown_ms`): where the reaction time goes.
 """
 import json
 import math
@@ -29,6 +33,19 @@ REPORT_KEYS = ("task_completed", "objects_moved_by_robot", "objects_moved_by_per
                "robot_person_collisions", "min_clearance_m", "replans",
                "planning_time_median_ms", "intent_accuracy_pct", "reaction_time_median_ms",
                "reaction_time_p99_ms", "wall_time_s")
+
+
+# the chain from the keypoints message to the simulator, in order; a replan carries the stages
+# its trigger passes through (an obstacle replan has no posterior nor task state)
+REACTION_STAGES = (
+    "posterior",       # the recorder got the intent posterior of the cause keypoints
+    "task_state",      # task_node published the state change (TaskState.header.stamp)
+    "obstacle",        # ... or the executive got the virtual obstacle of the cause keypoints
+    "executive_rx",    # the executive node got the TaskState
+    "executive_start", # the executive's state machine began on it
+    "sent",            # the executive published the new trajectory (its header.stamp)
+    "sim",             # the simulator started following it (SimStatus.trajectory_received)
+)
 
 
 def _pct(values, q):
@@ -55,6 +72,7 @@ class CaseRecord:
     _in_contact: bool = False
     replans: list = field(default_factory=list)         # (t, cause stamp, traj stamp)
     replan_triggers: list = field(default_factory=list)  # "obstacle" or "task" per replan
+    replan_stages: list = field(default_factory=list)    # {stage: ROS time} per replan
     planning_times: list = field(default_factory=list)
     plan_failures: int = 0
     received: dict = field(default_factory=dict)        # traj stamp -> received time
@@ -119,10 +137,13 @@ class EpisodeRecord:
         if traj_stamp:
             c.received.setdefault(traj_stamp, traj_received)
 
-    def replan(self, t, cause_stamp, traj_stamp, planning_time, trigger="obstacle"):
+    def replan(self, t, cause_stamp, traj_stamp, planning_time, trigger="obstacle", stages=None):
+        """stages: {REACTION_STAGES name: ROS time} of what the recorder knows of the chain
+        (the simulator's start is added from the statuses)."""
         if self.case is not None:
             self.case.replans.append((t, cause_stamp, traj_stamp))
             self.case.replan_triggers.append(trigger)
+            self.case.replan_stages.append(dict(stages or {}))
             self.case.planning_times.append(planning_time)
 
     def event(self, t, text):
@@ -146,9 +167,9 @@ class EpisodeRecord:
     def case_summary(self, c):
         acc_frames = [(p, t) for p, t in zip(c.predicted, c.truth) if t]
         accuracy = 100.0 * sum(p == t for p, t in acc_frames) / len(acc_frames) if acc_frames else None
-        reactions, reactions_change = [], []
+        reactions, reactions_change, stages = [], [], []
         changes = set(round(s, 6) for s in c.change_stamps)
-        for _, cause, traj in c.replans:
+        for k, (_, cause, traj) in enumerate(c.replans):
             got = c.received.get(traj)
             if cause is None or got is None:
                 continue
@@ -156,6 +177,10 @@ class EpisodeRecord:
             reactions.append(r)
             if round(cause, 6) in changes:
                 reactions_change.append(r)
+            known = dict(c.replan_stages[k]) if k < len(c.replan_stages) else {}
+            known["sim"] = got
+            stages.append({n: round(1000.0 * (known[n] - cause), 2) for n in REACTION_STAGES
+                           if known.get(n) is not None})
         objects = set(c.sequence)
         handled = set(c.moved_by_robot) | set(c.moved_by_person)
         return {
@@ -180,6 +205,7 @@ class EpisodeRecord:
             "intent_frames": len(acc_frames),
             "reaction_times_ms": [round(r, 2) for r in reactions],
             "reaction_times_prediction_change_ms": [round(r, 2) for r in reactions_change],
+            "reaction_stages_ms": stages,
             "duration_s": c.t_end - c.t_start,
             "executive_events": c.events,
         }
@@ -209,6 +235,8 @@ class EpisodeRecord:
             "reaction_time_p99_ms": _pct(react, 99),
             "reaction_time_samples": len(react),
             "reaction_time_prediction_change_median_ms": _pct(react_change, 50),
+            "reaction_stage_breakdown_ms": stage_breakdown(
+                [st for s in cases for st in s["reaction_stages_ms"]]),
             "reaction_time_prediction_change_samples": len(react_change),
             "wall_time_s": ((self.wall_end or 0) - (self.wall_start or 0)
                             if self.wall_start is not None else None),
@@ -216,6 +244,22 @@ class EpisodeRecord:
             "notes": self.notes,
         }
         return out
+
+
+def stage_breakdown(stage_lists):
+    """Per stage, its own share of the reaction (ms from the stage before it in the chain, the
+    first one from the cause stamp): median, p99, max and the number of reactions that passed
+    through it. stage_lists: per reaction, {stage: ms since the cause}."""
+    shares = {}
+    for st in stage_lists:
+        before = 0.0
+        for n in REACTION_STAGES:
+            if n in st:
+                shares.setdefault(n, []).append(st[n] - before)
+                before = st[n]
+    return {n: {"median": round(_pct(v, 50), 2), "p99": round(_pct(v, 99), 2),
+                "max": round(max(v), 2), "samples": len(v)}
+            for n, v in ((n, shares[n]) for n in REACTION_STAGES if n in shares)}
 
 
 def _fmt(v, digits=3):
@@ -243,6 +287,13 @@ def write_report(summary, outdir, images=()):
                             "reaction_time_prediction_change_median_ms",
                             "reaction_time_prediction_change_samples"):
         lines.append(f"| {k} | {_fmt(summary.get(k))} |")
+    breakdown = summary.get("reaction_stage_breakdown_ms") or {}
+    if breakdown:
+        lines += ["", "Reaction time by stage (ms, each stage's share: from the stage before it; "
+                  "hrc_demo.report.REACTION_STAGES):", "",
+                  "| stage | median | p99 | max | samples |", "| --- | --- | --- | --- | --- |"]
+        lines += [f"| {n} | {b['median']:.1f} | {b['p99']:.1f} | {b['max']:.1f} | {b['samples']} |"
+                  for n, b in breakdown.items()]
     for c in summary.get("cases", []):
         lines += ["", f"## Case `{c['case']}` (person reaches for {c['person_target']})", "",
                   "| key | value |", "| --- | --- |"]

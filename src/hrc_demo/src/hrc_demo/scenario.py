@@ -56,12 +56,17 @@ SCENARIOS = {
 }
 
 
-def scenario_cases(name, dataset=None, seed=0):
+def scenario_cases(name, dataset=None, seed=0, repeats=1):
     """The cases of scenario `name`; seed > 0 draws each case's trajectory from the dataset's
-    test split for the same target instead of the default one."""
+    test split for the same target instead of the default one. repeats > 1 runs the scenario's
+    cases that many times in turn (named NAME, NAME_r2, ...; with seed > 0 each repetition draws
+    again): many reactions from one launch, for the reaction time's distribution."""
     if name not in SCENARIOS:
         raise ValueError(f"scenario: unknown {name!r} (known: {', '.join(SCENARIOS)})")
-    cases = [Case(**vars(c)) for c in SCENARIOS[name]]
+    if int(repeats) < 1:
+        raise ValueError(f"scenario: repeats must be >= 1, got {repeats!r}")
+    cases = [Case(**dict(vars(c), name=c.name if k == 0 else f"{c.name}_r{k + 1}"))
+             for k in range(int(repeats)) for c in SCENARIOS[name]]
     if seed and dataset is not None:
         rng = np.random.default_rng(seed)
         for c in cases:
