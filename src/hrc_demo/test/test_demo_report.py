@@ -66,3 +66,41 @@ def test_report_files_and_plot(tmp_path):
         assert f"| {k} |" in text
     assert (tmp_path / "posterior.png").stat().st_size > 5000
     assert "![posterior](posterior.png)" in text
+
+
+def test_reaction_stages_and_their_breakdown():
+    r = EpisodeRecord("milk", 0)
+    r.start_case("2_milk", "milk", ["milk", "banana", "cereal"], 0.0)
+    # two task-adaptation reactions: the cause keypoints at 1.0 and 2.0, each stage's ROS time
+    for cause, shares in ((1.0, (0.002, 0.003, 0.001, 0.004, 0.020, 0.002)),
+                          (2.0, (0.001, 0.002, 0.002, 0.010, 0.030, 0.001))):
+        t, known = cause, {}
+        for name, dt in zip(("posterior", "task_state", "executive_rx", "executive_start", "sent"),
+                            shares):
+            t += dt
+            known[name] = t
+        sent = known["sent"]
+        r.status(sent + shares[5], True, 0.3, 0, [], [], [], sent, sent + shares[5])
+        r.replan(sent, cause, sent, 0.02, trigger="task", stages=known)
+    # an obstacle replan passes through fewer stages
+    r.status(3.05, True, 0.3, 0, [], [], [], 3.04, 3.05)
+    r.replan(3.04, 3.0, 3.04, 0.01, stages={"obstacle": 3.003, "executive_start": 3.004,
+                                            "sent": 3.04})
+    r.end_case(5.0, True)
+    s = r.summary()
+    st = s["cases"][0]["reaction_stages_ms"]
+    assert st[0] == pytest.approx({"posterior": 2.0, "task_state": 5.0, "executive_rx": 6.0,
+                                   "executive_start": 10.0, "sent": 30.0, "sim": 32.0})
+    assert st[2] == pytest.approx({"obstacle": 3.0, "executive_start": 4.0, "sent": 40.0,
+                                   "sim": 50.0})
+    assert s["cases"][0]["reaction_times_ms"] == pytest.approx([32.0, 46.0, 50.0])
+    b = s["reaction_stage_breakdown_ms"]
+    assert list(b) == ["posterior", "task_state", "obstacle", "executive_rx", "executive_start",
+                       "sent", "sim"]
+    assert b["sent"]["samples"] == 3 and b["posterior"]["samples"] == 2
+    assert b["sent"]["median"] == pytest.approx(30.0)      # shares 20, 30 and 36 ms
+    assert b["sent"]["max"] == pytest.approx(36.0)
+    assert b["sim"]["max"] == pytest.approx(10.0)
+    # every reaction's shares add up to its reaction time
+    for stages, total in zip(st, s["cases"][0]["reaction_times_ms"]):
+        assert stages["sim"] == pytest.approx(total)
