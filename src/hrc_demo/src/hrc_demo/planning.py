@@ -158,6 +158,8 @@ class ServicePlanner(_Checker):
         self.service = service
         self.local = LibraryPlanner(self.planner, time_limit)
         self._in_process = 0
+        self.preempt = None         # see valid()
+        self.preempted = False
 
     class _InProcess:
         def __init__(self, owner):
@@ -187,17 +189,69 @@ class ServicePlanner(_Checker):
             return []
         return super().enclosing(q, spheres)
 
+    VALID_SEGMENT = 10      # waypoints per piece of a preemptible check (~5 ms each)
+
+    def valid(self, path, t_from, spheres, q_now=None):
+        """_Checker.valid; while `preempt` is set (the node, during an obstacle's check: "is a
+        task state waiting?"), the rest of the path is checked piece by piece (the same dense
+        check: pieces share their end waypoints) and, once preempt() is true, the check stops
+        and says valid, with `preempted` set: the caller handles the waiting input and checks
+        the obstacle again. (Robot inside some spheres, the escape's case: the whole check.)"""
+        preempt = self.preempt
+        if preempt is None or not spheres or (q_now is not None and self.enclosing(q_now, spheres)):
+            return super().valid(path, t_from, spheres, q_now)
+        times, Q = path.times, path.positions
+        k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
+        rest = Q[k:]
+        if len(rest) < 2:
+            return True
+        try:
+            scene = self.planner.build_scene(spheres)
+        except ValueError:
+            return False
+        res, n = self.planner.params.verify_resolution, self.VALID_SEGMENT
+        for a in range(0, len(rest) - 1, n):
+            if preempt():
+                self.preempted = True
+                return True
+            v = scene.verify_path(rest[a:a + n + 1], res, (0.0, -np.inf, -np.inf))
+            if v.person_distance <= 0.0:
+                return False
+        return True
+
     def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         """In this process, no service round trip (master lookup, connection): for the
-        executive's reaction that replaces a blocked plan (Executive._wait_clear). Without a
-        warm start the straight joint-space line is offered as one: chomp_lite returns it with
-        no optimisation when it passes its dense check (the same clearances as any result),
-        and otherwise optimises from it as it would anyway."""
+        executive's reaction that replaces a blocked plan (Executive._wait_clear)."""
         if warm_start is None:
-            warm_start = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
+            return self._line_first(start, goal, spheres, ignore, boxes)
         return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
 
+    def _line_first(self, start, goal, spheres, ignore, boxes):
+        """A reaction's plan with no warm start: the straight joint-space line is offered to
+        chomp_lite as one (it returns it with no iteration when it passes the dense check);
+        taken only when it also clears the person by collision_clearance (the distance within
+        which CHOMP's obstacle cost pushes: no less margin from the person than CHOMP aims for;
+        the static world by the planner's verified clearance, as every result), else the
+        optimised result, or the normal plan (self.local, with its escape) when the line was
+        accepted closer to the person than that or the start is in collision."""
+        line = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
+        r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
+                              exclude_static=tuple(ignore), warm_start=line,
+                              time_limit=self.time_limit)
+        straight = r.success and r.iterations == 0
+        if r.success and (not straight
+                          or r.person_clearance >= self.planner.params.collision_clearance):
+            return Plan(True, _path_of(r), "straight line" if straight else "ok",
+                        r.planning_time, r.min_clearance)
+        if not r.success and not r.reason.startswith("start in collision"):
+            return Plan(False, reason=r.reason, planning_time=r.planning_time)
+        out = self.local.plan(start, goal, spheres, ignore, boxes, None)
+        out.planning_time += r.planning_time
+        return out
+
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+        if self._in_process and warm_start is None:
+            return self._line_first(start, goal, spheres, ignore, boxes)
         if ignore or warm_start is not None or self._in_process:
             # the request has no field for left-out objects nor for a warm start (and a
             # reaction skips the round trip): in-process

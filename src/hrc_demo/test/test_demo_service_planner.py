@@ -1,0 +1,101 @@
+"""The executive node's planner port (ServicePlanner) on the reaction's path, without a master:
+its fast checks give the library port's answers, a preempted check stops, the straight line is
+taken only with CHOMP's margin."""
+import numpy as np
+import pytest
+
+from chomp_lite import tabletop as tt
+from hrc_demo.planning import LibraryPlanner, ServicePlanner
+from hrc_demo.poses import task_poses
+
+
+@pytest.fixture(scope="module")
+def ports():
+    lib = LibraryPlanner(time_limit=1.0)
+    svc = ServicePlanner("/no_such_planner_service", 1.0)   # no call is made in these tests
+    return lib, svc, task_poses()
+
+
+def tcp_at(lib, q):
+    return np.array(lib.planner.kin.link_pose(np.asarray(q, float), "tcp")[:3, 3])
+
+
+def milk_approach(lib, poses):
+    r = lib.plan(poses.home, poses.grasp["milk"][0], [])
+    assert r.success
+    return r.path
+
+
+def test_enclosing_fast_path_gives_the_library_answer(ports):
+    lib, svc, poses = ports
+    path = milk_approach(lib, poses)
+    q = path.positions[len(path.positions) // 2]
+    tcp = tcp_at(lib, q)
+    pre = np.array(tt.pregrasp_pose("milk")[:3, 3])
+    far = [(np.array([0.6, -0.6, 0.3]), 0.05), (np.array([0.7, 0.5, 0.2]), 0.08)]
+    cases = [far, far + [(pre, 0.25)], [(pre, 0.25)], far + [(tcp, 0.10)]]
+    for spheres in cases:
+        for qq in (q, path.positions[-1], poses.home):
+            assert svc.enclosing(qq, spheres) == lib.enclosing(qq, spheres)
+    assert lib.enclosing(path.positions[-1], [(pre, 0.25)]) == [0]   # the inside case is tested
+
+
+def test_preemptible_check_agrees_and_stops_when_preempted(ports):
+    lib, svc, poses = ports
+    path = milk_approach(lib, poses)
+    pre = np.array(tt.pregrasp_pose("milk")[:3, 3])
+    cut = [(pre + [0.0, 0.0, 0.15], 0.08)]          # over the milk: the approach ends in it
+    clear = [(np.array([0.6, -0.6, 0.3]), 0.05)]
+    q0 = path.positions[0]
+    assert lib.valid(path, 0.0, cut, q0) is False and lib.valid(path, 0.0, clear, q0) is True
+    svc.preempt = lambda: False
+    try:
+        for spheres in (cut, clear):
+            svc.preempted = False
+            assert svc.valid(path, 0.0, spheres, q0) == lib.valid(path, 0.0, spheres, q0)
+            assert svc.preempted is False
+        svc.preempt = lambda: True                  # a task state waits: stop, keep the motion
+        assert svc.valid(path, 0.0, cut, q0) is True and svc.preempted is True
+    finally:
+        svc.preempt, svc.preempted = None, False
+    assert svc.valid(path, 0.0, cut, q0) is False   # not preemptible: the whole check
+
+
+def test_reaction_plans_take_the_straight_line_only_with_chomps_margin(ports):
+    lib, svc, poses = ports
+    p = lib.planner.params
+    start = milk_approach(lib, poses).positions[10]
+    with svc.in_process():
+        free = svc.plan(start, poses.home, [])
+    assert free.success and free.reason == "straight line"
+    # the line itself: every waypoint on the joint-space segment from start to home
+    Q, a, b = free.path.positions, np.asarray(start, float), np.asarray(poses.home, float)
+    s = (Q - a) @ (b - a) / ((b - a) @ (b - a))
+    assert np.allclose(a + s[:, None] * (b - a), Q, atol=1e-9)
+    assert np.allclose(free.path.positions[0], start) and np.allclose(free.path.positions[-1],
+                                                                      poses.home)
+    # a sphere the straight line passes closer than CHOMP's margin (but clear of the planner's
+    # minimum): not taken as it is; the answer is an optimised, verified path
+    line = np.linspace(np.asarray(start, float), poses.home, 30)
+    mid = tcp_at(lib, line[15])
+    near = None
+    for off in np.arange(0.05, 0.40, 0.01):
+        for direction in ([1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, -1]):
+            cand = [(mid + off * np.array(direction, float), 0.05)]
+            d = lib.planner.build_scene(cand).verify_path(line, p.verify_resolution,
+                                                          (-np.inf,) * 3).person_distance
+            if p.min_clearance + 0.005 < d < p.collision_clearance - 0.005:
+                near = cand
+                break
+        if near:
+            break
+    assert near is not None
+    with svc.in_process():
+        r = svc.plan(start, poses.home, near)
+    assert r.success and r.reason != "straight line"
+    assert lib.valid(r.path, 0.0, near, start)
+    # a goal inside the person's obstacle fails as the library says, no second attempt needed
+    pre = np.array(tt.pregrasp_pose("banana")[:3, 3])
+    with svc.in_process():
+        f = svc.plan(start, poses.grasp["banana"][0], [(pre, 0.15)])
+    assert not f.success and "goal in collision" in f.reason
