@@ -85,18 +85,19 @@ def test_reaction_stages_and_their_breakdown():
     # an obstacle replan passes through fewer stages
     r.status(3.05, True, 0.3, 0, [], [], [], 3.04, 3.05)
     r.replan(3.04, 3.0, 3.04, 0.01, stages={"obstacle": 3.003, "executive_start": 3.004,
-                                            "sent": 3.04})
+                                            "sent": 3.04, "executive_cpu_ms": 21.5})
     r.end_case(5.0, True)
     s = r.summary()
     st = s["cases"][0]["reaction_stages_ms"]
     assert st[0] == pytest.approx({"posterior": 2.0, "task_state": 5.0, "executive_rx": 6.0,
                                    "executive_start": 10.0, "sent": 30.0, "sim": 32.0})
     assert st[2] == pytest.approx({"obstacle": 3.0, "executive_start": 4.0, "sent": 40.0,
-                                   "sim": 50.0})
+                                   "sim": 50.0, "executive_cpu_ms": 21.5})
     assert s["cases"][0]["reaction_times_ms"] == pytest.approx([32.0, 46.0, 50.0])
     b = s["reaction_stage_breakdown_ms"]
     assert list(b) == ["posterior", "task_state", "obstacle", "executive_rx", "executive_start",
-                       "sent", "sim"]
+                       "sent", "sim", "executive_cpu_ms"]
+    assert b["executive_cpu_ms"]["samples"] == 1 and b["executive_cpu_ms"]["max"] == 21.5
     assert b["sent"]["samples"] == 3 and b["posterior"]["samples"] == 2
     assert b["sent"]["median"] == pytest.approx(30.0)      # shares 20, 30 and 36 ms
     assert b["sent"]["max"] == pytest.approx(36.0)

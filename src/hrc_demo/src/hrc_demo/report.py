@@ -20,7 +20,9 @@ ROS episode node and tests feed it the same way. Definitions:
 - reaction stages: per replan, when each stage of the chain had the cause (ROS times given by
   the recorder, see REACTION_STAGES), as ms since the cause stamp (`reaction_stages_ms`), and
   over all replans the median / p99 / max of each stage's own share, the time from the stage
-  before it (`reaction_stage_breakdown_ms`): where the reaction time goes.
+  before it (`reaction_stage_breakdown_ms`): where the reaction time goes. `executive_cpu_ms`
+  beside them is not a stage: the executive thread's CPU time from `executive_start` to the
+  sending (against the `sent` share: its own work, the rest waiting for a CPU).
 """
 import json
 import math
@@ -179,8 +181,12 @@ class EpisodeRecord:
                 reactions_change.append(r)
             known = dict(c.replan_stages[k]) if k < len(c.replan_stages) else {}
             known["sim"] = got
-            stages.append({n: round(1000.0 * (known[n] - cause), 2) for n in REACTION_STAGES
-                           if known.get(n) is not None})
+            st = {n: round(1000.0 * (known[n] - cause), 2) for n in REACTION_STAGES
+                  if known.get(n) is not None}
+            if known.get("executive_cpu_ms") is not None:
+                # not a stage: the executive thread's CPU time from its start to the sending
+                st["executive_cpu_ms"] = round(float(known["executive_cpu_ms"]), 2)
+            stages.append(st)
         objects = set(c.sequence)
         handled = set(c.moved_by_robot) | set(c.moved_by_person)
         return {
@@ -257,9 +263,13 @@ def stage_breakdown(stage_lists):
             if n in st:
                 shares.setdefault(n, []).append(st[n] - before)
                 before = st[n]
+    cpu = [st["executive_cpu_ms"] for st in stage_lists if "executive_cpu_ms" in st]
+    if cpu:
+        shares["executive_cpu_ms"] = cpu
     return {n: {"median": round(_pct(v, 50), 2), "p99": round(_pct(v, 99), 2),
                 "max": round(max(v), 2), "samples": len(v)}
-            for n, v in ((n, shares[n]) for n in REACTION_STAGES if n in shares)}
+            for n, v in ((n, shares[n]) for n in REACTION_STAGES + ("executive_cpu_ms",)
+                         if n in shares)}
 
 
 def _fmt(v, digits=3):
