@@ -18,3 +18,9 @@ def test_one_repeat_is_the_scenario_and_bad_repeats_are_refused():
     assert [c.name for c in scenario_cases("milk")] == ["2_milk"]
     with pytest.raises(ValueError, match="repeats"):
         scenario_cases("milk", repeats=0)
+
+
+def test_only_the_first_repetition_takes_snapshots():
+    cases = scenario_cases("milk", repeats=3)
+    assert [c.snapshots for c in cases] == [True, False, False]
+    assert all(c.snapshots for c in scenario_cases("paper"))

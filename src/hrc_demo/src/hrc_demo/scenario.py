@@ -41,6 +41,7 @@ class Case:
     delay: float = 0.0
     linger: float = 1.0     # s the person stays at the end pose (holding the object) before leaving
     leave_after: float = None   # s into the reach the person walks away (None: completes it)
+    snapshots: bool = True  # images at the key moments (the repeats of a case take none)
 
 
 # default trajectories: test-split ones the shipped model predicts (see README: the shipped
@@ -60,12 +61,15 @@ def scenario_cases(name, dataset=None, seed=0, repeats=1):
     """The cases of scenario `name`; seed > 0 draws each case's trajectory from the dataset's
     test split for the same target instead of the default one. repeats > 1 runs the scenario's
     cases that many times in turn (named NAME, NAME_r2, ...; with seed > 0 each repetition draws
-    again): many reactions from one launch, for the reaction time's distribution."""
+    again): many reactions from one launch, for the reaction time's distribution. Only the first
+    repetition takes the snapshots (the same moments again; the simulator's render holds it
+    ~30 ms, which on a reaction would be counted in its time)."""
     if name not in SCENARIOS:
         raise ValueError(f"scenario: unknown {name!r} (known: {', '.join(SCENARIOS)})")
     if int(repeats) < 1:
         raise ValueError(f"scenario: repeats must be >= 1, got {repeats!r}")
-    cases = [Case(**dict(vars(c), name=c.name if k == 0 else f"{c.name}_r{k + 1}"))
+    cases = [Case(**dict(vars(c), name=c.name if k == 0 else f"{c.name}_r{k + 1}",
+                         snapshots=c.snapshots and k == 0))
              for k in range(int(repeats)) for c in SCENARIOS[name]]
     if seed and dataset is not None:
         rng = np.random.default_rng(seed)
