@@ -235,12 +235,23 @@ class ServicePlanner(_Checker):
         optimised result, or the normal plan (self.local, with its escape) when the line was
         accepted closer to the person than that or the start is in collision."""
         line = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
+        margin = self.planner.params.collision_clearance
+        if spheres:
+            # the line's waypoints first (~1 ms): one closer to the person than the margin
+            # and the line cannot be taken, so the planner need not check it densely (~6 ms)
+            try:
+                d = self.planner.build_scene(spheres).check(
+                    np.linspace(line[0], line[1], 8), (margin, np.inf, np.inf)).person_distance
+            except ValueError:
+                d = -np.inf
+            if d < margin:
+                return self.local.plan(start, goal, spheres, ignore, boxes, None)
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
                               exclude_static=tuple(ignore), warm_start=line,
                               time_limit=self.time_limit)
         straight = r.success and r.iterations == 0
         if r.success and (not straight
-                          or r.person_clearance >= self.planner.params.collision_clearance):
+                          or r.person_clearance >= margin):
             return Plan(True, _path_of(r), "straight line" if straight else "ok",
                         r.planning_time, r.min_clearance)
         if not r.success and not r.reason.startswith("start in collision"):
