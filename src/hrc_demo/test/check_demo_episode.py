@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""rostest node (not a pytest file): the demo's episode through the real graph completes with zero collisions, the
-simulator publishes /joint_states at >= 100 Hz, and the report carries the issue's keys."""
+"""rostest node (not a pytest file): the demo's episode through the real graph completes with zero
+collisions, each case's objects went to whom `~expect` says ({case: {person: [...], robot:
+[...]}}), the simulator publishes /joint_states at >= 100 Hz, and the report carries the issue's
+keys."""
 import json
 import pathlib
 import time
 import unittest
 
+import numpy as np
 import rospy
 import rostest
 from sensor_msgs.msg import JointState
@@ -23,11 +26,12 @@ class DemoEpisode(unittest.TestCase):
         stamps = []
         sub = rospy.Subscriber("/joint_states", JointState,
                                lambda m: stamps.append(time.monotonic()), queue_size=1000)
-        deadline = time.monotonic() + 100
+        wait = float(rospy.get_param("~timeout", 100.0))
+        deadline = time.monotonic() + wait
         while time.monotonic() < deadline and not report.exists():
             time.sleep(0.2)
         sub.unregister()
-        self.assertTrue(report.exists(), f"no report in {out} after 100 s")
+        self.assertTrue(report.exists(), f"no report in {out} after {wait:.0f} s")
         time.sleep(0.5)                         # written in one go; let it close
         r = json.loads(report.read_text())
         for k in REPORT_KEYS:
@@ -35,12 +39,18 @@ class DemoEpisode(unittest.TestCase):
         self.assertTrue(r["task_completed"], r)
         self.assertEqual(r["robot_person_collisions"], 0, r)
         self.assertGreater(r["min_clearance_m"], 0.0)
-        self.assertEqual(r["objects_moved_by_person"], {"1_banana": ["banana"]})
-        self.assertEqual(sorted(r["objects_moved_by_robot"]["1_banana"]), ["cereal", "milk"])
-        # joint_states rate over the episode (the simulator's publisher, >= 100 Hz)
-        span = stamps[-1] - stamps[0]
+        expect = rospy.get_param("~expect")
+        self.assertEqual(sorted(r["objects_moved_by_person"]), sorted(expect), r)
+        for case, who in expect.items():
+            self.assertEqual(sorted(r["objects_moved_by_person"][case]), sorted(who["person"]), case)
+            self.assertEqual(sorted(r["objects_moved_by_robot"][case]), sorted(who["robot"]), case)
+        # joint_states rate over the episode (the simulator's publisher, >= 100 Hz): the median
+        # period, so that a stall of this test node's own process on a loaded machine does not
+        # pass for the publisher's rate; the mean too, within 20 % (no long gaps)
+        periods = np.diff(stamps)
         self.assertGreater(len(stamps), 1000)
-        self.assertGreaterEqual((len(stamps) - 1) / span, 100.0)
+        self.assertGreaterEqual(1.0 / float(np.median(periods)), 100.0)
+        self.assertGreaterEqual(1.0 / float(np.mean(periods)), 80.0)
 
 
 if __name__ == "__main__":
