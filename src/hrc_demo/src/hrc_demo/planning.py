@@ -48,9 +48,16 @@ class _Checker:
 
     def enclosing(self, q, spheres):
         """Spheres the configuration q is closer to than the planner's required clearance (the
-        robot is already inside them: see Escape)."""
+        robot is already inside them: see Escape). One check against all the spheres first; the
+        search sphere by sphere only when the robot is that close to one of them (the escape's
+        case): every obstacle check starts here, and one scene for 24 spheres instead of 24
+        took it from ~20 ms to ~1 ms."""
+        if not spheres:
+            return []
         need = self.planner.params.min_clearance
         q = np.asarray(q, float)
+        if self.planner.build_scene(list(spheres)).check(q).person_distance > need:
+            return []
         return [i for i, s in enumerate(spheres)
                 if self.planner.build_scene([s]).check(q).person_distance <= need]
 
@@ -199,19 +206,6 @@ class ServicePlanner(_Checker):
     def in_process(self):
         """Plans made inside this `with` block skip the service (blocks may nest)."""
         return self._InProcess(self)
-
-    def enclosing(self, q, spheres):
-        """_Checker.enclosing with a fast path: one check against all the spheres first, and
-        the search sphere by sphere only when the robot is within the clearance of one of them
-        (rarely: it is the escape's case). Every obstacle check (valid) and escape starts with
-        this; one scene for 24 spheres instead of 24 took it from ~20 ms to ~1 ms."""
-        if not spheres:
-            return []
-        need = self.planner.params.min_clearance
-        if self.planner.build_scene(list(spheres)).check(
-                np.asarray(q, float)).person_distance > need:
-            return []
-        return super().enclosing(q, spheres)
 
     VALID_SEGMENT = 10      # waypoints per piece of a preemptible check (~5 ms each)
 
