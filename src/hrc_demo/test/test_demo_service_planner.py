@@ -26,7 +26,14 @@ def milk_approach(lib, poses):
     return r.path
 
 
-def test_enclosing_fast_path_gives_the_library_answer(ports):
+def one_by_one(lib, q, spheres):
+    """The definition of enclosing, sphere by sphere, no fast path."""
+    need = lib.planner.params.min_clearance
+    return [i for i, s in enumerate(spheres)
+            if lib.planner.build_scene([s]).check(np.asarray(q, float)).person_distance <= need]
+
+
+def test_enclosing_fast_path_gives_the_sphere_by_sphere_answer(ports):
     lib, svc, poses = ports
     path = milk_approach(lib, poses)
     q = path.positions[len(path.positions) // 2]
@@ -36,7 +43,8 @@ def test_enclosing_fast_path_gives_the_library_answer(ports):
     cases = [far, far + [(pre, 0.25)], [(pre, 0.25)], far + [(tcp, 0.10)]]
     for spheres in cases:
         for qq in (q, path.positions[-1], poses.home):
-            assert svc.enclosing(qq, spheres) == lib.enclosing(qq, spheres)
+            assert svc.enclosing(qq, spheres) == lib.enclosing(qq, spheres) == \
+                one_by_one(lib, qq, spheres)
     assert lib.enclosing(path.positions[-1], [(pre, 0.25)]) == [0]   # the inside case is tested
 
 
