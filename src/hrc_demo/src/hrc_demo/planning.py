@@ -110,13 +110,24 @@ class _Checker:
         r = retime_from_velocity(path.positions, dq_now, vmax, amax, path.duration)
         return path if r is None else JointPath.from_arrays(r[0], path.positions, r[1])
 
+    preempt = None          # optional () -> bool: "stop this check" (see valid)
+    preempted = False
+    VALID_SEGMENT = 10      # waypoints per piece of a preemptible check (~5 ms each)
+
     def valid(self, path, t_from, spheres, q_now=None):
         """Is the rest of `path` (from t_from) clear of `spheres`, leaving out those the robot
-        is already inside at q_now (an escape in progress stays valid while it gets out)?"""
+        is already inside at q_now (an escape in progress stays valid while it gets out)?
+        While `preempt` is set (the executive node during an obstacle's check: "is a task state
+        waiting?") and the robot is inside none of the spheres, the rest is checked piece by
+        piece (the same dense check: pieces share their end waypoints); once preempt() is true
+        the check stops and says valid, with `preempted` set: the caller handles the waiting
+        input and checks the obstacle again."""
         times, Q = path.times, path.positions
+        preempt = self.preempt
         if q_now is not None and spheres:
             inside = set(self.enclosing(q_now, spheres))
             if inside:
+                preempt = None                  # the escape's case: the whole check
                 k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
                 rest = np.vstack([np.asarray(q_now, float), Q[k + 1:]])
                 if not self.not_deeper(rest, q_now, [spheres[i] for i in inside]):
@@ -124,8 +135,7 @@ class _Checker:
             spheres = [s for i, s in enumerate(spheres) if i not in inside]
         if not spheres:
             return True
-        k = int(np.searchsorted(times, t_from, side="right"))
-        k = max(k - 1, 0)
+        k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
         rest = Q[k:]
         if len(rest) < 2:
             return True
@@ -133,8 +143,16 @@ class _Checker:
             scene = self.planner.build_scene(spheres)
         except ValueError:
             return False
-        v = scene.verify_path(rest, self.planner.params.verify_resolution, (0.0, -np.inf, -np.inf))
-        return v.person_distance > 0.0
+        res = self.planner.params.verify_resolution
+        n = self.VALID_SEGMENT if preempt is not None else len(rest)
+        for a in range(0, len(rest) - 1, n):
+            if preempt is not None and preempt():
+                self.preempted = True
+                return True
+            v = scene.verify_path(rest[a:a + n + 1], res, (0.0, -np.inf, -np.inf))
+            if v.person_distance <= 0.0:
+                return False
+        return True
 
 
 class LibraryPlanner(_Checker):
@@ -206,36 +224,6 @@ class ServicePlanner(_Checker):
     def in_process(self):
         """Plans made inside this `with` block skip the service (blocks may nest)."""
         return self._InProcess(self)
-
-    VALID_SEGMENT = 10      # waypoints per piece of a preemptible check (~5 ms each)
-
-    def valid(self, path, t_from, spheres, q_now=None):
-        """_Checker.valid; while `preempt` is set (the node, during an obstacle's check: "is a
-        task state waiting?"), the rest of the path is checked piece by piece (the same dense
-        check: pieces share their end waypoints) and, once preempt() is true, the check stops
-        and says valid, with `preempted` set: the caller handles the waiting input and checks
-        the obstacle again. (Robot inside some spheres, the escape's case: the whole check.)"""
-        preempt = self.preempt
-        if preempt is None or not spheres or (q_now is not None and self.enclosing(q_now, spheres)):
-            return super().valid(path, t_from, spheres, q_now)
-        times, Q = path.times, path.positions
-        k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
-        rest = Q[k:]
-        if len(rest) < 2:
-            return True
-        try:
-            scene = self.planner.build_scene(spheres)
-        except ValueError:
-            return False
-        res, n = self.planner.params.verify_resolution, self.VALID_SEGMENT
-        for a in range(0, len(rest) - 1, n):
-            if preempt():
-                self.preempted = True
-                return True
-            v = scene.verify_path(rest[a:a + n + 1], res, (0.0, -np.inf, -np.inf))
-            if v.person_distance <= 0.0:
-                return False
-        return True
 
     def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         """In this process, no service round trip (master lookup, connection): for the
