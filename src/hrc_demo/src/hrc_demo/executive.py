@@ -32,8 +32,11 @@ to home at once along a verified path instead of holding where it was heading (`
 the planner port's optional `plan_now`: no service round trip) and retries the blocked goal.
 Once the object is in the gripper the subtask is finished anyway. While the person's reach
 may still be for the subtask's object (the task sequence's `contested`: intent not settled),
-the robot waits at the pre-grasp rather than descend: a reach committed to on an unsettled
-posterior is how a robot ends up doing what the person does.
+the robot waits at the pre-grasp rather than descend (a reach committed to on an unsettled
+posterior is how a robot ends up doing what the person does), and a contested next subtask is
+awaited at home (WAIT). A descent whose grasp a new obstacle encloses backs up to the pre-grasp
+at once. Every retreat from the person (that back-up, the lift of an abandoned descent, an
+escape, the wait at home) runs at the planner port's faster retreat limits.
 """
 from dataclasses import dataclass, field
 
@@ -146,7 +149,7 @@ class Executive:
             self.report("abandoned", self.subtask)
             was = self.phase
             self.subtask, self.phase = "", IDLE
-            self.holding_for_failure = self._waiting = False
+            self.holding_for_failure = self._waiting = self._yielding = False
             self._next_trigger = "abandon"        # the next motion is the task adaptation's
             if was == DESCEND:
                 # the fingers are at the object the person is reaching for: every plan to the
