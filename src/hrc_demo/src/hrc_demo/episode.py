@@ -107,14 +107,14 @@ def person_may_start(sim, target, first_wrist):
     """The replayed person is blind, so the bench keeps their start plausible: a person does
     not reach for an object that is in the robot's gripper or no longer where it stood
     (OBJECT_MOVED: carried, falling into the bowl, at the drop location), and does not begin a
-    reach with the hand where the robot is
-    (START_CLEARANCE from the tcp and the object it holds to the trajectory's first wrist
-    position: some test trajectories begin at another object, where the robot may be working).
+    reach with the hand where the robot is (START_CLEARANCE from the tcp and the object it
+    holds to the trajectory's first wrist position: some test trajectories begin at another
+    object, where the robot may be working).
     Until all hold, the person waits; the rule is the same for every policy."""
     if target == sim.gripper_object or target in sim.moved_by_robot:
         return False
-    home = np.array(tt.OBJECT_POSITIONS[target], float)
-    if float(np.linalg.norm(sim.object_position(target) - home)) > OBJECT_MOVED:
+    place = np.array(tt.OBJECT_POSITIONS[target], float)
+    if float(np.linalg.norm(sim.object_position(target) - place)) > OBJECT_MOVED:
         return False                   # not where it stood: carried, falling into the bowl
     if first_wrist is None:
         return True
