@@ -109,26 +109,68 @@ def test_thresholds_are_parameters():
         FeatureExtractor(SCENE.objects, None, gamma_h=2.0, gamma_v=1.0)
 
 
-def test_velocity_window_threshold_and_beta():
-    ex = FeatureExtractor(SCENE.objects, None, velocity_window=4, min_speed=0.25)
+def _reach(ex, n, fps=30.0, slow=0.1, fast=0.6, knee=3, drop=()):
+    """Wrist moving toward object 1: `slow` m/s for `knee` frames, then `fast`; frames in
+    `drop` unobserved."""
     target = SCENE.objects[1].position
     start = np.array([0.9, 0.0, 0.05])
     u = (target - start) / np.linalg.norm(target - start)
     out = []
-    for k in range(8):
-        t = k / 30
-        speed = 0.1 if k < 4 else 0.6
-        w = start + u * (0.1 * min(t, 3 / 30) + 0.6 * max(0.0, t - 3 / 30))
-        out.append(ex.extract(t, {"wrist": w}))
+    for k in range(n):
+        t = k / fps
+        w = start + u * (slow * min(t, knee / fps) + fast * max(0.0, t - knee / fps))
+        out.append(ex.extract(t, {"wrist": None if k in drop else w}))
+    return out
+
+
+def test_velocity_window_threshold_and_beta():
+    ex = FeatureExtractor(SCENE.objects, None, velocity_window_s=4 / 30, min_speed=0.25)
+    out = _reach(ex, 10, knee=5)
     assert out[0].vel_reason == "no wrist history"
-    assert out[2].vel_reason == "hand not moving"          # 0.1 m/s < 0.25
+    assert out[3].vel_reason == "window not full"           # 3 frames of a 4-frame window
+    assert out[4].vel_reason == "hand not moving"           # 0.1 m/s < 0.25
     last = out[-1]
     assert last.vel_ok and last.speed == pytest.approx(0.6, rel=1e-6)   # 4-frame window, all fast
     assert last.beta[1] == pytest.approx(0.0, abs=1e-6)
-    # a gap restarts the window
-    g = ex.extract(9 / 30, {"wrist": None})
-    assert not g.vel_ok and g.vel_reason == "wrist missing"
-    assert ex.extract(10 / 30, {"wrist": start}).vel_reason == "no wrist history"
+
+
+def test_no_velocity_from_a_partial_window_after_a_dropout():
+    """After a dropped detection the velocity still comes from a full window's span (the
+    samples on both sides of the gap), never from a one-frame difference."""
+    ex = FeatureExtractor(SCENE.objects, None, velocity_window_s=4 / 30, min_speed=0.25)
+    out = _reach(ex, 14, drop=(8, 9))
+    assert out[8].vel_reason == "wrist missing" and out[9].vel_reason == "wrist missing"
+    assert out[10].vel_ok and out[10].speed == pytest.approx(0.6, rel=1e-6)
+    # a gap longer than the windows restarts the history: the first frames after it have none
+    ex.reset()
+    out = _reach(ex, 30, drop=tuple(range(6, 20)))
+    assert out[20].vel_reason == "no wrist history"
+    assert out[21].vel_reason == "window not full"
+    assert out[24].vel_ok
+
+
+def test_velocity_window_is_a_time_whatever_the_frame_rate():
+    for fps in (15.0, 30.0, 120.0):
+        ex = FeatureExtractor(SCENE.objects, None, velocity_window_s=0.2, min_speed=0.25)
+        out = _reach(ex, int(fps), fps=fps, knee=0)
+        first = next(k for k, f in enumerate(out) if f.vel_ok)
+        assert 0.9 * 0.2 - 1e-9 <= first / fps <= 0.2 + 1e-9     # a full window (90 % of it)
+        assert out[-1].speed == pytest.approx(0.6, rel=1e-6)
+
+
+def test_legacy_velocity_window_in_frames_is_read_as_30_fps():
+    from bi_intent.features import check_feature_params
+    p = check_feature_params({"velocity_window": 6})
+    assert p["velocity_window_s"] == pytest.approx(0.2) and "velocity_window" not in p
+    with pytest.raises(ValueError, match="velocity_window_s"):
+        check_feature_params({"velocity_window_s": -1})
+
+
+def test_reach_so_far_features():
+    ex = FeatureExtractor(SCENE.objects, None, long_window_s=0.2)
+    out = _reach(ex, 20, knee=0)
+    assert out[0].moved == 0.0 and out[-1].moved == pytest.approx(0.6 * 19 / 30, rel=1e-6)
+    assert np.linalg.norm(out[-1].displacement) == pytest.approx(0.6 * 0.2, rel=1e-6)
 
 
 @pytest.mark.parametrize("name, modality", [("chin", "head"), ("left_mouth", "head"), ("index_mcp", "hand"),

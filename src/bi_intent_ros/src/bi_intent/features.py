@@ -7,9 +7,15 @@
 - hand orientation: palm normal n from wrist, index MCP and pinky MCP by a cross product (the
   back-of-hand normal, so a palm-down hand has n ~ +z), gamma = angle(n, base z); state flexion if
   gamma < gamma_h, neutral if gamma_h <= gamma < gamma_v, otherwise other.
-- hand velocity: (w_t - w_{t-k}) / dt over a window of k frames of observed wrist positions;
-  under `min_speed` the hand counts as not moving and velocity is unobserved;
-  beta_i = angle(v, wrist -> object i).
+- hand velocity: the least-squares slope of the observed wrist positions over the last
+  `velocity_window_s` seconds (a time, not a frame count: datasets come at 15-120 Hz). A frame's
+  velocity is observed only when its samples span a full window (at least 90 % of it, at most
+  twice it): right after a dropped detection or at the start there is no velocity, rather than
+  a one-frame difference, the noisiest estimate there is. Under `min_speed` the hand counts as
+  not moving and velocity is unobserved; beta_i = angle(v, wrist -> object i).
+- the reach so far (for the continuous models): the wrist's displacement over the last
+  `long_window_s` seconds and the largest distance the wrist has been from where it was first
+  seen since the last reset.
 A missing or NaN keypoint makes its modality unobserved for that frame.
 """
 import math
@@ -37,15 +43,31 @@ HAND_STATES = ("flexion", "neutral", "other")
 DEFAULT_FEATURE_PARAMS = {
     "gamma_h": math.radians(50.0),   # flexion below, see LIBRARY.md
     "gamma_v": math.radians(130.0),  # neutral below, other above
-    "velocity_window": 4,            # frames between the two wrist samples (0.133 s at 30 FPS)
+    "velocity_window_s": 4.0 / 30.0,  # s of wrist samples per velocity (4 frames at 30 FPS)
     "min_speed": 0.25,               # m/s; ~3 sd of the at-rest speed noise at 1.2 m (LIBRARY.md)
+    "long_window_s": 0.4,            # s, displacement window of the reach-so-far features
     "hand": "right",                 # working hand (sign of the palm-normal cross product)
     "head_method": "auto",           # auto (pnp with intrinsics, else fit), pnp, fit
 }
 
 
+LEGACY_FPS = 30.0   # model files of version 1 give velocity_window in frames of the 30 FPS camera
+
+
 def check_feature_params(params):
+    """Validated copy of `params` over the defaults. The legacy `velocity_window` (frames, as
+    written by earlier versions for the 30 FPS synthetic camera) becomes velocity_window_s."""
     p = dict(DEFAULT_FEATURE_PARAMS)
+    params = dict(params)
+    if "velocity_window" in params:
+        frames = params.pop("velocity_window")
+        try:
+            frames = int(frames)
+        except (TypeError, ValueError):
+            raise ValueError(f"velocity_window must be a whole number of frames, got {frames!r}") from None
+        if frames < 1:
+            raise ValueError("velocity_window must be >= 1 frame")
+        params.setdefault("velocity_window_s", frames / LEGACY_FPS)
     for k, v in params.items():
         if k not in p:
             raise ValueError(f"unknown feature parameter {k!r} (known: {', '.join(p)})")
@@ -53,10 +75,13 @@ def check_feature_params(params):
     p["gamma_h"], p["gamma_v"] = float(p["gamma_h"]), float(p["gamma_v"])
     if not 0 < p["gamma_h"] < p["gamma_v"] < math.pi:
         raise ValueError(f"need 0 < gamma_h < gamma_v < pi, got {p['gamma_h']}, {p['gamma_v']}")
-    p["velocity_window"] = int(p["velocity_window"])
-    if p["velocity_window"] < 1:
-        raise ValueError("velocity_window must be >= 1 frame")
-    p["min_speed"] = float(p["min_speed"])
+    for key, lo, hi in (("velocity_window_s", 1e-3, 2.0), ("long_window_s", 1e-3, 5.0), ("min_speed", 0.0, 10.0)):
+        try:
+            p[key] = float(p[key])
+        except (TypeError, ValueError):
+            raise ValueError(f"{key} must be a number, got {p[key]!r}") from None
+        if not lo <= p[key] <= hi:
+            raise ValueError(f"{key} must be in [{lo}, {hi}], got {p[key]}")
     if p["hand"] not in ("right", "left"):
         raise ValueError(f"hand must be 'right' or 'left', got {p['hand']!r}")
     if p["head_method"] not in ("auto", "pnp", "fit"):
@@ -158,7 +183,7 @@ class Frame:
     """The features of one frame (plain attributes, cheap to build)."""
     __slots__ = ("t", "head_ok", "head_reason", "head_dir", "nose", "theta",
                  "hand_ok", "hand_reason", "gamma", "state", "normal", "wrist",
-                 "vel_ok", "vel_reason", "velocity", "speed", "beta")
+                 "vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved")
 
     def __init__(self, t):
         self.t = t
@@ -166,6 +191,8 @@ class Frame:
         self.head_reason = self.hand_reason = self.vel_reason = ""
         self.head_dir = self.nose = self.normal = self.wrist = self.velocity = None
         self.theta = self.beta = None
+        self.displacement = None        # wrist motion over the long window (m, base frame)
+        self.moved = 0.0                # m, farthest the wrist has been from its first position
         self.gamma = math.nan
         self.state = -1
         self.speed = math.nan
@@ -178,7 +205,8 @@ class FeatureExtractor:
         self.params = check_feature_params(params)
         p = self.params
         self.gamma_h, self.gamma_v = p["gamma_h"], p["gamma_v"]
-        self.window, self.min_speed = p["velocity_window"], p["min_speed"]
+        self.window, self.min_speed = p["velocity_window_s"], p["min_speed"]
+        self.long_window = p["long_window_s"]
         self.palm_sign = 1.0 if p["hand"] == "right" else -1.0
         self.head = HeadPose(camera, p["head_method"])
         self.set_objects(objects)
@@ -189,7 +217,10 @@ class FeatureExtractor:
         self.positions_np = np.array(self.positions, dtype=float).reshape(-1, 3)
 
     def reset(self):
-        self._hist = deque(maxlen=self.window + 1)
+        self._hist = deque()           # (t, wrist) observed samples, the newest span >= window
+        self._long = deque()           # the same for the long window
+        self._first = None             # first wrist position since the reset
+        self._moved = 0.0
 
     def hand_state(self, gamma):
         return 0 if gamma < self.gamma_h else (1 if gamma < self.gamma_v else 2)
@@ -235,27 +266,77 @@ class FeatureExtractor:
                 c = nz / nn
                 f.gamma = math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c))
                 f.state = self.hand_state(f.gamma)
-        # hand velocity
-        hist = self._hist
+        # hand velocity and the reach so far
         if w is None:
             f.vel_reason = "wrist missing"
-            hist.clear()                      # a gap restarts the window (no stale samples)
         else:
-            hist.append((t, w))
-            if len(hist) < 2:
-                f.vel_reason = "no wrist history"
-            else:
-                t0, w0 = hist[0]
-                dt = t - t0
-                if dt <= 0:
-                    f.vel_reason = "time did not advance"
-                else:
-                    vx, vy, vz = (w[0] - w0[0]) / dt, (w[1] - w0[1]) / dt, (w[2] - w0[2]) / dt
-                    sp = math.sqrt(vx * vx + vy * vy + vz * vz)
-                    f.speed, f.velocity = sp, (vx, vy, vz)
-                    if sp < self.min_speed:
-                        f.vel_reason = "hand not moving"
-                    else:
-                        f.vel_ok = True
-                        f.beta = angles_to(w, f.velocity, self.positions, self.positions_np)
+            self._velocity(f, t, w)
+        f.moved = self._moved
         return f
+
+    def _velocity(self, f, t, w):
+        hist, long = self._hist, self._long
+        if hist and not t > hist[-1][0]:
+            f.vel_reason = "time did not advance"
+            hist.clear()
+            long.clear()
+        elif hist and t - hist[-1][0] > max(2.0 * self.window, self.long_window):
+            hist.clear()                  # a long gap: the old samples are stale
+            long.clear()
+        hist.append((t, w))
+        long.append((t, w))
+        _trim(hist, t, self.window)
+        _trim(long, t, self.long_window)
+        if self._first is None:
+            self._first = w
+        fx, fy, fz = self._first
+        d = math.sqrt((w[0] - fx) ** 2 + (w[1] - fy) ** 2 + (w[2] - fz) ** 2)
+        if d > self._moved:
+            self._moved = d
+        if len(long) >= 2:
+            t0, w0 = long[0]
+            f.displacement = (w[0] - w0[0], w[1] - w0[1], w[2] - w0[2])
+        if f.vel_reason:
+            return
+        span = t - hist[0][0]
+        if len(hist) < 2:
+            f.vel_reason = "no wrist history"
+            return
+        if span < 0.9 * self.window:
+            f.vel_reason = "window not full"
+            return
+        if span > 2.0 * self.window:
+            f.vel_reason = "wrist history gap"
+            return
+        vx, vy, vz = _slope(hist)
+        sp = math.sqrt(vx * vx + vy * vy + vz * vz)
+        f.speed, f.velocity = sp, (vx, vy, vz)
+        if sp < self.min_speed:
+            f.vel_reason = "hand not moving"
+        else:
+            f.vel_ok = True
+            f.beta = angles_to(w, f.velocity, self.positions, self.positions_np)
+
+
+def _trim(hist, t, window):
+    """Drop the oldest samples while the next one still spans `window` back from t."""
+    while len(hist) > 2 and t - hist[1][0] >= window * (1.0 - 1e-9):
+        hist.popleft()
+
+
+def _slope(hist):
+    """Least-squares velocity (m/s) of the (t, point) samples."""
+    n = len(hist)
+    if n == 2:
+        (t0, a), (t1, b) = hist
+        dt = t1 - t0
+        return (b[0] - a[0]) / dt, (b[1] - a[1]) / dt, (b[2] - a[2]) / dt
+    tm = sum(s[0] for s in hist) / n
+    sxx = sx = sy = sz = 0.0
+    for ts, p in hist:
+        d = ts - tm
+        sxx += d * d
+        sx += d * p[0]
+        sy += d * p[1]
+        sz += d * p[2]
+    return sx / sxx, sy / sxx, sz / sxx
