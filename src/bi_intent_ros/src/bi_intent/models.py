@@ -100,36 +100,44 @@ class DiscreteBN:
         missing data; complete frames are plain counts), so e.g. the hand-at-rest frames, where
         velocity is unobserved, shape P(head, hand | T) too. Frames with no used parent observed
         carry no information about the table and are skipped."""
-        modalities = parse_modalities(modalities)
         index = {o: i for i, o in enumerate(objects)}
+        coded = [(np.array([discrete_codes(f) for f in frames], dtype=np.int64).reshape(-1, 3),
+                  np.array([index[y] if y else -1 for y in labels], dtype=np.int64))
+                 for frames, labels in sequences]
+        return cls.fit_codes(name, modalities, objects, coded, alpha, feature_params, em_iterations)
+
+    @classmethod
+    def fit_codes(cls, name, modalities, objects, coded, alpha=1.0, feature_params=None, em_iterations=200):
+        """`fit` on precomputed parent codes: `coded` is a list of (codes (F, 3) ints, -1 =
+        unobserved, in MODALITIES order; labels (F,) object indices, -1 = none)."""
+        modalities = parse_modalities(modalities)
         n = len(objects)
-        shape = (n, n if "head" in modalities else 1, N_STATES if "hand" in modalities else 1,
-                 n if "velocity" in modalities else 1)
-        groups = {}
-        for frames, labels in sequences:
-            for f, y in zip(frames, labels):
-                if not y:
-                    continue
-                codes = [c if m in modalities else 0 for m, c in zip(MODALITIES, discrete_codes(f))]
-                if all(c < 0 for m, c in zip(MODALITIES, codes) if m in modalities):
-                    continue
-                key = (index[y],) + tuple(codes)
-                groups[key] = groups.get(key, 0) + 1
-        complete = np.zeros(shape)
-        partial = []
-        for key, cnt in sorted(groups.items()):
-            if min(key[1:]) >= 0:
-                complete[key] += cnt
-            else:
-                sl = (key[0],) + tuple(slice(None) if c < 0 else c for c in key[1:])
-                partial.append((sl, cnt))
+        used = np.array([m in modalities for m in MODALITIES])
+        shape = (n, n if used[0] else 1, N_STATES if used[1] else 1, n if used[2] else 1)
+        codes = np.concatenate([c for c, _ in coded]) if coded else np.zeros((0, 3), np.int64)
+        labels = np.concatenate([y for _, y in coded]) if coded else np.zeros(0, np.int64)
+        codes = np.where(used, codes, 0)
+        keep = (labels >= 0) & np.any((codes >= 0) & used, axis=1)
+        codes, labels = codes[keep], labels[keep]
+        missing = codes < 0
+        # one count array per pattern of missing parents, size 1 along the missing axes: the EM
+        # step spreads it over those axes in proportion to the current table
+        patterns = {}
+        for pat in np.unique(missing, axis=0) if len(codes) else []:
+            rows = np.all(missing == pat, axis=1)
+            sub = (1,) + tuple(1 if m else d for m, d in zip(pat, shape[1:]))
+            C = np.zeros((shape[0],) + sub[1:])
+            c = np.where(pat, 0, codes[rows])
+            np.add.at(C, (labels[rows], c[:, 0], c[:, 1], c[:, 2]), 1.0)
+            patterns[tuple(bool(m) for m in pat)] = C
+        complete = patterns.pop((False, False, False), np.zeros(shape))
         counts = complete.copy()
-        for _ in range(em_iterations if partial else 0):
+        for _ in range(em_iterations if patterns else 0):
             theta = counts + alpha                          # the table the smoothed CPT uses
             new = complete.copy()
-            for sl, cnt in partial:
-                w = theta[sl]
-                new[sl] += cnt * w / w.sum()
+            for pat, C in patterns.items():
+                axes = tuple(1 + a for a, m in enumerate(pat) if m)
+                new += C * theta / theta.sum(axis=axes, keepdims=True)
             done = np.abs(new - counts).max() < 1e-10
             counts = new
             if done:
@@ -192,6 +200,10 @@ class BoundDiscreteBN:
             marg = joint.sum(axis=tuple(a for a in (1, 2, 3) if a != ax + 1))   # (n, d)
             self.single[m] = [_normalised(marg[:, k] / total) for k in range(dims[ax])]
         self.uniform = _uniform(n)
+        # the same table dense, indexed by code + 1 (0 = unobserved), for batched filtering
+        self.dense = np.zeros((dims[0] + 1, dims[1] + 1, dims[2] + 1, n))
+        for (h, o, v), lik in self.table.items():
+            self.dense[h + 1, o + 1, v + 1] = lik
 
     def step(self, post, frame):
         """The paper's update: prior = previous posterior, times P(observed parents | T)."""

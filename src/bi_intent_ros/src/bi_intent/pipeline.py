@@ -44,13 +44,15 @@ def methods_for(modalities):
     return names
 
 
-def learn_hand_thresholds(ds, step_deg=5.0):
+def learn_hand_thresholds(ds, step_deg=5.0, features=None):
     """gamma_h, gamma_v (rad) from the train split: on a grid (gamma_h 20-85 deg, gamma_v 95-165
     deg), the pair whose hand state carries the most information about the target (mutual
-    information of state and target over the labelled frames with the hand observed)."""
+    information of state and target over the labelled frames with the hand observed).
+    `features`: optional id -> frames of the train trajectories."""
     gammas, labels = [], []
     for tr in ds.split("train"):
-        for f, y in zip(trajectory_features(ds.scene, tr), tr.target):
+        frames = features[tr.id] if features is not None else trajectory_features(ds.scene, tr)
+        for f, y in zip(frames, tr.target):
             if y and f.hand_ok:
                 gammas.append(f.gamma)
                 labels.append(y)
