@@ -69,6 +69,9 @@ def _gen_run(a):
 def _thresholds(ds, a, say):
     if not a.learn_thresholds:
         return None
+    if not a.fixed_features:
+        raise SystemExit("bi-intent: --learn-thresholds goes with --fixed-features (the fitted front "
+                         "end learns the palm thresholds itself)")
     from .pipeline import learn_hand_thresholds
     import math
     fp = learn_hand_thresholds(ds)
@@ -84,7 +87,10 @@ def _train_args(p):
                    help="bayesian_intention (default), head_baseline, hand_orientation_baseline, "
                         "hand_velocity_baseline or switching_intention")
     p.add_argument("--learn-thresholds", action="store_true",
-                   help="learn gamma_h, gamma_v from the train split instead of the defaults 50/130 deg")
+                   help="with --fixed-features: learn only gamma_h, gamma_v from the train split")
+    p.add_argument("--fixed-features", action="store_true",
+                   help="keep the documented feature constants (velocity window 0.133 s, min_speed "
+                        "0.25 m/s, palm thresholds 50/130 deg) instead of fitting them on the train split")
     p.add_argument("--force", action="store_true", help="overwrite an existing model file")
 
 
@@ -98,10 +104,23 @@ def _train_run(a):
     ds = load_dataset(a.data)
     say(f"loaded {len(ds.trajectories)} trajectories, training {a.method} on {len(ds.splits['train'])}")
     fp = _thresholds(ds, a, say)
-    model = train(ds, a.method, parse_modalities(a.modalities), feature_params=fp, progress=say)
+    try:
+        mods = parse_modalities(a.modalities)
+        model = train(ds, a.method, mods, feature_params=fp, progress=say, fixed_features=a.fixed_features)
+    except ValueError as e:
+        raise SystemExit(f"bi-intent train: {e}")
     save_model(model, a.out)
+    print(f"feature parameters ({'fixed' if a.fixed_features or fp else 'fitted on the train split'}): "
+          f"{format_feature_params(model.feature_params)}")
     print(f"wrote {a.out} ({model.name}, modalities {','.join(model.modalities)})")
     return 0
+
+
+def format_feature_params(p):
+    import math
+    return (f"velocity_window_s {p['velocity_window_s']:.4f}, min_speed {p['min_speed']:.3f} m/s, "
+            f"gamma_h {math.degrees(p['gamma_h']):.1f} deg, gamma_v {math.degrees(p['gamma_v']):.1f} deg, "
+            f"long_window_s {p['long_window_s']:.3f}")
 
 
 # ----------------------------------------------------------------------------- evaluate
@@ -114,7 +133,12 @@ def _eval_args(p):
     p.add_argument("--train-on", default=None, metavar="DATA2",
                    help="learn on this dataset's train split instead (generalisation to another scene)")
     p.add_argument("--learn-thresholds", action="store_true",
-                   help="learn gamma_h, gamma_v from the train split for every method")
+                   help="with --fixed-features: learn only gamma_h, gamma_v from the train split")
+    p.add_argument("--fixed-features", action="store_true",
+                   help="every method keeps the documented feature constants instead of fitting them")
+    p.add_argument("--methods", default=None, help="comma list of methods to run (default all)")
+    p.add_argument("--no-adapt", action="store_true",
+                   help="a fresh filter per test trajectory (no person adaptation carried over)")
     p.add_argument("--force", action="store_true", help="overwrite an existing results file / plots")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
 
@@ -131,7 +155,13 @@ def _eval_run(a):
     say(f"loaded {a.data}: {len(ds.trajectories)} trajectories")
     train_ds = load_dataset(a.train_on) if a.train_on else None
     fp = _thresholds(train_ds or ds, a, say)
-    result, runs = evaluate(ds, parse_modalities(a.modalities), progress=say, train_ds=train_ds, feature_params=fp)
+    try:
+        methods = [m.strip() for m in a.methods.split(",") if m.strip()] if a.methods else None
+        result, runs = evaluate(ds, parse_modalities(a.modalities), progress=say, train_ds=train_ds,
+                                feature_params=fp, fixed_features=a.fixed_features, methods=methods,
+                                adapt=not a.no_adapt)
+    except ValueError as e:
+        raise SystemExit(f"bi-intent evaluate: {e}")
     if a.plots:
         from .plots import write_plots
         for f in write_plots(ds, result, runs, a.plots):
@@ -139,6 +169,8 @@ def _eval_run(a):
     Path(a.json).parent.mkdir(parents=True, exist_ok=True)
     Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
     print(format_table(result))
+    for name, m in result["methods"].items():
+        print(f"{name} feature parameters: {format_feature_params(m['feature_params'])}")
     for name, why in result.get("skipped", {}).items():
         print(f"skipped {name}: {why}")
     print(f"wrote {a.json}")

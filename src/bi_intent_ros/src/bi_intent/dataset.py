@@ -293,6 +293,25 @@ def default_splits(trajectories, train_fraction=2.0 / 3.0):
     return {"train": sorted(train), "test": sorted(test)}
 
 
+FPS_TOLERANCE = 0.1     # relative: the timestamps' rate may differ this much from scene.yaml's fps
+
+
+def check_frame_rate(scene, trajectories, path):
+    """The median frame interval of the CSVs must match scene.yaml's fps (within 10 %): the
+    velocity window and the replay's timing depend on it."""
+    dts = [np.diff(tr.t) for tr in trajectories.values() if len(tr.t) > 1]
+    if not dts:
+        return
+    dt = float(np.median(np.concatenate(dts)))
+    if not dt > 0:
+        return
+    rate = 1.0 / dt
+    if abs(rate - scene.fps) > FPS_TOLERANCE * scene.fps:
+        raise DatasetError(f"{path}: field 'fps' is {scene.fps:g}, but the trajectories' timestamps "
+                           f"advance at {rate:.2f} frames per second (median interval {dt * 1000:.1f} ms); "
+                           f"fix 'fps' or the 't' columns")
+
+
 def load_dataset(root):
     """Read and validate a whole mrl-1 dataset directory."""
     root = Path(root)
@@ -307,6 +326,7 @@ def load_dataset(root):
     trajs = {}
     for f in files:
         trajs[f.stem] = parse_trajectory_csv(f.read_text(), f, names)
+    check_frame_rate(scene, trajs, root / "scene.yaml")
     spath = root / "splits.yaml"
     if spath.exists():
         try:

@@ -302,7 +302,7 @@ class FeatureExtractor:
         if len(hist) < 2:
             f.vel_reason = "no wrist history"
             return
-        if span < 0.9 * self.window:
+        if span < FULL_WINDOW * self.window:
             f.vel_reason = "window not full"
             return
         if span > 2.0 * self.window:
@@ -318,9 +318,12 @@ class FeatureExtractor:
             f.beta = angles_to(w, f.velocity, self.positions, self.positions_np)
 
 
+FULL_WINDOW = 0.9   # a window counts as full at 90 % of its span (timestamps jitter)
+
+
 def _trim(hist, t, window):
-    """Drop the oldest samples while the next one still spans `window` back from t."""
-    while len(hist) > 2 and t - hist[1][0] >= window * (1.0 - 1e-9):
+    """Drop the oldest samples while the next one still spans a full `window` back from t."""
+    while len(hist) > 2 and t - hist[1][0] >= FULL_WINDOW * window:
         hist.popleft()
 
 

@@ -42,12 +42,33 @@ def entropy_bits(p):
     return -sum(x * math.log2(x) for x in p if x > 0)
 
 
+FITTED_KEYS = ("velocity_window_s", "min_speed", "gamma_h", "gamma_v", "long_window_s")
+
+
+def check_overrides(model, params):
+    """A model whose front end was fitted learnt its tables on those feature values: running it
+    with others (a node's `filter:` overrides) would feed it features it was not trained on."""
+    if not getattr(model, "front_end", None):
+        return
+    clash = {k: v for k, v in params.items() if k in FITTED_KEYS and k in model.feature_params
+             and abs(float(v) - float(model.feature_params[k])) > 1e-9}
+    if clash:
+        got = ", ".join(f"{k}={v} (fitted {model.feature_params[k]:.4g})" for k, v in clash.items())
+        raise ValueError(f"model {model.name!r} was fitted with its own feature parameters; the "
+                         f"overrides {got} differ: drop them or retrain the model with those values "
+                         f"(bi-intent train --fixed-features)")
+
+
 class IntentFilter:
     """Recursive intent posterior. **params override the model's feature parameters
-    (gamma_h, gamma_v, velocity_window, min_speed, hand, head_method)."""
+    (gamma_h, gamma_v, velocity_window_s, min_speed, long_window_s, hand, head_method); a model
+    whose front end was fitted refuses overrides of its fitted values."""
 
-    def __init__(self, model, objects, camera=None, **params):
+    def __init__(self, model, objects, camera=None, adapt=True, **params):
+        """`adapt`: let a model that adapts to the person (continuous_intention) do so."""
+        self.adapt = bool(adapt)
         fp = dict(model.feature_params)
+        check_overrides(model, params)
         fp.update(params)
         self.model = model
         self.camera = camera
@@ -61,7 +82,12 @@ class IntentFilter:
         names = [o.name for o in objects]
         if len(set(names)) != len(names):
             raise ValueError(f"object names must be unique, got {names}")
+        old = getattr(self, "bound", None)
         self.bound = self.model.bind(objects)
+        if hasattr(self.bound, "adapt"):
+            self.bound.adapt = self.adapt
+        if old is not None and hasattr(old, "carry_to"):
+            old.carry_to(self.bound)            # new objects, same person
         self.objects = list(objects)
         self.names = names
         self.n = len(names)
@@ -72,9 +98,16 @@ class IntentFilter:
         return np.asarray(self.post, dtype=float)
 
     def reset(self):
-        """Back to the uniform prior; forgets the velocity history."""
+        """Back to the uniform prior; forgets the velocity history (not what the model has
+        learnt of the person: see reset_person)."""
         self.post = [1.0 / self.n] * self.n
         self.extractor.reset()
+
+    def reset_person(self):
+        """reset() and forget the adaptation to the person (a new person in front of the camera)."""
+        self.reset()
+        if hasattr(self.bound, "reset_person"):
+            self.bound.reset_person()
 
     def set_objects(self, objects):
         """Change the candidate objects. Each new object gets the uniform share 1/n_new; kept

@@ -7,8 +7,8 @@ Procedure (`fit_front_end`), on the train split only:
 2. The at-rest speed noise: for each candidate window, the 95th percentile of the wrist speed
    over the frames before the intent starts (the leading frames without a target); without
    such frames the min_speed grid is the absolute one only, with a warning.
-3. Candidates: windows of 1, 2, 3, 4, 6 and 8 frames (as times, at most 0.3 s, at least the
-   default's frame count when the data are slower), and min_speed the absolute grid 0.05-0.5 m/s
+3. Candidates: windows of 33, 67, 100, 133, 200 and 267 ms (1-8 frames of a 30 FPS camera),
+   each rounded to a whole number of frames at the data's rate, and min_speed the absolute grid 0.05-0.5 m/s
    plus 1, 1.5, 2, 3 and 4 times the at-rest noise of that window; the defaults are candidates
    too.
 4. Each candidate is scored by grouped K-fold cross-validation over the train trajectories
@@ -30,12 +30,12 @@ import numpy as np
 
 from .features import DEFAULT_FEATURE_PARAMS, FeatureExtractor, check_feature_params
 
-WINDOW_FRAMES = (1, 2, 3, 4, 6, 8)
-MAX_WINDOW_S = 0.3
+WINDOW_TIMES_S = (1 / 30, 2 / 30, 3 / 30, 4 / 30, 6 / 30, 8 / 30)   # the 30 FPS camera's 1-8 frames
 MIN_SPEED_GRID = (0.05, 0.1, 0.15, 0.2, 0.25, 0.35, 0.5)
 REST_MULTIPLES = (1.0, 1.5, 2.0, 3.0, 4.0)
 MIN_TRAJECTORIES = 4
 K_FOLDS = 5
+CV_EM_ITERATIONS = 40      # EM sweeps per cross-validation fit (the final fit runs to convergence)
 VELOCITY_ATTRS = ("vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved")
 
 
@@ -51,14 +51,10 @@ def frame_rate(trajectories):
     return float(1.0 / np.median(dts))
 
 
-def window_candidates(fps):
-    """Velocity windows (s) as whole frame counts at `fps`, de-duplicated."""
-    out = []
-    for k in WINDOW_FRAMES:
-        w = k / fps
-        if w <= MAX_WINDOW_S + 1e-9 or not out:
-            out.append(round(w, 6))
-    return sorted(set(out))
+def window_candidates(fps, times=WINDOW_TIMES_S):
+    """Velocity windows (s): each time of `times` as a whole number (>= 1) of frames at `fps`,
+    de-duplicated."""
+    return sorted({max(1, round(t * fps)) / fps for t in times})
 
 
 class FeatureCache:
@@ -237,11 +233,47 @@ def cv_score(fit_fn, coded, folds, k):
     return score_posteriors(posts, held)
 
 
+def learn_hand_thresholds(ds, step_deg=5.0, features=None):
+    """gamma_h, gamma_v (rad) from the train split: on a grid (gamma_h 20-85 deg, gamma_v 95-165
+    deg), the pair whose hand state carries the most information about the target (mutual
+    information of state and target over the labelled frames with the hand observed).
+    `features`: optional id -> frames of the train trajectories."""
+    gammas, labels = [], []
+    for tr in ds.split("train"):
+        frames = features[tr.id] if features is not None else _trajectory_features(ds.scene, tr)
+        for f, y in zip(frames, tr.target):
+            if y and f.hand_ok:
+                gammas.append(f.gamma)
+                labels.append(y)
+    if not gammas:
+        raise ValueError("learn_hand_thresholds: no labelled frame with the hand observed in the train split")
+    g = np.degrees(np.array(gammas))
+    names = sorted(set(labels))
+    y = np.array([names.index(x) for x in labels])
+    best = None
+    for gh in np.arange(20.0, 85.0 + 1e-9, step_deg):
+        for gv in np.arange(95.0, 165.0 + 1e-9, step_deg):
+            state = np.where(g < gh, 0, np.where(g < gv, 1, 2))
+            joint = np.zeros((3, len(names)))
+            np.add.at(joint, (state, y), 1.0)
+            joint /= joint.sum()
+            ps, py = joint.sum(axis=1, keepdims=True), joint.sum(axis=0, keepdims=True)
+            nz = joint > 0
+            mi = float((joint[nz] * np.log(joint[nz] / (ps @ py)[nz])).sum())
+            if best is None or mi > best[0] + 1e-12:
+                best = (mi, gh, gv)
+    return {"gamma_h": float(np.radians(best[1])), "gamma_v": float(np.radians(best[2]))}
+
+
+def _trajectory_features(scene, tr):
+    from .pipeline import trajectory_features
+    return trajectory_features(scene, tr)
+
+
 def fit_front_end(ds, modalities, method="bayesian_intention", progress=None, cache=None):
     """Fit the front end for the paper's network (or a baseline) on ds's train split; returns
     a FrontEndFit whose `params` go into the model file. See the module docstring."""
     from .models import DiscreteBN
-    from .pipeline import learn_hand_thresholds
     say = progress or (lambda m: None)
     trains = ds.split("train")
     defaults = dict(DEFAULT_FEATURE_PARAMS)
@@ -268,7 +300,7 @@ def fit_front_end(ds, modalities, method="bayesian_intention", progress=None, ca
     name = method
 
     def fitter(mods):
-        return lambda tr: DiscreteBN.fit_codes(name, mods, objects, tr).bind(ds.scene.objects)
+        return lambda tr: DiscreteBN.fit_codes(name, mods, objects, tr, em_iterations=CV_EM_ITERATIONS).bind(ds.scene.objects)
 
     params = dict(defaults)
     if "hand" in modalities:

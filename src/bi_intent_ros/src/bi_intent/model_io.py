@@ -6,7 +6,10 @@ from pathlib import Path
 
 import yaml
 
-from .models import MODEL_KINDS
+from .continuous import ContinuousModel
+from .models import MODEL_KINDS as _BASE_KINDS
+
+MODEL_KINDS = dict(_BASE_KINDS, **{ContinuousModel.kind: ContinuousModel})
 
 FORMAT = "bi-intent-model"
 VERSION = 1

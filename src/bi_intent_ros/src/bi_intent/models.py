@@ -76,8 +76,12 @@ def _uniform(n):
 
 # ============================================================================ the paper's BN
 
+EM_TOLERANCE = 1e-6   # counts: stop when no expected count moves by more than this
+
+
 class DiscreteBN:
     kind = "discrete_bn"
+    front_end = None        # how the feature parameters were fitted (a dict), if they were
 
     def __init__(self, name, modalities, objects, counts, alpha=1.0, feature_params=None):
         self.name = name
@@ -138,7 +142,7 @@ class DiscreteBN:
             for pat, C in patterns.items():
                 axes = tuple(1 + a for a, m in enumerate(pat) if m)
                 new += C * theta / theta.sum(axis=axes, keepdims=True)
-            done = np.abs(new - counts).max() < 1e-10
+            done = np.abs(new - counts).max() < EM_TOLERANCE
             counts = new
             if done:
                 break
@@ -149,12 +153,15 @@ class DiscreteBN:
                 "objects": list(self.objects), "alpha": self.alpha,
                 "feature_params": dict(self.feature_params),
                 "counts_shape": list(self.counts.shape),
-                "counts": [float(v) for v in self.counts.ravel()]}
+                "counts": [float(v) for v in self.counts.ravel()],
+                **({"front_end": self.front_end} if self.front_end else {})}
 
     @classmethod
     def from_dict(cls, d):
         counts = np.array(d["counts"], dtype=float).reshape([int(s) for s in d["counts_shape"]])
-        return cls(d["name"], d["modalities"], d["objects"], counts, d["alpha"], d["feature_params"])
+        model = cls(d["name"], d["modalities"], d["objects"], counts, d["alpha"], d["feature_params"])
+        model.front_end = d.get("front_end")
+        return model
 
     def bind(self, objects):
         return BoundDiscreteBN(self, objects)
@@ -255,6 +262,7 @@ def _log_ratio(pos, neg, smooth=1.0):
 
 
 class SwitchingModel:
+    front_end = None
     """Ours (see the module docstring). Per object i, the log-likelihood of the frame is
       w_head * LR_head[bin theta_i] + w_hand * log P(state | affordance_i, motion)
       + w_velocity * LR_vel[speed band][bin beta_i]
@@ -406,14 +414,17 @@ class SwitchingModel:
                 "vel_lr": [[float(v) for v in row] for row in self.vel_lr],
                 "hand_lp": {a: [[float(v) for v in row] for row in self.hand_lp[a]] for a in AFFORDANCES},
                 "weights": dict(self.weights), "epsilon": self.epsilon,
-                "feature_params": dict(self.feature_params)}
+                "feature_params": dict(self.feature_params),
+                **({"front_end": self.front_end} if self.front_end else {})}
 
     @classmethod
     def from_dict(cls, d):
         if int(d["angle_bins"]) != ANGLE_BINS or [float(x) for x in d["speed_edges"]] != list(SPEED_EDGES):
             raise ValueError(f"fields 'angle_bins', 'speed_edges': this library uses {ANGLE_BINS}, {list(SPEED_EDGES)}")
-        return cls(d["name"], d["modalities"], d["head_lr"], d["vel_lr"], d["hand_lp"],
-                   d["weights"], d["epsilon"], d["feature_params"])
+        model = cls(d["name"], d["modalities"], d["head_lr"], d["vel_lr"], d["hand_lp"],
+                    d["weights"], d["epsilon"], d["feature_params"])
+        model.front_end = d.get("front_end")
+        return model
 
     def bind(self, objects):
         return BoundSwitching(self, objects)

@@ -8,6 +8,9 @@ from .dataset import KEYPOINT_NAMES
 from .features import FeatureExtractor, DEFAULT_FEATURE_PARAMS
 from .filter import IntentFilter
 from .metrics import early_fraction, score
+from .continuous import METHOD as CONTINUOUS, WINDOW_TIMES_S as CONTINUOUS_WINDOWS, fit_continuous
+from .frontend import (MIN_TRAJECTORIES, FeatureCache, fit_front_end, frame_rate, grouped_folds,
+                       learn_hand_thresholds, window_candidates)  # noqa: F401 (learn_hand_thresholds: API)
 from .models import METHODS, MODALITIES, OWN_METHOD, DiscreteBN, SwitchingModel, parse_modalities
 
 
@@ -41,65 +44,85 @@ def methods_for(modalities):
         elif set(need) <= mods:
             names[name] = need
     names[OWN_METHOD] = tuple(m for m in MODALITIES if m in mods)
+    names[CONTINUOUS] = tuple(m for m in MODALITIES if m in mods)
     return names
 
 
-def learn_hand_thresholds(ds, step_deg=5.0, features=None):
-    """gamma_h, gamma_v (rad) from the train split: on a grid (gamma_h 20-85 deg, gamma_v 95-165
-    deg), the pair whose hand state carries the most information about the target (mutual
-    information of state and target over the labelled frames with the hand observed).
-    `features`: optional id -> frames of the train trajectories."""
-    gammas, labels = [], []
-    for tr in ds.split("train"):
-        frames = features[tr.id] if features is not None else trajectory_features(ds.scene, tr)
-        for f, y in zip(frames, tr.target):
-            if y and f.hand_ok:
-                gammas.append(f.gamma)
-                labels.append(y)
-    if not gammas:
-        raise ValueError("learn_hand_thresholds: no labelled frame with the hand observed in the train split")
-    g = np.degrees(np.array(gammas))
-    names = sorted(set(labels))
-    y = np.array([names.index(x) for x in labels])
-    best = None
-    for gh in np.arange(20.0, 85.0 + 1e-9, step_deg):
-        for gv in np.arange(95.0, 165.0 + 1e-9, step_deg):
-            state = np.where(g < gh, 0, np.where(g < gv, 1, 2))
-            joint = np.zeros((3, len(names)))
-            np.add.at(joint, (state, y), 1.0)
-            joint /= joint.sum()
-            ps, py = joint.sum(axis=1, keepdims=True), joint.sum(axis=0, keepdims=True)
-            nz = joint > 0
-            mi = float((joint[nz] * np.log(joint[nz] / (ps @ py)[nz])).sum())
-            if best is None or mi > best[0] + 1e-12:
-                best = (mi, gh, gv)
-    return {"gamma_h": float(np.radians(best[1])), "gamma_v": float(np.radians(best[2]))}
+ALL_METHODS = tuple(METHODS) + (OWN_METHOD, CONTINUOUS)
 
 
 def train(ds, method="bayesian_intention", modalities=MODALITIES, feature_params=None, progress=None,
-          features=None):
-    """Fit one method on the train split. `features`: optional cache id -> frames."""
+          features=None, fixed_features=False, cache=None):
+    """Fit one method on the train split. The feature front end: `feature_params` when given
+    (kept as they are), the defaults with `fixed_features`, else fitted on the train split
+    (frontend.fit_front_end; for continuous_intention its own cross-validation). `features`:
+    optional cache id -> frames (with the feature_params given); `cache`: a FeatureCache of
+    the train trajectories to reuse."""
     modalities = parse_modalities(modalities)
-    fp = dict(DEFAULT_FEATURE_PARAMS, **(feature_params or {}))
-    seqs = []
-    for tr in ds.split("train"):
-        frames = features[tr.id] if features is not None else trajectory_features(ds.scene, tr, fp)
-        seqs.append((frames, tr.target))
-    if method == OWN_METHOD:
-        return SwitchingModel.fit(ds.scene.objects, seqs, modalities, fp, progress=progress)
-    mods = METHODS.get(method)
-    if mods is None:
-        raise ValueError(f"unknown method {method!r}; known: {', '.join(list(METHODS) + [OWN_METHOD])}")
+    if method not in ALL_METHODS:
+        raise ValueError(f"unknown method {method!r}; known: {', '.join(ALL_METHODS)}")
+    mods = METHODS.get(method, modalities)
     if method == "bayesian_intention":
         mods = modalities
-    elif not set(mods) <= set(modalities):
+    elif method in METHODS and not set(mods) <= set(modalities):
         raise ValueError(f"method {method} needs modalities {mods}, restricted to {modalities}")
-    return DiscreteBN.fit(method, mods, [o.name for o in ds.scene.objects], seqs, feature_params=fp)
+    say = progress or (lambda m: None)
+    trains = ds.split("train")
+    fit_features = feature_params is None and not fixed_features
+    if fit_features and cache is None:
+        cache = FeatureCache(ds.scene, trains)
+    if method == CONTINUOUS:
+        return _train_continuous(ds, mods, feature_params, fixed_features, cache, say)
+    front = None
+    if fit_features:
+        front = fit_front_end(ds, mods, method, progress=say, cache=cache)
+        fp = front.params
+    else:
+        fp = dict(DEFAULT_FEATURE_PARAMS, **(feature_params or {}))
+    if fit_features:
+        seqs = [(cache.frames(tr.id, fp), tr.target) for tr in trains]
+    else:
+        seqs = [(features[tr.id] if features is not None else trajectory_features(ds.scene, tr, fp), tr.target)
+                for tr in trains]
+    if method == OWN_METHOD:
+        model = SwitchingModel.fit(ds.scene.objects, seqs, mods, fp, progress=say)
+    else:
+        model = DiscreteBN.fit(method, mods, [o.name for o in ds.scene.objects], seqs, feature_params=fp)
+    model.front_end = front.summary() if front is not None else None
+    return model
 
 
-def run(model, scene, traj):
-    """Replay a trajectory through IntentFilter: predictions, probabilities, per-update us."""
-    filt = IntentFilter(model, scene.objects, scene.camera)
+def _train_continuous(ds, mods, feature_params, fixed_features, cache, say):
+    trains = ds.split("train")
+    ids = [tr.id for tr in trains]
+    base = dict(DEFAULT_FEATURE_PARAMS, **(feature_params or {}))
+    if cache is None:
+        cache = FeatureCache(ds.scene, trains, base)
+    fold_of, k, grouping = grouped_folds(ids, getattr(ds, "people", None))
+    fps = frame_rate(trains)
+    if feature_params is not None or fixed_features or fps is None or len(ids) < MIN_TRAJECTORIES:
+        if feature_params is None and not fixed_features:
+            say(f"{CONTINUOUS}: velocity window not fitted ({len(ids)} train trajectories, at least "
+                f"{MIN_TRAJECTORIES} needed); using {base['velocity_window_s']:.4f} s")
+        windows = [base["velocity_window_s"]]
+    else:
+        windows = window_candidates(fps, CONTINUOUS_WINDOWS)
+    if len(ids) < 2:
+        raise ValueError(f"{CONTINUOUS}: the train split has {len(ids)} trajectory; at least 2 are needed")
+    k = max(k, 2)
+    model, report = fit_continuous(ds.scene, cache, ids, {i: ds.trajectories[i].target for i in ids},
+                                   mods, [fold_of[i] for i in ids], k, windows, base, progress=say)
+    report.update({"grouping": grouping, "folds": k})
+    return model
+
+
+def run(model, scene, traj, filt=None):
+    """Replay a trajectory through IntentFilter: predictions, probabilities, per-update us.
+    `filt`: a filter to reuse (its posterior is reset; a model's person adaptation is kept)."""
+    if filt is None:
+        filt = IntentFilter(model, scene.objects, scene.camera)
+    else:
+        filt.reset()
     pts = base_points(scene, traj)
     preds, probs, lat = [], [], []
     clock = time.perf_counter
@@ -120,28 +143,44 @@ def run_memoryless(model, scene, frames):
     return [names[int(np.argmax(bound.step(uni, f)))] for f in frames]
 
 
-def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_params=None):
+def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_params=None,
+             fixed_features=False, methods=None, adapt=True):
     """Train every method on the train split, score on the test split (Table I). With
     `train_ds`, the methods learn on that dataset's train split instead (another scene: a
     method that cannot run on the test scene's objects is listed under 'skipped').
-    `feature_params` (e.g. learned thresholds) apply to every method."""
+    `feature_params` apply to every method as given; otherwise each method's front end is
+    fitted on the train split (the defaults with `fixed_features`). `methods`: a subset of the
+    names to run. `adapt`: the test trajectories are replayed in order through one filter per
+    method, so a model that adapts to the person (continuous_intention) carries what it learnt
+    from one reach to the next (False: a fresh filter per trajectory)."""
     modalities = parse_modalities(modalities)
     say = progress or (lambda msg: None)
     train_ds = train_ds or ds
     labels = [o.name for o in ds.scene.objects]
     say(f"features of {len(train_ds.splits['train'])} train trajectories")
-    fp = dict(DEFAULT_FEATURE_PARAMS, **(feature_params or {}))
-    cache = {tr.id: trajectory_features(train_ds.scene, tr, fp) for tr in train_ds.split("train")}
-    test_cache = {tr.id: trajectory_features(ds.scene, tr, fp) for tr in ds.split("test")}
+    fixed = dict(DEFAULT_FEATURE_PARAMS, **(feature_params or {}))
+    fit = feature_params is None and not fixed_features
+    cache = FeatureCache(train_ds.scene, train_ds.split("train"), fixed)
+    test_cache = FeatureCache(ds.scene, ds.split("test"), fixed)
     result = {"dataset": str(ds.root), "trained_on": str(train_ds.root), "modalities": list(modalities),
               "labels": labels, "train": list(train_ds.splits["train"]), "test": list(ds.splits["test"]),
-              "feature_params": fp, "methods": {}, "confusion": {}, "skipped": {}}
+              "feature_params": fixed, "front_end": "fitted on the train split" if fit else "fixed",
+              "methods": {}, "confusion": {}, "skipped": {}}
     runs = {}
-    for name, mods in methods_for(modalities).items():
+    todo = methods_for(modalities)
+    if methods is not None:
+        unknown = [m for m in methods if m not in todo]
+        if unknown:
+            raise ValueError(f"methods {', '.join(unknown)} not available for modalities "
+                             f"{','.join(modalities)}; choose from {', '.join(todo)}")
+        todo = {m: todo[m] for m in methods}
+    for name, mods in todo.items():
         say(f"training {name} ({','.join(mods)})")
-        model = train(train_ds, name, mods, feature_params=fp, progress=say, features=cache)
+        model = train(train_ds, name, mods, feature_params=feature_params, progress=say,
+                      fixed_features=fixed_features, cache=cache,
+                      features={i: cache.frames(i) for i in cache.ids} if not fit else None)
         try:
-            model.bind(ds.scene.objects)
+            filt = IntentFilter(model, ds.scene.objects, ds.scene.camera, adapt=adapt)
         except ValueError as e:
             say(f"skipping {name}: {e}")
             result["skipped"][name] = str(e)
@@ -149,12 +188,12 @@ def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_pa
         y_true, y_pred, lats, early, y_mem = [], [], [], [], []
         tests = ds.split("test")
         for i, tr in enumerate(tests):
-            preds, probs, lat = run(model, ds.scene, tr)
+            preds, probs, lat = run(model, ds.scene, tr, filt if adapt else None)
             y_true += tr.target
             y_pred += preds
             lats += lat
             early.append(early_fraction(tr.target, preds))
-            y_mem += run_memoryless(model, ds.scene, test_cache[tr.id])
+            y_mem += run_memoryless(model, ds.scene, test_cache.frames(tr.id, model.feature_params))
             runs.setdefault(name, {})[tr.id] = probs
         say(f"scored {name} on {len(tests)} test trajectories")
         s = score(y_true, y_pred, labels)
@@ -166,7 +205,12 @@ def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_pa
             "early_fraction_median": float(np.median(early)),
             # diagnostic, not Table I: each frame's likelihood alone (no recursion)
             "per_frame_accuracy": sm["accuracy"], "per_frame_f1": sm["f1"],
+            "feature_params": dict(model.feature_params),
         }
+        if getattr(model, "front_end", None):
+            result["methods"][name]["front_end"] = model.front_end
+        if name == "bayesian_intention":
+            result["feature_params"] = dict(model.feature_params)
         if name == OWN_METHOD:
             result["methods"][name]["epsilon"] = model.epsilon
             result["methods"][name]["weights"] = model.weights

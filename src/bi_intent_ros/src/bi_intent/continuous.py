@@ -1,0 +1,485 @@
+"""continuous_intention (ours, issue 12): continuous, object-agnostic evidence fused by a sticky
+HMM over the target, every setting fitted on the train split, with bounded unsupervised
+adaptation to the person in front of the camera.
+
+Per frame and object i, with g_i = object i + the person's grasp offset (where their wrist comes
+to rest when they take an object, fitted on the train reaches), a feature vector x_i made of
+piecewise-linear ("hat") bases of
+  - the distance |g_i - w| (log scale), alone and times how far the hand has moved since the
+    trajectory began (a hand that has not left its start is not at its target);
+  - the distance beyond the closest object's;
+  - cos beta_i (velocity against the direction to g_i) times the speed in units of the at-rest
+    speed noise (von Mises-like: the concentration grows with the speed);
+  - the approach rate (velocity toward g_i over the distance, 1/s), once the hand moves;
+  - the displacement over the last `long_window_s`: its cosine to g_i and the fraction of the
+    distance to g_i it covered (the reach so far);
+  - the head angle theta_i; the hand state with the affordance of object i.
+Nothing is indexed by object identity: any number of objects, objects never seen in training.
+The score s_i = w . x_i is a conditional logit (softmax over the objects) fitted by L-BFGS on the
+labelled train frames (L2 penalty). The posterior is an HMM filter with a sticky transition:
+    post_t ~ ((1 - eps) post_{t-1} + eps / n) * exp(lam * s_t),
+so an intent switch is followed; lam (tempering for frame-to-frame correlated evidence), eps and
+the velocity window are chosen by grouped cross-validation on the train split (held-out
+per-frame accuracy, ties by the mean log-probability of the true target).
+
+Adaptation (on by default, `adapt=False` turns it off): when the hand comes to rest after a
+reach at an object the filter is confident about (posterior >= ADAPT_CONFIDENCE), the person's
+grasp offset moves toward the observed rest point, and their speed scale toward the ratio of
+their peak speed to the train people's; both are bounded (ADAPT_MAX_OFFSET_M, ADAPT_SPEED_RANGE)
+so they cannot run away, and need no labels.
+"""
+import math
+
+import numpy as np
+
+from .dataset import AFFORDANCES
+from .features import check_feature_params
+from .models import MODALITIES, parse_modalities
+
+METHOD = "continuous_intention"
+
+DIST_KNOTS = np.log((0.02, 0.04, 0.08, 0.16, 0.32, 0.64))     # log m
+REL_KNOTS = (0.0, 0.02, 0.05, 0.1, 0.2, 0.4)                   # m beyond the closest object
+SPEED_KNOTS = (0.0, 0.5, 1.0, 2.0, 4.0, 8.0)                   # x at-rest speed noise
+RATE_KNOTS = (-4.0, -1.0, 0.0, 1.0, 2.0, 4.0, 8.0)             # 1/s
+DISP_KNOTS = (0.0, 0.02, 0.05, 0.1, 0.2)                       # m over the long window
+PROGRESS_KNOTS = (-1.0, -0.25, 0.0, 0.25, 0.5, 1.0, 2.0)       # fraction of the distance
+HEAD_KNOTS = np.radians((0.0, 5.0, 10.0, 20.0, 40.0, 80.0, 180.0))
+MOVED_SCALE_M = 0.1          # the hand counts as having left its start at 10 cm
+REL_ANGLE_KNOTS = np.radians((0.0, 3.0, 7.0, 15.0, 30.0, 60.0, 180.0))   # beyond the closest object's
+BLOCKS = (("dist", 6), ("dist_moved", 6), ("rel", 6), ("cos_speed", 6), ("rel_beta", 7), ("rel_beta_fast", 7),
+          ("rate", 7), ("cos_long", 5), ("progress", 7), ("head", 7), ("rel_theta", 7),
+          ("hand", 3 * len(AFFORDANCES) * 2))
+BLOCK_MODALITY = {"head": "head", "hand": "hand"}               # the rest need the wrist
+N_FEATURES = sum(k for _, k in BLOCKS)
+LAMBDAS = (0.3, 1.0, 3.0, 10.0)
+EPSILONS = (1e-4, 1e-3, 0.01, 0.05, 0.2, 0.5, 1.0)   # 1.0: no memory
+L2 = 1.0
+MAX_TRAIN_FRAMES = 8000
+MAX_ALTERNATIVES = 16
+ADAPT_CONFIDENCE = 0.7
+ADAPT_RATE = 0.3
+ADAPT_MAX_OFFSET_M = 0.08
+ADAPT_SPEED_RANGE = (0.6, 1.6)
+REST_TIME_S = 0.25
+WINDOW_TIMES_S = (2 / 30, 4 / 30, 8 / 30)      # velocity windows tried by the cross-validation
+
+
+def hat(x, knots):
+    """Piecewise-linear basis: (..., K) weights of x on the knots (clamped at the ends)."""
+    knots = np.asarray(knots, float)
+    x = np.clip(np.asarray(x, float), knots[0], knots[-1])
+    j = np.clip(np.searchsorted(knots, x, side="right") - 1, 0, len(knots) - 2)
+    lo, hi = knots[j], knots[j + 1]
+    a = (x - lo) / (hi - lo)
+    out = np.zeros(x.shape + (len(knots),))
+    np.put_along_axis(out, j[..., None], (1.0 - a)[..., None], axis=-1)
+    np.put_along_axis(out, (j + 1)[..., None], a[..., None], axis=-1)
+    return out
+
+
+class FrameArrays:
+    """The inputs of the design matrix for F frames, as arrays (nan / -1 where unobserved)."""
+
+    def __init__(self, frames):
+        F = len(frames)
+        self.wrist = np.full((F, 3), np.nan)
+        self.velocity = np.full((F, 3), np.nan)
+        self.displacement = np.full((F, 3), np.nan)
+        self.moved = np.zeros(F)
+        self.state = np.full(F, -1, np.int64)
+        self.theta = [None] * F
+        self.t = np.zeros(F)
+        for k, f in enumerate(frames):
+            self.t[k] = f.t
+            if f.wrist is not None:
+                self.wrist[k] = f.wrist
+            if f.velocity is not None:
+                self.velocity[k] = f.velocity
+            if f.displacement is not None:
+                self.displacement[k] = f.displacement
+            self.moved[k] = f.moved
+            if f.hand_ok:
+                self.state[k] = f.state
+            if f.head_ok:
+                self.theta[k] = f.theta
+
+
+HAND_KNOTS = tuple(float(k) for k in range(3 * len(AFFORDANCES) * 2))   # one-hot as a hat basis
+KNOTS = {"dist": DIST_KNOTS, "dist_moved": DIST_KNOTS, "rel": REL_KNOTS, "cos_speed": SPEED_KNOTS,
+         "rel_beta": REL_ANGLE_KNOTS, "rel_beta_fast": REL_ANGLE_KNOTS, "rate": RATE_KNOTS,
+         "cos_long": DISP_KNOTS, "progress": PROGRESS_KNOTS, "head": HEAD_KNOTS,
+         "rel_theta": REL_ANGLE_KNOTS, "hand": HAND_KNOTS}
+COLUMNS = {}
+_c = 0
+for _name, _k in BLOCKS:
+    assert len(KNOTS[_name]) == _k
+    COLUMNS[_name] = slice(_c, _c + _k)
+    _c += _k
+
+
+def block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale=1.0):
+    """Each block's scalar input and multiplier: {block: (x (F, n), m (F, n))}; the block's
+    features are hat(x, KNOTS[block]) * m, so its score is m * interp(x, knots, weights)."""
+    F, n = len(arr.t), len(goals)
+    out = {}
+    one = np.ones((F, n))
+    delta = goals[None, :, :] - arr.wrist[:, None, :]          # (F, n, 3)
+    d = np.linalg.norm(delta, axis=2)
+    okw = np.isfinite(d[:, :1]) & ("velocity" in modalities)    # (F, 1)
+    dd = np.where(okw, np.maximum(np.nan_to_num(d, nan=1.0), 1e-3), 1.0)
+    u = np.nan_to_num(delta) / dd[..., None]
+    out["dist"] = (np.log(dd), one * okw)
+    out["dist_moved"] = (np.log(dd), okw * np.clip(arr.moved / MOVED_SCALE_M, 0.0, 1.0)[:, None])
+    out["rel"] = (dd - dd.min(axis=1, keepdims=True), one * okw)
+    v = arr.velocity
+    okv = okw & np.isfinite(v[:, :1])
+    v = np.nan_to_num(v)
+    sp = np.linalg.norm(v, axis=1)
+    rel_speed = (sp / speed_ref)[:, None]
+    along = np.einsum("fnk,fk->fn", u, v)
+    cos = along / np.maximum(sp, 1e-9)[:, None]
+    out["cos_speed"] = (np.broadcast_to(rel_speed, (F, n)), cos * okv)
+    beta = np.arccos(np.clip(cos, -1.0, 1.0))
+    rb = beta - beta.min(axis=1, keepdims=True)
+    out["rel_beta"] = (rb, okv * np.clip(rel_speed - 1.0, 0.0, 1.0))
+    out["rel_beta_fast"] = (rb, okv * np.clip(rel_speed / 4.0 - 1.0, 0.0, 1.0))
+    out["rate"] = (along / np.maximum(dd, 0.03) / speed_scale, okv * np.clip(rel_speed - 1.0, 0.0, 1.0))
+    D = arr.displacement
+    okd = okw & np.isfinite(D[:, :1])
+    D = np.nan_to_num(D)
+    dn = np.linalg.norm(D, axis=1)
+    al = np.einsum("fnk,fk->fn", u, D)
+    out["cos_long"] = (np.broadcast_to(dn[:, None], (F, n)), okd * al / np.maximum(dn, 1e-9)[:, None])
+    out["progress"] = (al / np.maximum(dd, 0.03) / speed_scale, okd * np.clip(dn / 0.03, 0.0, 1.0)[:, None])
+    if "head" in modalities:
+        th = np.zeros((F, n))
+        okh = np.zeros((F, 1))
+        for k, t in enumerate(arr.theta):
+            if t is not None:
+                th[k] = t
+                okh[k] = 1.0
+        out["head"] = (th, one * okh)
+        out["rel_theta"] = (th - th.min(axis=1, keepdims=True), one * okh)
+    if "hand" in modalities:
+        oks = (arr.state >= 0)[:, None]
+        moving = (np.isfinite(arr.velocity[:, 0]) & (sp > speed_ref))[:, None]
+        cat = (np.maximum(arr.state, 0)[:, None] * len(AFFORDANCES) + aff_idx[None, :]) * 2 + moving
+        out["hand"] = (cat.astype(float), one * oks)
+    return out
+
+
+def design(arr, goals, aff_idx, speed_ref, modalities, speed_scale=1.0):
+    """Features (F, n, N_FEATURES) of F frames for n objects with goal points (n, 3)."""
+    F, n = len(arr.t), len(goals)
+    X = np.zeros((F, n, N_FEATURES))
+    for name, (x, m) in block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale).items():
+        X[:, :, COLUMNS[name]] = hat(x, KNOTS[name]) * m[..., None]
+    return X
+
+
+def block_scores(arr, goals, aff_idx, speed_ref, modalities, weights, speed_scale=1.0):
+    """design(...) @ weights without building the features: (F, n) scores."""
+    S = 0.0
+    for name, (x, m) in block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale).items():
+        S = S + m * np.interp(x, KNOTS[name], weights[COLUMNS[name]])
+    return S
+
+
+def _softmax_rows(S):
+    S = S - S.max(axis=-1, keepdims=True)
+    E = np.exp(S)
+    return E / E.sum(axis=-1, keepdims=True)
+
+
+def fit_logit(X, y, l2=L2):
+    """Conditional logit: w maximising sum log softmax(X w)[y] - l2/2 |w|^2 (L-BFGS)."""
+    from scipy.optimize import minimize
+    N = len(y)
+    rows = np.arange(N)
+
+    def f(w):
+        S = X @ w
+        m = S.max(axis=1, keepdims=True)
+        E = np.exp(S - m)
+        Z = E.sum(axis=1)
+        P = E / Z[:, None]
+        nll = -(S[rows, y] - m[:, 0] - np.log(Z)).sum() + 0.5 * l2 * w @ w
+        G = np.einsum("fn,fnk->k", P, X) - X[rows, y].sum(axis=0) + l2 * w
+        return nll, G
+
+    res = minimize(f, np.zeros(X.shape[2]), jac=True, method="L-BFGS-B", options={"maxiter": 300})
+    return res.x
+
+
+def grasp_offset(frames_by_traj, labels_by_traj, positions):
+    """Median, over train trajectories that end at rest, of (last wrist - its target): where
+    the person's wrist stops relative to an object's position (None when no such reach)."""
+    offs = []
+    for frames, labels in zip(frames_by_traj, labels_by_traj):
+        for f, y in zip(reversed(frames), reversed(labels)):
+            if f.wrist is not None and y:
+                offs.append(np.asarray(f.wrist) - positions[y])
+                break
+    if not offs:
+        return None
+    return np.median(np.array(offs), axis=0)
+
+
+def peak_speeds(frames_by_traj):
+    out = [max((f.speed for f in fr if f.velocity is not None), default=math.nan) for fr in frames_by_traj]
+    out = [s for s in out if math.isfinite(s)]
+    return float(np.median(out)) if out else math.nan
+
+
+class ContinuousModel:
+    kind = "continuous"
+
+    def __init__(self, name, modalities, weights, offset, lam, eps, speed_ref, peak_speed,
+                 feature_params=None, front_end=None):
+        self.name = name
+        self.modalities = parse_modalities(modalities)
+        self.weights = np.asarray(weights, float).reshape(N_FEATURES)
+        self.offset = np.asarray(offset, float).reshape(3)
+        self.lam, self.eps = float(lam), float(eps)
+        self.speed_ref, self.peak_speed = float(speed_ref), float(peak_speed)
+        bad = [k for k, v in (("weights", self.weights), ("offset", self.offset)) if not np.all(np.isfinite(v))]
+        if bad or not (self.lam > 0 and 0 <= self.eps <= 1 and self.speed_ref > 0):
+            raise ValueError(f"continuous model: non-finite {', '.join(bad)} or lam {self.lam}, eps {self.eps}, "
+                             f"speed_ref {self.speed_ref} out of range (need lam > 0, 0 <= eps <= 1, speed_ref > 0)")
+        self.feature_params = check_feature_params(feature_params or {})
+        self.front_end = front_end
+
+    def to_dict(self):
+        d = {"kind": self.kind, "name": self.name, "modalities": list(self.modalities),
+             "n_features": N_FEATURES, "weights": [float(v) for v in self.weights],
+             "offset": [float(v) for v in self.offset], "lam": self.lam, "eps": self.eps,
+             "speed_ref": self.speed_ref, "peak_speed": self.peak_speed,
+             "feature_params": dict(self.feature_params)}
+        if self.front_end:
+            d["front_end"] = self.front_end
+        return d
+
+    @classmethod
+    def from_dict(cls, d):
+        if int(d["n_features"]) != N_FEATURES:
+            raise ValueError(f"field 'n_features' is {d['n_features']}, this library's features are {N_FEATURES}")
+        return cls(d["name"], d["modalities"], d["weights"], d["offset"], d["lam"], d["eps"],
+                   d["speed_ref"], d.get("peak_speed", math.nan), d["feature_params"], d.get("front_end"))
+
+    def bind(self, objects, adapt=True):
+        return BoundContinuous(self, objects, adapt)
+
+
+class BoundContinuous:
+    """ContinuousModel on a scene's objects, with the person adaptation state."""
+
+    def __init__(self, model, objects, adapt=True):
+        self.model = model
+        self.modalities = model.modalities
+        self.n = len(objects)
+        self.positions = np.array([o.position for o in objects], float).reshape(-1, 3)
+        self.aff_idx = np.array([AFFORDANCES.index(o.affordance) for o in objects])
+        self.adapt = adapt
+        self.reset_person()
+
+    def reset_person(self):
+        """Forget the adaptation: back to the train people's grasp offset and speed."""
+        self.offset = self.model.offset.copy()
+        self.speed_scale = 1.0
+        self._rest_since = None
+        self._adapted_this_rest = False
+        self._peak = 0.0
+        self.adaptations = 0
+
+    def carry_to(self, other):
+        """Hand the person adaptation over to a binding of the same model to other objects."""
+        other.adapt, other.offset, other.speed_scale = self.adapt, self.offset.copy(), self.speed_scale
+        other.adaptations = self.adaptations
+
+    def scores(self, frames):
+        arr = FrameArrays(frames)
+        return block_scores(arr, self.positions + self.offset, self.aff_idx, self.model.speed_ref,
+                            self.modalities, self.model.weights, self.speed_scale)
+
+    def step(self, post, frame):
+        m = self.model
+        s = self.scores([frame])[0] * m.lam
+        prior = (1.0 - m.eps) * np.asarray(post, float) + m.eps / self.n
+        q = prior * np.exp(s - s.max())
+        z = q.sum()
+        out = q / z if z > 0 else np.full(self.n, 1.0 / self.n)
+        if self.adapt:
+            self._observe(frame, out)
+        return out
+
+    def modality_likelihoods(self, frame):
+        s = self.scores([frame])[0] * self.model.lam
+        e = np.exp(s - s.max())
+        lik = e / e.sum()
+        return {mod: lik for mod in self.modalities}
+
+    def _observe(self, f, post):
+        """Adaptation at the end of a reach (see the module docstring)."""
+        if f.velocity is None or f.wrist is None:
+            return
+        m = self.model
+        if f.speed > self._peak:
+            self._peak = f.speed
+        if f.speed >= m.speed_ref or f.moved < MOVED_SCALE_M:
+            self._rest_since, self._adapted_this_rest = None, False
+            return
+        if self._rest_since is None:
+            self._rest_since = f.t
+        if self._adapted_this_rest or f.t - self._rest_since < REST_TIME_S:
+            return
+        k = int(np.argmax(post))
+        if post[k] < ADAPT_CONFIDENCE:
+            return
+        self._adapted_this_rest = True
+        target = self.offset + ADAPT_RATE * (np.asarray(f.wrist) - self.positions[k] - self.offset)
+        shift = target - m.offset
+        norm = float(np.linalg.norm(shift))
+        if norm > ADAPT_MAX_OFFSET_M:
+            shift *= ADAPT_MAX_OFFSET_M / norm
+        self.offset = m.offset + shift
+        if math.isfinite(m.peak_speed) and m.peak_speed > 0 and self._peak > m.speed_ref:
+            ratio = self._peak / m.peak_speed
+            s = (1.0 - ADAPT_RATE) * self.speed_scale + ADAPT_RATE * ratio
+            self.speed_scale = float(np.clip(s, *ADAPT_SPEED_RANGE))
+        self._peak = 0.0
+        self.adaptations += 1
+
+
+# ----------------------------------------------------------------------------- fitting
+
+def _training_set(Xs, ys, rng):
+    """Stack the labelled frames of every trajectory, at most MAX_TRAIN_FRAMES of them and at
+    most MAX_ALTERNATIVES objects per frame (the target and a uniform sample of the others)."""
+    Xl, yl = [], []
+    for X, y in zip(Xs, ys):
+        m = y >= 0
+        Xl.append(X[m])
+        yl.append(y[m])
+    X = np.concatenate(Xl)
+    y = np.concatenate(yl)
+    if len(y) > MAX_TRAIN_FRAMES:
+        pick = rng.choice(len(y), MAX_TRAIN_FRAMES, replace=False)
+        X, y = X[pick], y[pick]
+    n = X.shape[1]
+    if n > MAX_ALTERNATIVES:
+        Xa = np.empty((len(y), MAX_ALTERNATIVES, X.shape[2]))
+        for r in range(len(y)):
+            others = rng.choice(np.delete(np.arange(n), y[r]), MAX_ALTERNATIVES - 1, replace=False)
+            Xa[r, 0] = X[r, y[r]]
+            Xa[r, 1:] = X[r, others]
+        X, y = Xa, np.zeros(len(y), np.int64)
+    return X, y
+
+
+def filter_scores(S, lam, eps):
+    """Batched HMM filter: S list of (F, n) scores -> list of (F, n) posteriors."""
+    out = []
+    if not S:
+        return out
+    n = S[0].shape[1]
+    B, F = len(S), max(len(s) for s in S)
+    L = np.zeros((B, F, n))
+    for b, s in enumerate(S):
+        L[b, :len(s)] = s
+    L = np.exp(lam * (L - L.max(axis=2, keepdims=True)))
+    post = np.full((B, n), 1.0 / n)
+    hist = np.empty((B, F, n))
+    for k in range(F):
+        q = ((1.0 - eps) * post + eps / n) * L[:, k]
+        post = q / q.sum(axis=1, keepdims=True)
+        hist[:, k] = post
+    return [hist[b, :len(s)] for b, s in enumerate(S)]
+
+
+EARLY_WEIGHT = 20.0   # objective: accuracy (%) - EARLY_WEIGHT * median early fraction
+
+
+def score_filtered(posts, ys):
+    """(objective, accuracy %, mean log P(true), median early fraction) over labelled frames;
+    the objective trades accuracy against how early the prediction settles on the truth."""
+    hit = tot = 0
+    lp = 0.0
+    early = []
+    for P, y in zip(posts, ys):
+        m = y >= 0
+        pred = P.argmax(axis=1)
+        ok = (pred == y) | ~m
+        hit += int((pred[m] == y[m]).sum())
+        tot += int(m.sum())
+        lp += float(np.log(np.maximum(P[m, y[m]], 1e-12)).sum())
+        bad = np.nonzero(~ok)[0]
+        early.append((bad[-1] + 1) / len(y) if len(bad) else 0.0)
+    if not tot:
+        return (-math.inf, 0.0, -math.inf, 1.0)
+    acc, e = 100.0 * hit / tot, float(np.median(early))
+    return (acc - EARLY_WEIGHT * e, acc, lp / tot, e)
+
+
+def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, base_params, progress=None,
+                   name=METHOD, seed=0):
+    """Fit on the train trajectories `ids` of a FeatureCache: for each candidate velocity window,
+    grouped K-fold out-of-fold scores choose lam and eps; the best window wins; the logit is then
+    refitted on every train trajectory. Returns (model, report dict)."""
+    say = progress or (lambda m: None)
+    modalities = parse_modalities(modalities)
+    index = {o.name: i for i, o in enumerate(scene.objects)}
+    positions = {o.name: np.asarray(o.position, float) for o in scene.objects}
+    pos = np.array([o.position for o in scene.objects], float)
+    aff_idx = np.array([AFFORDANCES.index(o.affordance) for o in scene.objects])
+    ys = [np.array([index[t] if t else -1 for t in labels[i]], np.int64) for i in ids]
+    from .frontend import rest_speed_noise
+    best = None
+    report = {"windows": {}}
+    for w in windows:
+        params = dict(base_params, velocity_window_s=w, min_speed=0.0)
+        frames = [cache.frames(i, params) for i in ids]
+        q = rest_speed_noise(cache, ids, w)
+        speed_ref = q if q is not None else _noise_from_motion(frames)
+        offset = grasp_offset(frames, [labels[i] for i in ids], positions)
+        offset = np.zeros(3) if offset is None else offset
+        arrs = [FrameArrays(fr) for fr in frames]
+        Xs = [design(a, pos + offset, aff_idx, speed_ref, modalities) for a in arrs]
+        rng = np.random.default_rng(seed)
+        oof = [None] * len(ids)
+        for j in range(k):
+            tr = [b for b in range(len(ids)) if folds[b] != j]
+            te = [b for b in range(len(ids)) if folds[b] == j]
+            if not tr or not te:
+                continue
+            X, y = _training_set([Xs[b] for b in tr], [ys[b] for b in tr], rng)
+            wts = fit_logit(X, y)
+            for b in te:
+                oof[b] = Xs[b] @ wts
+        keep = [b for b in range(len(ids)) if oof[b] is not None]
+        S, Y = [oof[b] for b in keep], [ys[b] for b in keep]
+        grid = {}
+        for lam in LAMBDAS:
+            for eps in EPSILONS:
+                grid[(lam, eps)] = score_filtered(filter_scores(S, lam, eps), Y)
+        (lam, eps), (obj, acc, lp, early) = max(grid.items(), key=lambda kv: kv[1])
+        report["windows"][f"{w:.4f}"] = {"cv_accuracy": acc, "cv_early_fraction": early, "lam": lam,
+                                         "eps": eps, "speed_ref": speed_ref}
+        say(f"{name}: window {w:.3f} s, cv accuracy {acc:.1f} %, early fraction {early:.2f} (lam {lam}, eps {eps})")
+        if best is None or (obj, lp) > (best[0], best[1]):
+            best = (obj, lp, w, lam, eps, speed_ref, offset, Xs, frames, acc)
+    obj, lp, w, lam, eps, speed_ref, offset, Xs, frames, acc = best
+    X, y = _training_set(Xs, ys, np.random.default_rng(seed))
+    wts = fit_logit(X, y)
+    fp = dict(base_params, velocity_window_s=w)
+    report.update({"velocity_window_s": w, "lam": lam, "eps": eps, "speed_ref": speed_ref,
+                   "offset": [float(v) for v in offset], "cv_accuracy": acc})
+    model = ContinuousModel(name, modalities, wts, offset, lam, eps, speed_ref, peak_speeds(frames), fp,
+                            front_end=report)
+    return model, report
+
+
+def _noise_from_motion(frames):
+    """At-rest speed noise without rest frames: the 10th percentile of the observed speeds."""
+    sp = [f.speed for fr in frames for f in fr if f.velocity is not None]
+    return float(max(np.percentile(sp, 10), 1e-3)) if sp else 0.1
