@@ -69,7 +69,8 @@ def test_modalities_restrict_the_methods(data, tmp_path):
     out = tmp_path / "h.json"
     assert cli.main(["evaluate", str(data), "--json", str(out), "--modalities", "head", "--quiet"]) == 0
     res = json.loads(out.read_text())
-    assert set(res["methods"]) == {"bayesian_intention", "head_baseline", "switching_intention"}
+    assert set(res["methods"]) == {"bayesian_intention", "head_baseline", "switching_intention",
+                                   "continuous_intention"}
     assert res["methods"]["bayesian_intention"]["modalities"] == ["head"]
     with pytest.raises(ValueError, match="--modalities"):
         cli.main(["evaluate", str(data), "--json", str(tmp_path / "x.json"), "--modalities", "nose"])
@@ -83,20 +84,26 @@ def test_bad_dataset_is_a_clear_error(tmp_path, capsys):
 
 
 def test_shipped_models_are_what_train_makes():
+    """The commands of LIBRARY.md remake the shipped files byte for byte: the paper's network
+    with its fitted front end, switching_intention with the fixed constants (the demo's model),
+    continuous_intention fitted."""
     ds = load_dataset(DEFAULT_DATA)
     assert default_model_path().is_file()
     assert model_to_text(train(ds, "bayesian_intention")) == default_model_path().read_text()
-    ours = PKG / "models" / "switching_intention.yaml"
-    assert model_to_text(train(ds, "switching_intention")) == ours.read_text()
+    switching = PKG / "models" / "switching_intention.yaml"
+    assert model_to_text(train(ds, "switching_intention", fixed_features=True)) == switching.read_text()
+    ours = PKG / "models" / "continuous_intention.yaml"
+    assert model_to_text(train(ds, "continuous_intention")) == ours.read_text()
 
 
 def test_our_model_beats_the_paper_on_default_split_and_with_switches():
-    res, _ = evaluate(load_dataset(DEFAULT_DATA))
+    res, _ = evaluate(load_dataset(DEFAULT_DATA), methods=["bayesian_intention", "switching_intention"])
     m = res["methods"]
     assert m["switching_intention"]["accuracy"] > m["bayesian_intention"]["accuracy"]
     assert m["switching_intention"]["f1"] > m["bayesian_intention"]["f1"]
-    scene, trajs, splits = generate(11, GeneratorConfig(), switches=True)
-    res, _ = evaluate(Dataset(Path("."), scene, {t.id: t for t in trajs}, splits))
+    scene, trajs, splits = generate(11, GeneratorConfig(), switches=True)[:3]
+    res, _ = evaluate(Dataset(Path("."), scene, {t.id: t for t in trajs}, splits),
+                      methods=["bayesian_intention", "switching_intention"])
     m = res["methods"]
     assert m["switching_intention"]["accuracy"] > m["bayesian_intention"]["accuracy"]
     assert m["switching_intention"]["f1"] > m["bayesian_intention"]["f1"]
@@ -120,7 +127,7 @@ def test_learned_thresholds_go_into_the_model(data, tmp_path):
     fp = learn_hand_thresholds(load_dataset(data))
     assert math.radians(20) <= fp["gamma_h"] < fp["gamma_v"] <= math.radians(165)
     out = tmp_path / "m.yaml"
-    assert cli.main(["train", str(data), "--out", str(out), "--learn-thresholds"]) == 0
+    assert cli.main(["train", str(data), "--out", str(out), "--learn-thresholds", "--fixed-features"]) == 0
     m = load_model(out)
     assert m.feature_params["gamma_h"] == pytest.approx(fp["gamma_h"])
     assert m.feature_params["gamma_v"] == pytest.approx(fp["gamma_v"])

@@ -192,6 +192,8 @@ register("evaluate", "train every method and score it on the test split (Table I
 
 if __name__ == "__main__":             # run as `python -m bi_intent.cli`: plug-ins importing
     sys.modules.setdefault("bi_intent.cli", sys.modules[__name__])  # bi_intent.cli register here
+from .robustness import register_command as _register_robustness  # noqa: E402
+_register_robustness()
 try:                                   # issue 4's score-bag, if present, registers itself
     importlib.import_module("bi_intent.bag_score")
 except ImportError as e:

@@ -1,0 +1,234 @@
+"""`bi-intent bench-robustness`: the sensor-and-person benchmark of issue 12.
+
+Each variant is a generated mrl-1 dataset that changes one thing about the sensor or the person
+(frame rate, keypoint noise, reach speed, number and spacing of the objects, only the wrist
+observed, a test person unlike the train person). On each, with the train split only:
+  - `bayesian_intention` (the paper's network) with the fixed feature constants (`defaults`);
+  - the same network with the front end fitted on the train split (`fitted`, frontend.py);
+  - the same network with the front end chosen by looking at the test split (`oracle`: the
+    fitted procedure's candidates, scored on the test split; a ceiling, never a result);
+  - `continuous_intention` (ours), fitted on the train split, and on the person variant also
+    without its adaptation.
+Every figure is per-frame accuracy on the test split, in percent.
+"""
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from .dataset import Dataset
+from .features import DEFAULT_FEATURE_PARAMS
+from .frontend import (MIN_SPEED_GRID, REST_MULTIPLES, FeatureCache, _parents, _with_min_speed,
+                       filter_codes, rest_speed_noise, score_posteriors, window_candidates)
+from .generator import GeneratorConfig, generate
+from .metrics import early_fraction, score
+from .models import DiscreteBN, MODALITIES
+
+ALL = ",".join(MODALITIES)
+
+
+@dataclass(frozen=True)
+class Variant:
+    name: str
+    what: str                                   # one line for the table
+    knobs: dict = field(default_factory=dict)   # GeneratorConfig overrides (train and test)
+    test_knobs: dict = field(default_factory=dict)   # overrides of the test person only
+    modalities: str = ALL
+    per_object: int = 20
+
+
+VARIANTS = (
+    Variant("baseline", "the default camera and person, 30 FPS"),
+    Variant("fps15", "15 FPS", {"fps": 15.0}),
+    Variant("fps20", "20 FPS", {"fps": 20.0}),
+    Variant("fps60", "60 FPS", {"fps": 60.0}),
+    Variant("fps120", "120 FPS", {"fps": 120.0}, per_object=12),
+    Variant("noise_x0.5", "keypoint and depth noise x0.5", {"noise_scale": 0.5}),
+    Variant("noise_x2", "noise x2", {"noise_scale": 2.0}),
+    Variant("noise_x3", "noise x3", {"noise_scale": 3.0}),
+    Variant("speed_x0.6", "reaches x0.6 as fast", {"speed_scale": 0.6}),
+    Variant("speed_x1.5", "reaches x1.5 as fast", {"speed_scale": 1.5}),
+    Variant("row6", "6 objects in a row, 10 cm apart", {"layout": "row", "n_objects": 6, "spacing_m": 0.10},
+            per_object=10),
+    Variant("row12", "12 objects in a row, 5 cm apart", {"layout": "row", "n_objects": 12, "spacing_m": 0.05},
+            per_object=6),
+    Variant("grid12", "12 objects on a grid, 10 cm pitch", {"layout": "grid", "n_objects": 12, "spacing_m": 0.10},
+            per_object=6),
+    Variant("grid49", "49 objects on a 7 x 7 grid, 5 cm pitch, wrist only",
+            {"layout": "grid", "n_objects": 49, "spacing_m": 0.05, "observed": "wrist"}, modalities="velocity",
+            per_object=3),
+    Variant("wrist", "only the wrist observed", {"observed": "wrist"}, modalities="velocity"),
+    Variant("person", "test person: other grasp point (+3, -3, +2 cm) and x1.3 speed",
+            test_knobs={"grasp_offset_m": (0.03, -0.03, 0.02), "speed_scale": 1.3}),
+)
+
+
+def variant_dataset(v, seed=0, per_object=None):
+    """The variant's dataset (in memory): scene, trajectories, splits (and people)."""
+    knobs = dict(v.knobs, per_object=per_object or v.per_object)
+    cfg = replace(GeneratorConfig(), **knobs)
+    test_cfg = replace(cfg, **v.test_knobs) if v.test_knobs else None
+    out = generate(seed, cfg, test_cfg=test_cfg) if test_cfg is not None else generate(seed, cfg)
+    scene, trajs, splits = out[:3]
+    ds = Dataset(Path(f"<{v.name}>"), scene, {t.id: t for t in trajs}, splits)
+    people = splits.get("people") if isinstance(splits, dict) else None
+    ds.people = dict(people) if people else {}
+    return ds
+
+
+def _bn_accuracy(ds, train_cache, test_cache, params, modalities):
+    """Train the network on the train split with `params`, its recursion on the test split:
+    (accuracy %, early fraction median)."""
+    index = {o.name: i for i, o in enumerate(ds.scene.objects)}
+    p0 = dict(params, min_speed=0.0)
+    tr = [_with_min_speed(_parents(train_cache.frames(i, p0), ds.trajectories[i].target, index),
+                          params["min_speed"]) for i in train_cache.ids]
+    te = [_with_min_speed(_parents(test_cache.frames(i, p0), ds.trajectories[i].target, index),
+                          params["min_speed"]) for i in test_cache.ids]
+    names = [o.name for o in ds.scene.objects]
+    bound = DiscreteBN.fit_codes("bayesian_intention", modalities, names, tr).bind(ds.scene.objects)
+    posts = filter_codes(bound, te)
+    acc, _ = score_posteriors(posts, te)
+    early = [_early(P, y) for P, (_, y) in zip(posts, te)]
+    return acc, float(np.median(early))
+
+
+def _early(P, y):
+    pred = P.argmax(axis=1)
+    bad = np.nonzero((pred != y) & (y >= 0))[0]
+    return (bad[-1] + 1) / len(y) if len(bad) else 0.0
+
+
+def oracle(ds, train_cache, test_cache, modalities, params):
+    """The front-end candidates of frontend.fit_front_end, each scored on the TEST split; the
+    best (a ceiling: it looks at the answers)."""
+    fps = 1.0 / np.median(np.concatenate([np.diff(ds.trajectories[i].t) for i in train_cache.ids]))
+    best = None
+    windows = set(window_candidates(fps)) | {DEFAULT_FEATURE_PARAMS["velocity_window_s"]}
+    if "velocity" not in modalities:
+        windows = {DEFAULT_FEATURE_PARAMS["velocity_window_s"]}
+    for w in sorted(windows):
+        q = rest_speed_noise(train_cache, train_cache.ids, w)
+        speeds = set(MIN_SPEED_GRID) | {DEFAULT_FEATURE_PARAMS["min_speed"]}
+        if q is not None:
+            speeds |= {round(m * q, 4) for m in REST_MULTIPLES}
+        for ms in sorted(speeds):
+            cand = dict(params, velocity_window_s=w, min_speed=ms)
+            acc, early = _bn_accuracy(ds, train_cache, test_cache, cand, modalities)
+            if best is None or acc > best[0]:
+                best = (acc, early, cand)
+    return best
+
+
+def run_model(ds, model, test_cache, adapt=True):
+    """A trained model through IntentFilter.step on the test split's frames (its own feature
+    parameters), the trajectories in order through one filter: (accuracy %, early median)."""
+    from .filter import IntentFilter
+    filt = IntentFilter(model, ds.scene.objects, ds.scene.camera, adapt=adapt)
+    labels = [o.name for o in ds.scene.objects]
+    y_true, y_pred, early = [], [], []
+    for i in test_cache.ids:
+        filt.reset()
+        preds = []
+        for f in test_cache.frames(i, model.feature_params):
+            p = filt.step(f)
+            preds.append(labels[int(np.argmax(p))])
+        tr = ds.trajectories[i]
+        y_true += tr.target
+        y_pred += preds
+        early.append(early_fraction(tr.target, preds))
+    return score(y_true, y_pred, labels)["accuracy"], float(np.median(early))
+
+
+def bench_variant(v, seed=0, per_object=None, say=None):
+    from .pipeline import train
+    say = say or (lambda m: None)
+    t0 = time.monotonic()
+    ds = variant_dataset(v, seed, per_object)
+    mods = tuple(v.modalities.split(","))
+    trains, tests = ds.split("train"), ds.split("test")
+    cache = FeatureCache(ds.scene, trains)
+    test_cache = FeatureCache(ds.scene, tests)
+    row = {"variant": v.name, "what": v.what, "objects": len(ds.scene.objects), "modalities": list(mods),
+           "train_trajectories": len(trains), "test_trajectories": len(tests), "fps": ds.scene.fps}
+    defaults = dict(DEFAULT_FEATURE_PARAMS)
+    row["bn_defaults"], row["bn_defaults_early"] = _bn_accuracy(ds, cache, test_cache, defaults, mods)
+    bn = train(ds, "bayesian_intention", mods, cache=cache)
+    row["bn_fitted"], row["bn_fitted_early"] = _bn_accuracy(ds, cache, test_cache, bn.feature_params, mods)
+    row["fitted_params"] = _params(bn.feature_params)
+    row["fitted_front_end"] = bn.front_end
+    acc, early, cand = oracle(ds, cache, test_cache, mods, bn.feature_params)
+    row["bn_oracle"], row["bn_oracle_early"], row["oracle_params"] = acc, early, _params(cand)
+    ours = train(ds, "continuous_intention", mods, cache=cache)
+    row["ours"], row["ours_early"] = run_model(ds, ours, test_cache, adapt=True)
+    row["ours_params"] = _params(ours.feature_params)
+    row["ours_fit"] = {k: ours.front_end[k] for k in ("lam", "eps", "speed_ref", "offset", "cv_accuracy")}
+    if v.test_knobs:
+        row["ours_no_adapt"], row["ours_no_adapt_early"] = run_model(ds, ours, test_cache, adapt=False)
+    row["seconds"] = round(time.monotonic() - t0, 1)
+    say(f"{v.name}: BN defaults {row['bn_defaults']:.1f}, fitted {row['bn_fitted']:.1f}, oracle "
+        f"{row['bn_oracle']:.1f}; ours {row['ours']:.1f} ({row['seconds']} s)")
+    return row
+
+
+def _params(p):
+    return {"velocity_window_s": round(p["velocity_window_s"], 4), "min_speed": round(p["min_speed"], 4),
+            "gamma_h_deg": round(math.degrees(p["gamma_h"]), 1), "gamma_v_deg": round(math.degrees(p["gamma_v"]), 1)}
+
+
+def table(rows):
+    out = ["| variant | objects | BN defaults % | BN fitted % | BN oracle % (ceiling) | fitted - oracle | ours % | "
+           "fitted window s / min_speed m/s | oracle window s / min_speed m/s |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        ours = f"{r['ours']:.1f}"
+        if "ours_no_adapt" in r:
+            ours += f" ({r['ours_no_adapt']:.1f} without adaptation)"
+        fp, op = r["fitted_params"], r["oracle_params"]
+        out.append(f"| {r['what']} | {r['objects']} | {r['bn_defaults']:.1f} | {r['bn_fitted']:.1f} | "
+                   f"{r['bn_oracle']:.1f} | {r['bn_fitted'] - r['bn_oracle']:+.1f} | {ours} | "
+                   f"{fp['velocity_window_s']:.3f} / {fp['min_speed']:.3f} | "
+                   f"{op['velocity_window_s']:.3f} / {op['min_speed']:.3f} |")
+    return "\n".join(out)
+
+
+def _args(p):
+    p.add_argument("--json", required=True, help="results file to write")
+    p.add_argument("--variants", default=None, help=f"comma list (default all: {', '.join(v.name for v in VARIANTS)})")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--per-object", type=int, default=None, help="trajectories per object (default: per variant)")
+    p.add_argument("--quick", action="store_true", help="baseline and wrist only, 6 trajectories per object")
+    p.add_argument("--force", action="store_true", help="overwrite an existing results file")
+
+
+def _run(a):
+    from .cli import Progress, _refuse_existing
+    _refuse_existing(a.json, a.force, "results file")
+    by_name = {v.name: v for v in VARIANTS}
+    names = [s.strip() for s in a.variants.split(",")] if a.variants else list(by_name)
+    if a.quick:
+        names, a.per_object = ["baseline", "wrist"], a.per_object or 6
+    unknown = [n for n in names if n not in by_name]
+    if unknown:
+        raise SystemExit(f"bi-intent bench-robustness: unknown variant(s) {', '.join(unknown)}; "
+                         f"known: {', '.join(by_name)}")
+    say = Progress()
+    rows = [bench_variant(by_name[n], a.seed, a.per_object, say) for n in names]
+    Path(a.json).parent.mkdir(parents=True, exist_ok=True)
+    Path(a.json).write_text(json.dumps({"seed": a.seed, "variants": rows}, indent=2) + "\n")
+    print(table(rows))
+    print(f"wrote {a.json}")
+    return 0
+
+
+def register_command():
+    from .cli import register
+    register("bench-robustness", "the sensor-and-person benchmark (generated variants)", _args, _run)
+
+
+if __name__ == "__main__":
+    sys.exit("run as: bi-intent bench-robustness --json OUT")

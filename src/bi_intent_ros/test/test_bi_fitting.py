@@ -1,0 +1,179 @@
+"""The fitted front end and continuous_intention (issue 12): what is fitted comes from the train
+split and goes into the model file, the fallbacks say why, bad input is a clear error, and our
+model beats the paper's network fitted the same way."""
+import math
+import warnings
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bi_intent.continuous import (ADAPT_MAX_OFFSET_M, BoundContinuous, ContinuousModel, design,
+                                  block_scores, FrameArrays, N_FEATURES, hat)
+from bi_intent.dataset import Dataset, DatasetError, load_dataset, write_dataset
+from bi_intent.features import DEFAULT_FEATURE_PARAMS, Frame
+from bi_intent.filter import IntentFilter
+from bi_intent.frontend import FeatureCache, FrontEndWarning, fit_front_end, grouped_folds, window_candidates
+from bi_intent.generator import GeneratorConfig, generate
+from bi_intent.model_io import ModelFileError, load_model, model_to_text, save_model
+from bi_intent.pipeline import evaluate, train
+
+
+def _ds(seed=3, per_object=4, **knobs):
+    scene, trajs, splits = generate(seed, replace(GeneratorConfig(), per_object=per_object, **knobs))[:3]
+    return Dataset(Path("."), scene, {t.id: t for t in trajs}, splits)
+
+
+@pytest.fixture(scope="module")
+def small():
+    return _ds()
+
+
+@pytest.fixture(scope="module")
+def ours(small):
+    return train(small, "continuous_intention")
+
+
+def test_window_candidates_are_whole_frames_at_the_data_rate():
+    for fps in (15.0, 20.0, 30.0, 120.0):
+        ws = window_candidates(fps)
+        assert ws == sorted(set(ws)) and ws[0] >= 1 / fps - 1e-12
+        assert all(abs(w * fps - round(w * fps)) < 1e-9 for w in ws)
+
+
+def test_fitted_front_end_is_stored_in_the_model_and_used_by_the_filter(small, tmp_path):
+    model = train(small, "bayesian_intention", ("velocity",))
+    fe = model.front_end
+    assert fe["fitted"] and fe["folds"] == 5 and fe["grouping"] == "trajectory"
+    assert fe["cv_accuracy"] >= fe["default_cv_accuracy"]          # the defaults are a candidate
+    assert any(abs(model.feature_params["velocity_window_s"] - w) < 1e-12 for w in window_candidates(30.0)) \
+        or model.feature_params["velocity_window_s"] == DEFAULT_FEATURE_PARAMS["velocity_window_s"]
+    save_model(model, tmp_path / "m.yaml")
+    back = load_model(tmp_path / "m.yaml")
+    assert back.feature_params == model.feature_params and back.front_end == fe
+    filt = IntentFilter(back, small.scene.objects, small.scene.camera)
+    assert filt.extractor.window == model.feature_params["velocity_window_s"]
+    assert filt.extractor.min_speed == model.feature_params["min_speed"]
+    # a node override of a fitted value is refused, naming it
+    with pytest.raises(ValueError, match="min_speed"):
+        IntentFilter(back, small.scene.objects, small.scene.camera, min_speed=0.9)
+
+
+def test_fixed_features_keep_the_constants(small):
+    model = train(small, "bayesian_intention", ("velocity",), fixed_features=True)
+    assert model.feature_params == DEFAULT_FEATURE_PARAMS and model.front_end is None
+
+
+def test_a_one_trajectory_split_falls_back_with_a_warning(small):
+    one = Dataset(small.root, small.scene, small.trajectories, {"train": small.splits["train"][:1],
+                                                               "test": small.splits["test"]})
+    with pytest.warns(FrontEndWarning, match="1 trajectory"):
+        fit = fit_front_end(one, ("velocity",))
+    assert not fit.fitted and fit.params == DEFAULT_FEATURE_PARAMS
+    with pytest.raises(ValueError, match="at least 2"):
+        train(one, "continuous_intention", ("velocity",))
+
+
+def test_no_frames_at_rest_is_said(small):
+    trajs = {}
+    for i, tr in small.trajectories.items():
+        first = next(k for k, y in enumerate(tr.target) if y)
+        trajs[i] = replace(tr, t=tr.t[first:], target=tr.target[first:],
+                           points={n: p[first:] for n, p in tr.points.items()})
+    ds = Dataset(small.root, small.scene, trajs, small.splits)
+    fit = fit_front_end(ds, ("velocity",))
+    assert fit.fitted and any("no frames at rest" in w for w in fit.warnings)
+
+
+def test_grouped_folds_keep_a_person_in_one_fold():
+    ids = [f"t{k}" for k in range(12)]
+    people = {i: ("ann", "bob", "cy")[k % 3] for k, i in enumerate(ids)}
+    folds, k, by = grouped_folds(ids, people)
+    assert by == "person" and k == 3
+    for p in ("ann", "bob", "cy"):
+        assert len({folds[i] for i in ids if people[i] == p}) == 1
+    folds, k, by = grouped_folds(ids, {})
+    assert by == "trajectory" and k == 5
+
+
+def test_fps_that_disagrees_with_the_timestamps_is_refused(small, tmp_path):
+    scene = replace(small.scene, fps=60.0)
+    write_dataset(tmp_path / "d", scene, small.trajectories, small.splits)
+    with pytest.raises(DatasetError, match=r"scene.yaml: field 'fps' is 60.*30\.0"):
+        load_dataset(tmp_path / "d")
+
+
+def test_hat_basis_is_a_partition_of_unity_and_interpolates():
+    rng = np.random.default_rng(0)
+    knots = np.array([0.0, 0.1, 0.3, 1.0])
+    x = rng.uniform(-0.5, 1.5, 200)
+    H = hat(x, knots)
+    np.testing.assert_allclose(H.sum(axis=1), 1.0)
+    w = rng.normal(size=4)
+    np.testing.assert_allclose(H @ w, np.interp(x, knots, w))
+
+
+def test_design_and_fast_scores_agree(small, ours):
+    cache = FeatureCache(small.scene, small.split("test"))
+    frames = cache.frames(small.splits["test"][0], ours.feature_params)
+    bound = ours.bind(small.scene.objects)
+    arr = FrameArrays(frames)
+    goals = bound.positions + bound.offset
+    X = design(arr, goals, bound.aff_idx, ours.speed_ref, ours.modalities)
+    assert X.shape == (len(frames), 3, N_FEATURES)
+    S = block_scores(arr, goals, bound.aff_idx, ours.speed_ref, ours.modalities, ours.weights)
+    np.testing.assert_allclose(X @ ours.weights, S, atol=1e-9)
+
+
+def test_ours_runs_on_any_objects_and_survives_odd_frames(small, ours):
+    from bi_intent.dataset import SceneObject
+    objs = [SceneObject(f"o{k}", np.array([0.6, -0.6 + 0.03 * k, 0.05]), "both") for k in range(40)]
+    filt = IntentFilter(ours, objs, small.scene.camera)
+    for f in (Frame(0.0), Frame(0.1)):                            # nothing observed
+        p = filt.step(f)
+        assert np.isclose(np.sum(p), 1.0) and np.all(np.isfinite(p))
+    post = filt.update(0.2, {"wrist": np.array([np.nan, 0, 0])}, None)
+    assert np.isclose(post.probabilities.sum(), 1.0)
+
+
+def test_model_file_roundtrip_and_content_validation(ours, tmp_path, small):
+    path = save_model(ours, tmp_path / "c.yaml")
+    back = load_model(path)
+    assert model_to_text(back) == model_to_text(ours)
+    frames = FeatureCache(small.scene, small.split("test")).frames(small.splits["test"][0], ours.feature_params)
+    a, b = IntentFilter(ours, small.scene.objects), IntentFilter(back, small.scene.objects)
+    for f in frames:
+        np.testing.assert_allclose(a.step(f), b.step(f))
+    d = ours.to_dict()
+    d["weights"][3] = float("nan")
+    with pytest.raises(ValueError, match="non-finite weights"):
+        ContinuousModel.from_dict(d)
+
+
+def test_adaptation_is_bounded_and_can_be_turned_off(ours, small):
+    bound = BoundContinuous(ours, small.scene.objects, adapt=True)
+    far = np.asarray(small.scene.objects[0].position) + [0.3, 0.3, 0.3]
+    post = np.array([1.0, 0.0, 0.0])
+    for k in range(200):                          # the hand rests 30+ cm from the object, again and again
+        f = Frame(k * 0.05)
+        f.wrist, f.velocity, f.speed, f.moved = tuple(far), (0.0, 0.0, 0.0), 0.0, 0.5
+        if k % 20 == 0:                           # a reach in between (fast), then rest again
+            f.velocity, f.speed = (1.0, 0.0, 0.0), 1.0
+        bound._observe(f, post)
+    assert bound.adaptations >= 5
+    assert np.linalg.norm(bound.offset - ours.offset) <= ADAPT_MAX_OFFSET_M + 1e-12
+    off = BoundContinuous(ours, small.scene.objects, adapt=False)
+    off.step([1 / 3] * 3, f)
+    assert np.allclose(off.offset, ours.offset) and off.adaptations == 0
+
+
+def test_ours_beats_the_paper_network_fitted_the_same_way():
+    for switches in (False, True):
+        scene, trajs, splits = generate(21, replace(GeneratorConfig(), per_object=6), switches=switches)[:3]
+        ds = Dataset(Path("."), scene, {t.id: t for t in trajs}, splits)
+        res, _ = evaluate(ds, methods=["bayesian_intention", "continuous_intention"])
+        m = res["methods"]
+        assert m["continuous_intention"]["accuracy"] > m["bayesian_intention"]["accuracy"] + 5
+        assert m["continuous_intention"]["f1"] > m["bayesian_intention"]["f1"]
+        assert m["bayesian_intention"]["front_end"]["fitted"]
