@@ -46,6 +46,10 @@ def _gen_args(p):
     p.add_argument("--switches", action="store_true", help="every trajectory changes intent once (p_switch=1)")
     p.add_argument("--set", action="append", default=[], metavar="KNOB=VALUE",
                    help="override a generator knob (see docs/LIBRARY.md); repeatable")
+    p.add_argument("--test-set", action="append", default=[], metavar="KNOB=VALUE",
+                   help="a test person unlike the train person: the test split's trajectories get "
+                        "this knob on top of --set (person and noise knobs only); repeatable; "
+                        "splits.yaml then names the people")
     p.add_argument("--force", action="store_true", help="write into a non-empty directory")
 
 
@@ -57,10 +61,13 @@ def _gen_run(a):
         a.set.append(f"per_object={a.per_object}")
     try:
         cfg = cfg.with_overrides(a.set)
+        test_cfg = cfg.with_overrides(a.test_set, flag="--test-set") if a.test_set else None
+        root = generate_dataset(a.out, seed=a.seed, cfg=cfg, switches=a.switches, test_cfg=test_cfg)
     except ValueError as e:
         raise SystemExit(f"bi-intent generate: {e}")
-    root = generate_dataset(a.out, seed=a.seed, cfg=cfg, switches=a.switches)
-    print(f"wrote {root} ({cfg.per_object} trajectories per object, seed {a.seed})")
+    n = cfg.n_objects
+    who = f"; test person: {', '.join(a.test_set)}" if a.test_set else ""
+    print(f"wrote {root} ({n} objects, {cfg.per_object} trajectories per object, seed {a.seed}{who})")
     return 0
 
 

@@ -77,6 +77,7 @@ class Dataset:
     scene: Scene
     trajectories: Dict[str, Trajectory]
     splits: Dict[str, List[str]]
+    people: Dict[str, str] = field(default_factory=dict)   # id -> person (splits.yaml `people`)
 
     def split(self, name):
         return [self.trajectories[i] for i in self.splits[name]]
@@ -188,9 +189,9 @@ def _clean(v, digits=6):
 
 # ----------------------------------------------------------------------------- trajectories
 
-def _columns():
+def _columns(keypoints=KEYPOINT_NAMES):
     cols = ["t", "target"]
-    for n in KEYPOINT_NAMES:
+    for n in keypoints:
         cols += [f"{n}_x", f"{n}_y", f"{n}_z"]
     return cols
 
@@ -262,12 +263,13 @@ def parse_trajectory_csv(text, path, object_names, traj_id=None):
     return Trajectory(id=traj_id, t=np.array(ts), target=targets, points=points)
 
 
-def trajectory_to_csv(traj):
+def trajectory_to_csv(traj, keypoints=KEYPOINT_NAMES):
+    """CSV text with the columns of `keypoints` only (the reader: a missing column is unobserved)."""
     out = io.StringIO()
-    out.write(",".join(_columns()) + "\n")
+    out.write(",".join(_columns(keypoints)) + "\n")
     for k in range(len(traj.t)):
         cells = [f"{traj.t[k]:.6f}", traj.target[k]]
-        for n in KEYPOINT_NAMES:
+        for n in keypoints:
             p = traj.points.get(n)
             if p is None or not np.all(np.isfinite(p[k])):
                 cells += ["", "", ""]
@@ -325,23 +327,58 @@ def load_dataset(root):
             if unknown:
                 raise DatasetError(f"{spath}: field '{key}' names unknown trajectories {', '.join(unknown)}")
             splits[key] = ids
+        people = _parse_people(doc.get("people"), spath, trajs)
     else:
-        splits = default_splits(trajs)
-    return Dataset(root=root, scene=scene, trajectories=trajs, splits=splits)
+        splits, people = default_splits(trajs), {}
+    return Dataset(root=root, scene=scene, trajectories=trajs, splits=splits, people=people)
 
 
-def write_dataset(root, scene, trajectories, splits=None):
-    """Write an mrl-1 dataset. `trajectories` is a dict id -> Trajectory or a list of them."""
+def _parse_people(value, spath, trajs):
+    """splits.yaml's optional `people: {ID: name}`: known ids, non-empty string names."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise DatasetError(f"{spath}: field 'people' must be a mapping of trajectory id to person name")
+    people = {}
+    for tid, name in value.items():
+        tid = str(tid)
+        if tid not in trajs:
+            raise DatasetError(f"{spath}: field 'people' names unknown trajectory {tid!r}")
+        if not isinstance(name, str) or not name.strip():
+            raise DatasetError(f"{spath}: field 'people.{tid}': person name must be a non-empty string, got {name!r}")
+        people[tid] = name
+    return people
+
+
+def write_dataset(root, scene, trajectories, splits=None, people=None, keypoints=None):
+    """Write an mrl-1 dataset. `trajectories` is a dict id -> Trajectory or a list of them.
+    people: optional {id: person name}, written to splits.yaml (with the default splits when
+    `splits` is None). keypoints: the keypoint names to write columns for (default all); the
+    others' columns are left out, which the reader takes as never observed."""
     root = Path(root)
     if isinstance(trajectories, dict):
         trajectories = list(trajectories.values())
+    keypoints = KEYPOINT_NAMES if keypoints is None else tuple(keypoints)
+    unknown = [n for n in keypoints if n not in KEYPOINT_NAMES]
+    if unknown:
+        raise ValueError(f"write_dataset: unknown keypoint(s) {', '.join(unknown)} "
+                         f"(known: {', '.join(KEYPOINT_NAMES)})")
+    keypoints = tuple(n for n in KEYPOINT_NAMES if n in keypoints)
+    if people:
+        ids = {t.id for t in trajectories}
+        bad = [i for i, name in people.items() if i not in ids or not isinstance(name, str) or not name.strip()]
+        if bad:
+            raise ValueError(f"write_dataset: people: unknown trajectory id or empty name for {', '.join(map(str, bad))}")
+        if splits is None:
+            splits = default_splits({t.id: t for t in trajectories})
     (root / "trajectories").mkdir(parents=True, exist_ok=True)
     (root / "scene.yaml").write_text(yaml.safe_dump(scene_to_dict(scene), sort_keys=False,
                                                     default_flow_style=None, width=120))
     for traj in sorted(trajectories, key=lambda x: x.id):
-        (root / "trajectories" / f"{traj.id}.csv").write_text(trajectory_to_csv(traj))
+        (root / "trajectories" / f"{traj.id}.csv").write_text(trajectory_to_csv(traj, keypoints))
     if splits is not None:
-        (root / "splits.yaml").write_text(yaml.safe_dump({"train": list(splits["train"]),
-                                                          "test": list(splits["test"])},
-                                                         default_flow_style=None, width=120))
+        doc = {"train": list(splits["train"]), "test": list(splits["test"])}
+        if people:
+            doc["people"] = {str(i): people[i] for i in sorted(people)}
+        (root / "splits.yaml").write_text(yaml.safe_dump(doc, default_flow_style=None, width=120))
     return root

@@ -29,6 +29,17 @@ from .dataset import FACE_POINTS, KEYPOINT_NAMES, Scene, SceneObject, Trajectory
 from .features import FACE_MODEL_ARRAY
 
 
+LAYOUTS = ("paper", "row", "grid")
+MAX_OBJECTS = 100                  # obj_00 .. obj_99
+MIN_SPACING_M = 0.05               # closest centre-to-centre spacing of a row / grid
+REACH_MAX_M = 0.70                 # assumption: farthest wrist goal from the shoulder (arm ~0.6 m, leaning)
+NOISE_SCALE_MAX = 10.0
+SPEED_SCALE_RANGE = (0.3, 3.0)
+GRASP_OFFSET_MAX_M = 0.10
+# knobs that define the scene or the dataset's shape: a test person cannot change them
+SCENE_KNOBS = ("fps", "per_object", "spacing_m", "layout", "n_objects", "n_distractors", "observed")
+
+
 @dataclass(frozen=True)
 class GeneratorConfig:
     fps: float = 30.0                      # paper IV-B: 30 FPS
@@ -70,56 +81,121 @@ class GeneratorConfig:
     drop_len_frames: float = 3.0           # mean length of a dropout burst
     face_scale_sd: float = 0.05            # person-to-person face size variation
     face_shape_sd_m: float = 0.003         # per-point face-shape variation (vs FACE_MODEL)
+    # sensor and person variants (issue 12); at their defaults they change nothing and draw no
+    # random numbers, so the default dataset stays byte-identical
+    layout: str = "paper"                  # paper (milk, banana, cereal) | row | grid
+    n_objects: int = 3                     # targets of a row / grid layout
+    noise_scale: float = 1.0               # multiplies pixel jitter and depth noise
+    speed_scale: float = 1.0               # reach duration (and its sd) divided by this
+    observed: str = "all"                  # "all" or a comma list of keypoint names
+    grasp_offset_m: tuple = (0.0, 0.0, 0.0)   # base-frame offset of this person's wrist goals
 
     def __post_init__(self):
         bad = []
+        for f in fields(self):
+            v = getattr(self, f.name)
+            nums = v if isinstance(v, tuple) else (v,) if isinstance(v, (int, float)) else ()
+            if not all(isinstance(x, (int, float)) and math.isfinite(x) for x in nums):
+                bad.append(f"{f.name} must be finite, got {v!r}")
+                continue
+            if f.name.startswith("p_") and not 0.0 <= v <= 1.0:
+                bad.append(f"{f.name} must be in [0, 1]")
+            if isinstance(v, tuple) and f.name != "grasp_offset_m" and (len(v) != 2 or v[0] > v[1]):
+                bad.append(f"{f.name} must be 'low,high' with low <= high")
+        if bad:                       # the checks below assume finite numbers
+            raise ValueError("; ".join(bad))
         if self.per_object < 1:
             bad.append("per_object must be >= 1")
         if self.fps <= 0:
             bad.append("fps must be > 0")
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if f.name.startswith("p_") and not 0.0 <= v <= 1.0:
-                bad.append(f"{f.name} must be in [0, 1]")
-            if isinstance(v, tuple) and (len(v) != 2 or v[0] > v[1]):
-                bad.append(f"{f.name} must be 'low,high' with low <= high")
         if self.n_distractors < 0 or self.n_distractors > 40:
             bad.append("n_distractors must be in 0..40 (they need room on the table)")
+        if not 0.0 <= self.noise_scale <= NOISE_SCALE_MAX:
+            bad.append(f"noise_scale must be in [0, {NOISE_SCALE_MAX:g}] (0 = noise-free keypoints), "
+                       f"got {self.noise_scale:g}")
+        if not SPEED_SCALE_RANGE[0] <= self.speed_scale <= SPEED_SCALE_RANGE[1]:
+            bad.append(f"speed_scale must be in [{SPEED_SCALE_RANGE[0]:g}, {SPEED_SCALE_RANGE[1]:g}] "
+                       f"(reach duration divided by it), got {self.speed_scale:g}")
+        if len(self.grasp_offset_m) != 3:
+            bad.append(f"grasp_offset_m must be 'dx,dy,dz' (metres, base frame), got {self.grasp_offset_m!r}")
+        elif np.linalg.norm(self.grasp_offset_m) > GRASP_OFFSET_MAX_M:
+            bad.append(f"grasp_offset_m must be within {GRASP_OFFSET_MAX_M:g} m of the default grasp point, "
+                       f"got {np.linalg.norm(self.grasp_offset_m):.3f} m")
+        try:
+            self.observed_keypoints
+        except ValueError as e:
+            bad.append(str(e))
+        bad += self._layout_problems()
         if bad:
             raise ValueError("; ".join(bad))
+
+    def _layout_problems(self):
+        if self.layout not in LAYOUTS:
+            return [f"layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}"]
+        if self.layout == "paper":
+            if self.n_objects != len(SCENE_OBJECTS):
+                return [f"n_objects applies to layout=row|grid only (layout=paper has its "
+                        f"{len(SCENE_OBJECTS)} objects), got n_objects={self.n_objects}"]
+            return []
+        if not 2 <= self.n_objects <= MAX_OBJECTS:
+            return [f"n_objects must be in 2..{MAX_OBJECTS} for layout={self.layout}, got {self.n_objects}"]
+        if self.spacing_m < MIN_SPACING_M:
+            return [f"spacing_m must be >= {MIN_SPACING_M:g} m for layout={self.layout} "
+                    f"(objects need room), got {self.spacing_m:g}"]
+        return _reach_problems(self)
+
+    @property
+    def observed_keypoints(self):
+        """The keypoint names the camera reports (KEYPOINT_NAMES order); ValueError if bad."""
+        if self.observed.strip() == "all":
+            return KEYPOINT_NAMES
+        names = [x.strip() for x in self.observed.split(",") if x.strip()]
+        unknown = [x for x in names if x not in KEYPOINT_NAMES]
+        if not names or unknown:
+            raise ValueError(f"observed must be 'all' or a comma list of keypoint names "
+                             f"({', '.join(KEYPOINT_NAMES)}), got {self.observed!r}")
+        return tuple(n for n in KEYPOINT_NAMES if n in names)
 
     @classmethod
     def knob_names(cls):
         return [f.name for f in fields(cls)]
 
-    def with_overrides(self, pairs):
-        """Apply 'name=value' strings (CLI --set)."""
+    def with_overrides(self, pairs, flag="--set"):
+        """Apply 'name=value' strings (CLI --set; `flag` names the option in errors)."""
         kw = {}
         types = {f.name: f.type for f in fields(self)}
         for item in pairs:
             if "=" not in item:
-                raise ValueError(f"--set {item!r}: expected NAME=VALUE")
+                raise ValueError(f"{flag} {item!r}: expected NAME=VALUE")
             k, v = item.split("=", 1)
             k = k.strip()
             if k not in types:
-                raise ValueError(f"--set: unknown knob {k!r}; knobs: {', '.join(types)}")
+                raise ValueError(f"{flag}: unknown knob {k!r}; knobs: {', '.join(types)}")
             cur = getattr(self, k)
             try:
-                if isinstance(cur, tuple):
+                if isinstance(cur, str):
+                    kw[k] = v.strip()
+                elif isinstance(cur, tuple):
                     kw[k] = tuple(float(x) for x in v.split(","))
                 elif isinstance(cur, int):
                     kw[k] = int(v)
                 else:
                     kw[k] = float(v)
             except ValueError:
-                raise ValueError(f"--set {k}: malformed value {v!r}") from None
-        return replace(self, **kw)
+                raise ValueError(f"{flag} {k}: malformed value {v!r}") from None
+        try:
+            return replace(self, **kw)
+        except ValueError as e:
+            raise ValueError(f"{flag}: {e}") from None
 
 
 # ---------------------------------------------------------------------------- the scene
 
 SCENE_OBJECTS = ("milk", "banana", "cereal")   # the targets, in the order trajectories are drawn
 DISTRACTOR_SIZE = (0.08, 0.08, 0.10)
+ROW_GRID_AFFORDANCES = ("flexion", "neutral", "both")   # cycled over obj_00, obj_01, ...
+ROW_GRID_FOOTPRINT_M = 0.07        # a row / grid target's width (at most 0.8 x the spacing)
+ROW_GRID_HEIGHT_M = 0.10
 
 
 def _layout_object(name, spacing):
@@ -129,18 +205,81 @@ def _layout_object(name, spacing):
                        layout.OBJECT_AFFORDANCES[name], np.array(layout.OBJECT_SIZES[name], float))
 
 
+def _row_grid_objects(layout_name, n, spacing):
+    """n targets obj_00.. centred on the paper row's centre, standing on the table top.
+    row: a line along y, centre to centre `spacing`. grid: ceil(sqrt(n)) columns along y, rows
+    along x (row 0 nearest the robot), pitch `spacing`; a short last row keeps the grid's columns."""
+    centre = np.mean([layout.OBJECT_POSITIONS[name][:2] for name in SCENE_OBJECTS], axis=0)
+    cols = n if layout_name == "row" else int(math.ceil(math.sqrt(n)))
+    rows = int(math.ceil(n / cols))
+    w = min(ROW_GRID_FOOTPRINT_M, 0.8 * spacing)
+    size = np.array([w, w, ROW_GRID_HEIGHT_M])
+    z = layout.TABLE_TOP_Z + ROW_GRID_HEIGHT_M / 2
+    out = []
+    for i in range(n):
+        r, c = divmod(i, cols)
+        x = centre[0] + (r - (rows - 1) / 2) * spacing
+        y = centre[1] + (c - (cols - 1) / 2) * spacing
+        out.append(SceneObject(f"obj_{i:02d}", np.array([x, y, z]),
+                               ROW_GRID_AFFORDANCES[i % len(ROW_GRID_AFFORDANCES)], size.copy()))
+    return out
+
+
+def target_objects(cfg):
+    """The targets of cfg's layout, in the order trajectories are drawn."""
+    if cfg.layout == "paper":
+        return [_layout_object(n, cfg.spacing_m) for n in SCENE_OBJECTS]
+    return _row_grid_objects(cfg.layout, cfg.n_objects, cfg.spacing_m)
+
+
+def _farthest_goal(layout_name, n, spacing, cfg):
+    """(distance from the shoulder, object name) of the farthest wrist goal of a row / grid."""
+    worst = (0.0, "")
+    for o in _row_grid_objects(layout_name, n, spacing):
+        rolls = {"flexion": [cfg.flexion_roll_deg], "neutral": [cfg.neutral_roll_deg],
+                 "both": [cfg.flexion_roll_deg, cfg.neutral_roll_deg]}[o.affordance]
+        for r in rolls:
+            d = float(np.linalg.norm(_goal(o, r, cfg) - SHOULDER))
+            worst = max(worst, (d, o.name))
+    return worst
+
+
+def _reach_problems(cfg):
+    """[] when every wrist goal of the row / grid is within REACH_MAX_M of the shoulder, else
+    one message with the largest spacing that fits (found by bisection)."""
+    d, name = _farthest_goal(cfg.layout, cfg.n_objects, cfg.spacing_m, cfg)
+    if d <= REACH_MAX_M:
+        return []
+    msg = (f"layout={cfg.layout} with n_objects={cfg.n_objects} and spacing_m={cfg.spacing_m:g} "
+           f"does not fit the person's reach: the wrist goal at {name} is {d:.2f} m from the "
+           f"shoulder (limit {REACH_MAX_M:g} m); ")
+    if _farthest_goal(cfg.layout, cfg.n_objects, MIN_SPACING_M, cfg)[0] > REACH_MAX_M:
+        return [msg + f"it does not fit even at spacing_m={MIN_SPACING_M:g}"
+                + ("; use layout=grid or fewer objects" if cfg.layout == "row" else "; use fewer objects")]
+    lo, hi = MIN_SPACING_M, cfg.spacing_m
+    for _ in range(30):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if _farthest_goal(cfg.layout, cfg.n_objects, mid, cfg)[0] <= REACH_MAX_M else (lo, mid)
+    return [msg + f"spacing_m <= {math.floor(lo * 1000) / 1000:.3f} fits"]
+
+
 def default_scene(cfg=GeneratorConfig(), seed=0):
     """Base frame: origin at the UR5 base on the table top, x toward the person, y to the
-    person's right, z up. The objects are the shared layout's (bi_tabletop, also the planner's
-    and the simulator's). Camera beyond the robot, facing the person, pitched 10 deg down."""
-    objects = [_layout_object(n, cfg.spacing_m) for n in SCENE_OBJECTS]
+    person's right, z up. The paper layout's objects are the shared layout's (bi_tabletop, also
+    the planner's and the simulator's); row and grid layouts are centred on the same row.
+    Camera beyond the robot, facing the person, pitched 10 deg down."""
+    objects = target_objects(cfg)
     if cfg.n_distractors:
         rng = np.random.default_rng([seed, 7])          # own stream: the rest stays unchanged
         affs = ("flexion", "neutral", "both")
         row_x = layout.OBJECT_ROW_X
         z = layout.TABLE_TOP_Z + DISTRACTOR_SIZE[2] / 2
-        k = 0
+        k = tries = 0
         while k < cfg.n_distractors:
+            tries += 1
+            if tries > 100000:
+                raise ValueError(f"n_distractors={cfg.n_distractors}: no room for distractor {k} "
+                                 f"0.12 m clear of the {len(objects)} objects; use fewer")
             p = np.array([rng.uniform(row_x - 0.15, row_x + 0.15), rng.uniform(-0.65, 0.65), z])
             if all(np.linalg.norm(p[:2] - o.position[:2]) > 0.12 for o in objects):
                 objects.append(SceneObject(f"distractor_{k}", p, affs[int(rng.integers(3))],
@@ -188,6 +327,17 @@ def _grasp(obj, roll_deg):
     return obj.position + 0.09 * toward + np.array([0, 0, 0.02])
 
 
+def _goal(obj, roll_deg, cfg):
+    """This person's wrist goal: the grasp point plus the person's own grasp_offset_m."""
+    g = _grasp(obj, roll_deg)
+    return g + np.array(cfg.grasp_offset_m) if any(cfg.grasp_offset_m) else g
+
+
+def _reach_duration(rng, cfg):
+    """One reach's duration: clipped normal(reach_s, reach_sd_s), divided by speed_scale."""
+    return float(np.clip(rng.normal(cfg.reach_s, cfg.reach_sd_s), 0.5, 1.4)) / cfg.speed_scale
+
+
 def _roll_for(obj, rng, cfg):
     if obj.affordance == "flexion" or (obj.affordance == "both" and rng.random() < cfg.p_both_flexion):
         base = cfg.flexion_roll_deg
@@ -224,15 +374,15 @@ def _plan_reach(plan, rng, cfg, t_intent, obj, roll, lead=None):
     lead = max(0.15, rng.normal(cfg.head_lead_s, cfg.head_lead_sd_s)) if lead is None else lead
     plan.labels.append((t_intent, obj.name))
     plan.head.append((t_intent, rng.uniform(*cfg.head_turn_s), obj.position))
-    dur = float(np.clip(rng.normal(cfg.reach_s, cfg.reach_sd_s), 0.5, 1.4))
+    dur = _reach_duration(rng, cfg)
     t_hand = t_intent + lead
-    plan.hand.append([t_hand, dur, _grasp(obj, roll), roll, None])
+    plan.hand.append([t_hand, dur, _goal(obj, roll, cfg), roll, None])
     return t_hand + dur
 
 
 def make_plan(rng, cfg, scene, target, switch):
     objs = {o.name: o for o in scene.objects}
-    others = [o for o in scene.objects[:3] if o.name != target]      # targets: the three objects
+    others = [o for o in scene.objects[:cfg.n_objects] if o.name != target]   # the other targets
     lookable = [o for o in scene.objects if o.name != target]
     plan = _Plan()
     start_obj = None
@@ -240,7 +390,7 @@ def make_plan(rng, cfg, scene, target, switch):
         start_obj = others[int(rng.integers(len(others)))]
     if start_obj is not None:
         r0 = _roll_for(start_obj, rng, cfg)
-        p0, aim0 = _grasp(start_obj, r0), start_obj.position
+        p0, aim0 = _goal(start_obj, r0, cfg), start_obj.position
     else:
         r0 = rng.uniform(*cfg.rest_roll_deg)
         p0, aim0 = REST_WRIST + rng.normal(0, 0.02, 3) * [1, 1, 0.3], REST_WRIST + [-0.1, 0, -0.06]
@@ -256,8 +406,8 @@ def make_plan(rng, cfg, scene, target, switch):
             ts = h0[0] + rng.uniform(0.3, 0.6) * h0[1]
             plan.labels.append((ts, second.name))
             plan.head.append((ts, rng.uniform(*cfg.head_turn_s), second.position))
-            dur = float(np.clip(rng.normal(cfg.reach_s, cfg.reach_sd_s), 0.5, 1.4))
-            plan.hand.append([ts + cfg.correction_latency_s, dur, _grasp(second, roll2), roll2, None])
+            dur = _reach_duration(rng, cfg)
+            plan.hand.append([ts + cfg.correction_latency_s, dur, _goal(second, roll2, cfg), roll2, None])
             t_end = ts + cfg.correction_latency_s + dur
         else:                         # two grasps in a row
             t2 = t_end + rng.uniform(*cfg.hold_s)
@@ -368,19 +518,22 @@ def _dropouts(rng, N, cfg):
 
 
 def sense(pts_base, rng, cfg, scene):
-    """Camera-frame keypoints with pixel jitter, depth noise ~ z^2 and dropped detections."""
+    """Camera-frame keypoints with pixel jitter, depth noise ~ z^2 (both times noise_scale) and
+    dropped detections; a keypoint not in cfg.observed is NaN throughout (its noise is still
+    drawn, so the observed ones are exactly those of the all-observed dataset)."""
     cTb = invert_transform(scene.base_T_camera)
     fx = scene.camera["fx"]
     N = len(next(iter(pts_base.values())))
     face_drop = _dropouts(rng, N, cfg)
     hand_drop = _dropouts(rng, N, cfg)
-    sd_coef = cfg.depth_rms_frac_4m * 4.0 / 16.0    # sigma_z = coef * z^2
+    sd_coef = cfg.depth_rms_frac_4m * 4.0 / 16.0 * cfg.noise_scale   # sigma_z = coef * z^2
+    observed = cfg.observed_keypoints
     out = {}
     for name in KEYPOINT_NAMES:
         pc = apply_transform(cTb, pts_base[name])
         z = pc[:, 2]
         # lateral: pixel jitter back-projected at depth z; depth: stereo error ~ z^2
-        lat = rng.normal(0, cfg.pixel_sd, (N, 2)) * (z / fx)[:, None]
+        lat = rng.normal(0, cfg.pixel_sd * cfg.noise_scale, (N, 2)) * (z / fx)[:, None]
         dz = rng.normal(0, 1.0, N) * sd_coef * z * z
         zn = z + dz
         p = np.empty_like(pc)
@@ -389,38 +542,79 @@ def sense(pts_base, rng, cfg, scene):
         p[:, 2] = zn
         drop = face_drop if name in FACE_POINTS else hand_drop
         p[drop] = np.nan
+        if name not in observed:
+            p[:] = np.nan
         out[name] = p
     return out
 
 
-def generate(seed=0, cfg=GeneratorConfig(), switches=None):
-    """(scene, trajectories, splits) for a seed; switches=True forces p_switch=1."""
-    if switches:
-        cfg = replace(cfg, p_switch=1.0)
-    scene = default_scene(cfg, seed)
-    rng = np.random.default_rng(seed)
-    trajs = []
-    for obj in scene.objects[:3]:
-        for k in range(cfg.per_object):
-            tr = np.random.default_rng(rng.integers(2 ** 63))
-            switch = tr.random() < cfg.p_switch
-            plan, p0, r0, aim0, t_end = make_plan(tr, cfg, scene, obj.name, switch)
-            t, labels, pts = render(plan, p0, r0, aim0, t_end, tr, cfg, scene)
-            cam = sense(pts, tr, cfg, scene)
-            trajs.append(Trajectory(id=f"{obj.name}_{k:02d}", t=t, target=labels, points=cam))
-    # 2/3 of all trajectories for training (the paper's 20 of 30), spread evenly over objects
-    ids = {o.name: sorted(x.id for x in trajs if x.id.startswith(o.name + "_")) for o in scene.objects[:3]}
-    n_train = int(round(2 * len(trajs) / 3))
-    names = sorted(ids)
+TRAIN_PERSON, TEST_PERSON = "train_person", "test_person"
+
+
+def _split_ids(ids_by_object):
+    """2/3 of all trajectories for training (the paper's 20 of 30), spread evenly over the
+    objects in sorted name order; within an object, the first ids (sorted) train."""
+    n_train = int(round(2 * sum(len(v) for v in ids_by_object.values()) / 3))
+    names = sorted(ids_by_object)
     base, extra = divmod(n_train, len(names))
     train, test = [], []
     for i, nm in enumerate(names):
+        ids = sorted(ids_by_object[nm])
         k = base + (1 if i < extra else 0)
-        train += ids[nm][:k]
-        test += ids[nm][k:]
-    return scene, trajs, {"train": sorted(train), "test": sorted(test)}
+        train += ids[:k]
+        test += ids[k:]
+    return {"train": sorted(train), "test": sorted(test)}
 
 
-def generate_dataset(out, seed=0, cfg=GeneratorConfig(), switches=None):
-    scene, trajs, splits = generate(seed, cfg, switches)
-    return write_dataset(out, scene, trajs, splits)
+def person_names(splits):
+    """The `people` mapping of a two-person dataset: train ids -> train_person, test ids ->
+    test_person (what generate_dataset writes to splits.yaml when given a test person)."""
+    out = {i: TRAIN_PERSON for i in splits["train"]}
+    out.update({i: TEST_PERSON for i in splits["test"]})
+    return dict(sorted(out.items()))
+
+
+def _check_test_person(cfg, test_cfg):
+    diff = [k for k in SCENE_KNOBS if getattr(cfg, k) != getattr(test_cfg, k)]
+    if diff:
+        raise ValueError(f"test person: knob(s) {', '.join(diff)} describe the scene or the dataset, "
+                         f"not the person, and cannot differ from the train person's "
+                         f"(scene knobs: {', '.join(SCENE_KNOBS)})")
+
+
+def generate(seed=0, cfg=GeneratorConfig(), switches=None, test_cfg=None):
+    """(scene, trajectories, splits) for a seed; switches=True forces p_switch=1.
+    test_cfg: the test split's trajectories are generated with this config (a test person unlike
+    the train person; only person and sensor-noise knobs may differ from cfg, see SCENE_KNOBS).
+    Each trajectory keeps its own random stream, so the train split is the same either way."""
+    if switches:
+        cfg = replace(cfg, p_switch=1.0)
+        test_cfg = replace(test_cfg, p_switch=1.0) if test_cfg is not None else None
+    if test_cfg is not None:
+        _check_test_person(cfg, test_cfg)
+    scene = default_scene(cfg, seed)
+    targets = scene.objects[:cfg.n_objects]
+    splits = _split_ids({o.name: [f"{o.name}_{k:02d}" for k in range(cfg.per_object)] for o in targets})
+    test_ids = set(splits["test"]) if test_cfg is not None else set()
+    rng = np.random.default_rng(seed)
+    trajs = []
+    for obj in targets:
+        for k in range(cfg.per_object):
+            tid = f"{obj.name}_{k:02d}"
+            c = test_cfg if tid in test_ids else cfg
+            tr = np.random.default_rng(rng.integers(2 ** 63))
+            switch = tr.random() < c.p_switch
+            plan, p0, r0, aim0, t_end = make_plan(tr, c, scene, obj.name, switch)
+            t, labels, pts = render(plan, p0, r0, aim0, t_end, tr, c, scene)
+            cam = sense(pts, tr, c, scene)
+            trajs.append(Trajectory(id=tid, t=t, target=labels, points=cam))
+    return scene, trajs, splits
+
+
+def generate_dataset(out, seed=0, cfg=GeneratorConfig(), switches=None, test_cfg=None):
+    """Write generate(...)'s dataset to `out`: only cfg.observed's keypoint columns, and with a
+    test person the `people` mapping (person_names) in splits.yaml."""
+    scene, trajs, splits = generate(seed, cfg, switches, test_cfg)
+    people = person_names(splits) if test_cfg is not None else None
+    keypoints = None if cfg.observed_keypoints == KEYPOINT_NAMES else cfg.observed_keypoints
+    return write_dataset(out, scene, trajs, splits, people=people, keypoints=keypoints)
