@@ -16,6 +16,11 @@ are listed in docs/LIBRARY.md):
   or two grasps in a row; the label changes when the new intent starts (head onset);
 - keypoint noise in the camera: pixel jitter plus depth noise growing with depth squared
   (stereo), and dropped face / hand detections in bursts.
+Sensor and person variants (issue 12): the object layout (`layout` row / grid of `n_objects`,
+checked against the person's reach), `noise_scale`, `speed_scale`, the `observed` keypoints, the
+person's `grasp_offset_m`, and a test person (`generate(..., test_cfg=)`) whose config makes the
+test split's trajectories. None of them draws random numbers, so at their defaults the output is
+unchanged, and away from them each trajectory keeps its random stream.
 The same seed and config give byte-identical files.
 """
 import math
