@@ -140,6 +140,8 @@ def test_layout_fits_the_reach_and_the_error_gives_the_largest_spacing_that_does
     (dict(grasp_offset_m=(0.2, 0.0, 0.0)), "grasp_offset_m must be within 0.1 m"),
     (dict(observed="wrist,elbow"), "observed must be 'all' or a comma list of keypoint names"),
     (dict(observed=" , "), "observed must be"),
+    (dict(observed=None), "observed must be a string"),
+    (dict(grasp_offset_m=3), "grasp_offset_m must be three numbers"),
 ])
 def test_bad_knob_values_are_clear_errors(kw, msg):
     with pytest.raises(ValueError, match=msg):
@@ -154,6 +156,7 @@ def test_set_parses_the_new_knobs():
     assert cfg.observed_keypoints == ("wrist", "index_mcp")
     assert cfg.grasp_offset_m == (0.03, -0.02, 0.01)
     assert (cfg.speed_scale, cfg.noise_scale) == (1.3, 0.5)
+    assert GeneratorConfig(grasp_offset_m=np.array([0.01, 0, 0])).grasp_offset_m == (0.01, 0.0, 0.0)
     with pytest.raises(ValueError, match="--test-set: speed_scale must be in"):
         GeneratorConfig().with_overrides(["speed_scale=9"], flag="--test-set")
 

@@ -97,6 +97,15 @@ class GeneratorConfig:
 
     def __post_init__(self):
         bad = []
+        try:                          # a list or array from a library caller becomes a tuple
+            object.__setattr__(self, "grasp_offset_m", tuple(float(x) for x in self.grasp_offset_m))
+        except (TypeError, ValueError):
+            bad.append(f"grasp_offset_m must be three numbers dx,dy,dz, got {self.grasp_offset_m!r}")
+        for name in ("layout", "observed"):
+            if not isinstance(getattr(self, name), str):
+                bad.append(f"{name} must be a string, got {getattr(self, name)!r}")
+        if bad:
+            raise ValueError("; ".join(bad))
         for f in fields(self):
             v = getattr(self, f.name)
             nums = v if isinstance(v, tuple) else (v,) if isinstance(v, (int, float)) else ()
