@@ -35,6 +35,24 @@ def ours(small):
     return train(small, "continuous_intention")
 
 
+def test_grasp_model_recovers_a_person_s_grasp_points():
+    from bi_intent.continuous import GraspModel
+    rng = np.random.default_rng(4)
+    truth = GraspModel((0.01, -0.02), (0.06, 0.09, 0.07), (0.08, 0.02, 0.05))
+    rests = []
+    for _ in range(40):
+        o = np.array([rng.uniform(0.4, 0.7), rng.uniform(-0.3, 0.3), 0.05])
+        af = int(rng.integers(3))
+        org = np.array([0.95, 0.1, 0.1])
+        g = truth.goals(o[None], np.array([af]), org[None])[0, 0]
+        rests.append((g + rng.normal(0, 0.002, 3), o, af, org))
+    fit = GraspModel.fit(rests)
+    np.testing.assert_allclose(fit.a, truth.a, atol=0.01)
+    np.testing.assert_allclose(fit.b, truth.b, atol=0.01)
+    few = GraspModel.fit(rests[:5])                      # too few reaches: a constant offset only
+    assert np.all(few.a == 0)
+
+
 def test_window_candidates_are_whole_frames_at_the_data_rate():
     for fps in (15.0, 20.0, 30.0, 120.0):
         ws = window_candidates(fps)
@@ -119,7 +137,7 @@ def test_design_and_fast_scores_agree(small, ours):
     frames = cache.frames(small.splits["test"][0], ours.feature_params)
     bound = ours.bind(small.scene.objects)
     arr = FrameArrays(frames)
-    goals = bound.positions + bound.offset
+    goals = ours.grasp.goals(bound.positions, bound.aff_idx, arr.origin)
     X = design(arr, goals, bound.aff_idx, ours.speed_ref, ours.modalities)
     assert X.shape == (len(frames), 3, N_FEATURES)
     S = block_scores(arr, goals, bound.aff_idx, ours.speed_ref, ours.modalities, ours.weights)
@@ -157,15 +175,16 @@ def test_adaptation_is_bounded_and_can_be_turned_off(ours, small):
     post = np.array([1.0, 0.0, 0.0])
     for k in range(200):                          # the hand rests 30+ cm from the object, again and again
         f = Frame(k * 0.05)
-        f.wrist, f.velocity, f.speed, f.moved = tuple(far), (0.0, 0.0, 0.0), 0.0, 0.5
+        f.wrist, f.velocity, f.speed, f.moved, f.origin = tuple(far), (0.0, 0.0, 0.0), 0.0, 0.5, (0.9, 0.0, 0.1)
         if k % 20 == 0:                           # a reach in between (fast), then rest again
             f.velocity, f.speed = (1.0, 0.0, 0.0), 1.0
         bound._observe(f, post)
     assert bound.adaptations >= 5
-    assert np.linalg.norm(bound.offset - ours.offset) <= ADAPT_MAX_OFFSET_M + 1e-12
+    assert np.linalg.norm(bound.offset) <= ADAPT_MAX_OFFSET_M + 1e-12
+    assert np.linalg.norm(bound.offset) > 0.5 * ADAPT_MAX_OFFSET_M      # it did move, up to the bound
     off = BoundContinuous(ours, small.scene.objects, adapt=False)
     off.step([1 / 3] * 3, f)
-    assert np.allclose(off.offset, ours.offset) and off.adaptations == 0
+    assert np.allclose(off.offset, 0.0) and off.adaptations == 0
 
 
 def test_ours_beats_the_paper_network_fitted_the_same_way():

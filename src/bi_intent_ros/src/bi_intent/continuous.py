@@ -61,7 +61,8 @@ ADAPT_CONFIDENCE = 0.7
 ADAPT_RATE = 0.3
 ADAPT_MAX_OFFSET_M = 0.08
 ADAPT_SPEED_RANGE = (0.6, 1.6)
-REST_TIME_S = 0.25
+REST_TIME_S = 0.1          # s the hand must stay slow before a rest counts
+REST_SPEED = 2.0           # x the at-rest speed noise: slower counts as at rest
 WINDOW_TIMES_S = (2 / 30, 4 / 30, 8 / 30)      # velocity windows tried by the cross-validation
 
 
@@ -87,6 +88,7 @@ class FrameArrays:
         self.velocity = np.full((F, 3), np.nan)
         self.displacement = np.full((F, 3), np.nan)
         self.moved = np.zeros(F)
+        self.origin = np.full((F, 3), np.nan)
         self.state = np.full(F, -1, np.int64)
         self.theta = [None] * F
         self.t = np.zeros(F)
@@ -99,6 +101,8 @@ class FrameArrays:
             if f.displacement is not None:
                 self.displacement[k] = f.displacement
             self.moved[k] = f.moved
+            if f.origin is not None:
+                self.origin[k] = f.origin
             if f.hand_ok:
                 self.state[k] = f.state
             if f.head_ok:
@@ -121,10 +125,13 @@ for _name, _k in BLOCKS:
 def block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale=1.0):
     """Each block's scalar input and multiplier: {block: (x (F, n), m (F, n))}; the block's
     features are hat(x, KNOTS[block]) * m, so its score is m * interp(x, knots, weights)."""
-    F, n = len(arr.t), len(goals)
+    goals = np.asarray(goals, float)
+    if goals.ndim == 2:
+        goals = goals[None]                                     # the same goals every frame
+    F, n = len(arr.t), goals.shape[1]
     out = {}
     one = np.ones((F, n))
-    delta = goals[None, :, :] - arr.wrist[:, None, :]          # (F, n, 3)
+    delta = goals - arr.wrist[:, None, :]                       # (F, n, 3)
     d = np.linalg.norm(delta, axis=2)
     okw = np.isfinite(d[:, :1]) & ("velocity" in modalities)    # (F, 1)
     dd = np.where(okw, np.maximum(np.nan_to_num(d, nan=1.0), 1e-3), 1.0)
@@ -170,8 +177,8 @@ def block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale=1.0):
 
 
 def design(arr, goals, aff_idx, speed_ref, modalities, speed_scale=1.0):
-    """Features (F, n, N_FEATURES) of F frames for n objects with goal points (n, 3)."""
-    F, n = len(arr.t), len(goals)
+    """Features (F, n, N_FEATURES) of F frames for n objects with goal points (n, 3) or (F, n, 3)."""
+    F, n = len(arr.t), np.shape(goals)[-2]
     X = np.zeros((F, n, N_FEATURES))
     for name, (x, m) in block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale).items():
         X[:, :, COLUMNS[name]] = hat(x, KNOTS[name]) * m[..., None]
@@ -212,18 +219,85 @@ def fit_logit(X, y, l2=L2):
     return res.x
 
 
-def grasp_offset(frames_by_traj, labels_by_traj, positions):
-    """Median, over train trajectories that end at rest, of (last wrist - its target): where
-    the person's wrist stops relative to an object's position (None when no such reach)."""
-    offs = []
+GRASP_MIN_REACHES = 12     # fewer train reaches: only the constant offset is fitted
+GRASP_RIDGE = 1e-3
+
+
+class GraspModel:
+    """Where a person's wrist comes to rest when they take object i: the object's position plus
+    a constant horizontal offset c, plus, per affordance, a step a toward the person (along the
+    horizontal direction from the object to where the wrist started) and a height b. Fitted by
+    ridge least squares on the train reaches' rest points; object-agnostic (any layout)."""
+
+    def __init__(self, c=(0.0, 0.0), a=(0.0,) * len(AFFORDANCES), b=(0.0,) * len(AFFORDANCES)):
+        self.c = np.asarray(c, float).reshape(2)
+        self.a = np.asarray(a, float).reshape(len(AFFORDANCES))
+        self.b = np.asarray(b, float).reshape(len(AFFORDANCES))
+
+    def to_dict(self):
+        return {"c": [float(v) for v in self.c], "a": [float(v) for v in self.a], "b": [float(v) for v in self.b]}
+
+    @classmethod
+    def from_dict(cls, d):
+        return cls(d["c"], d["a"], d["b"])
+
+    def finite(self):
+        return all(np.all(np.isfinite(v)) for v in (self.c, self.a, self.b))
+
+    @staticmethod
+    def _toward(positions, origin):
+        """(..., n, 3) horizontal unit vectors from each object toward the origin (0 if none)."""
+        d = origin[..., None, :] - positions
+        d = d * np.array([1.0, 1.0, 0.0])
+        n = np.linalg.norm(d, axis=-1, keepdims=True)
+        return np.where(n > 0.05, d / np.maximum(n, 1e-9), 0.0)
+
+    def goals(self, positions, aff_idx, origin, shift=None):
+        """(F, n, 3) goal points for origins (F, 3) (nan rows: no step toward the person)."""
+        u = np.nan_to_num(self._toward(positions, np.nan_to_num(origin, nan=np.inf)), nan=0.0)
+        u = np.where(np.isfinite(origin)[..., None, :1], u, 0.0)
+        g = positions[None] + np.array([self.c[0], self.c[1], 0.0]) + self.a[aff_idx][None, :, None] * u
+        g = g + (self.b[aff_idx][None, :, None] * np.array([0.0, 0.0, 1.0]))
+        return g if shift is None else g + shift
+
+    @classmethod
+    def fit(cls, rests):
+        """rests: [(rest point (3,), object position (3,), affordance index, origin (3,))]."""
+        if not rests:
+            return cls()
+        R = np.array([r for r, _, _, _ in rests]) - np.array([o for _, o, _, _ in rests])
+        if len(rests) < GRASP_MIN_REACHES:
+            med = np.median(R, axis=0)
+            return cls(med[:2], b=np.full(len(AFFORDANCES), med[2]))
+        rows, rhs = [], []
+        k = len(AFFORDANCES)
+        for (r, o, af, org), d in zip(rests, R):
+            u = cls._toward(np.asarray(o)[None], np.asarray(org))[0]
+            for axis in range(3):
+                x = np.zeros(2 + 2 * k)
+                if axis < 2:
+                    x[axis] = 1.0
+                x[2 + af] = u[axis]
+                if axis == 2:
+                    x[2 + k + af] = 1.0
+                rows.append(x)
+                rhs.append(d[axis])
+        A, y = np.array(rows), np.array(rhs)
+        sol = np.linalg.solve(A.T @ A + GRASP_RIDGE * np.eye(A.shape[1]), A.T @ y)
+        return cls(sol[:2], sol[2:2 + k], sol[2 + k:])
+
+
+def rest_points(frames_by_traj, labels_by_traj, positions, affordances):
+    """Per train trajectory, its last labelled frame with the wrist seen: (wrist, object
+    position, affordance index, first wrist position)."""
+    out = []
     for frames, labels in zip(frames_by_traj, labels_by_traj):
-        for f, y in zip(reversed(frames), reversed(labels)):
-            if f.wrist is not None and y:
-                offs.append(np.asarray(f.wrist) - positions[y])
+        for k in range(len(frames) - 1, -1, -1):
+            f, y = frames[k], labels[k]
+            if f.wrist is not None and y and f.origin is not None:
+                out.append((np.asarray(f.wrist), positions[y], affordances[y], np.asarray(f.origin)))
                 break
-    if not offs:
-        return None
-    return np.median(np.array(offs), axis=0)
+    return out
 
 
 def peak_speeds(frames_by_traj):
@@ -235,15 +309,15 @@ def peak_speeds(frames_by_traj):
 class ContinuousModel:
     kind = "continuous"
 
-    def __init__(self, name, modalities, weights, offset, lam, eps, speed_ref, peak_speed,
+    def __init__(self, name, modalities, weights, grasp, lam, eps, speed_ref, peak_speed,
                  feature_params=None, front_end=None):
         self.name = name
         self.modalities = parse_modalities(modalities)
         self.weights = np.asarray(weights, float).reshape(N_FEATURES)
-        self.offset = np.asarray(offset, float).reshape(3)
+        self.grasp = grasp if isinstance(grasp, GraspModel) else GraspModel.from_dict(grasp)
         self.lam, self.eps = float(lam), float(eps)
         self.speed_ref, self.peak_speed = float(speed_ref), float(peak_speed)
-        bad = [k for k, v in (("weights", self.weights), ("offset", self.offset)) if not np.all(np.isfinite(v))]
+        bad = [k for k, ok in (("weights", np.all(np.isfinite(self.weights))), ("grasp", self.grasp.finite())) if not ok]
         if bad or not (self.lam > 0 and 0 <= self.eps <= 1 and self.speed_ref > 0):
             raise ValueError(f"continuous model: non-finite {', '.join(bad)} or lam {self.lam}, eps {self.eps}, "
                              f"speed_ref {self.speed_ref} out of range (need lam > 0, 0 <= eps <= 1, speed_ref > 0)")
@@ -253,7 +327,7 @@ class ContinuousModel:
     def to_dict(self):
         d = {"kind": self.kind, "name": self.name, "modalities": list(self.modalities),
              "n_features": N_FEATURES, "weights": [float(v) for v in self.weights],
-             "offset": [float(v) for v in self.offset], "lam": self.lam, "eps": self.eps,
+             "grasp": self.grasp.to_dict(), "lam": self.lam, "eps": self.eps,
              "speed_ref": self.speed_ref, "peak_speed": self.peak_speed,
              "feature_params": dict(self.feature_params)}
         if self.front_end:
@@ -264,7 +338,7 @@ class ContinuousModel:
     def from_dict(cls, d):
         if int(d["n_features"]) != N_FEATURES:
             raise ValueError(f"field 'n_features' is {d['n_features']}, this library's features are {N_FEATURES}")
-        return cls(d["name"], d["modalities"], d["weights"], d["offset"], d["lam"], d["eps"],
+        return cls(d["name"], d["modalities"], d["weights"], d["grasp"], d["lam"], d["eps"],
                    d["speed_ref"], d.get("peak_speed", math.nan), d["feature_params"], d.get("front_end"))
 
     def bind(self, objects, adapt=True):
@@ -284,8 +358,8 @@ class BoundContinuous:
         self.reset_person()
 
     def reset_person(self):
-        """Forget the adaptation: back to the train people's grasp offset and speed."""
-        self.offset = self.model.offset.copy()
+        """Forget the adaptation: back to the train people's grasp points and speed."""
+        self.offset = np.zeros(3)           # the person's shift of every grasp point, m
         self.speed_scale = 1.0
         self._rest_since = None
         self._adapted_this_rest = False
@@ -299,7 +373,8 @@ class BoundContinuous:
 
     def scores(self, frames):
         arr = FrameArrays(frames)
-        return block_scores(arr, self.positions + self.offset, self.aff_idx, self.model.speed_ref,
+        goals = self.model.grasp.goals(self.positions, self.aff_idx, arr.origin, self.offset)
+        return block_scores(arr, goals, self.aff_idx, self.model.speed_ref,
                             self.modalities, self.model.weights, self.speed_scale)
 
     def step(self, post, frame):
@@ -326,7 +401,7 @@ class BoundContinuous:
         m = self.model
         if f.speed > self._peak:
             self._peak = f.speed
-        if f.speed >= m.speed_ref or f.moved < MOVED_SCALE_M:
+        if f.speed >= REST_SPEED * m.speed_ref or f.moved < MOVED_SCALE_M:
             self._rest_since, self._adapted_this_rest = None, False
             return
         if self._rest_since is None:
@@ -337,12 +412,13 @@ class BoundContinuous:
         if post[k] < ADAPT_CONFIDENCE:
             return
         self._adapted_this_rest = True
-        target = self.offset + ADAPT_RATE * (np.asarray(f.wrist) - self.positions[k] - self.offset)
-        shift = target - m.offset
+        origin = np.full((1, 3), np.nan) if f.origin is None else np.asarray(f.origin, float)[None]
+        goal = m.grasp.goals(self.positions[k:k + 1], self.aff_idx[k:k + 1], origin)[0, 0]
+        shift = self.offset + ADAPT_RATE * (np.asarray(f.wrist) - goal - self.offset)
         norm = float(np.linalg.norm(shift))
         if norm > ADAPT_MAX_OFFSET_M:
             shift *= ADAPT_MAX_OFFSET_M / norm
-        self.offset = m.offset + shift
+        self.offset = shift
         if math.isfinite(m.peak_speed) and m.peak_speed > 0 and self._peak > m.speed_ref:
             ratio = self._peak / m.peak_speed
             s = (1.0 - ADAPT_RATE) * self.speed_scale + ADAPT_RATE * ratio
@@ -441,10 +517,10 @@ def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, bas
         frames = [cache.frames(i, params) for i in ids]
         q = rest_speed_noise(cache, ids, w)
         speed_ref = q if q is not None else _noise_from_motion(frames)
-        offset = grasp_offset(frames, [labels[i] for i in ids], positions)
-        offset = np.zeros(3) if offset is None else offset
+        affs = {o.name: AFFORDANCES.index(o.affordance) for o in scene.objects}
+        grasp = GraspModel.fit(rest_points(frames, [labels[i] for i in ids], positions, affs))
         arrs = [FrameArrays(fr) for fr in frames]
-        Xs = [design(a, pos + offset, aff_idx, speed_ref, modalities) for a in arrs]
+        Xs = [design(a, grasp.goals(pos, aff_idx, a.origin), aff_idx, speed_ref, modalities) for a in arrs]
         rng = np.random.default_rng(seed)
         oof = [None] * len(ids)
         for j in range(k):
@@ -467,14 +543,14 @@ def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, bas
                                          "eps": eps, "speed_ref": speed_ref}
         say(f"{name}: window {w:.3f} s, cv accuracy {acc:.1f} %, early fraction {early:.2f} (lam {lam}, eps {eps})")
         if best is None or (obj, lp) > (best[0], best[1]):
-            best = (obj, lp, w, lam, eps, speed_ref, offset, Xs, frames, acc)
-    obj, lp, w, lam, eps, speed_ref, offset, Xs, frames, acc = best
+            best = (obj, lp, w, lam, eps, speed_ref, grasp, Xs, frames, acc)
+    obj, lp, w, lam, eps, speed_ref, grasp, Xs, frames, acc = best
     X, y = _training_set(Xs, ys, np.random.default_rng(seed))
     wts = fit_logit(X, y)
     fp = dict(base_params, velocity_window_s=w)
     report.update({"velocity_window_s": w, "lam": lam, "eps": eps, "speed_ref": speed_ref,
-                   "offset": [float(v) for v in offset], "cv_accuracy": acc})
-    model = ContinuousModel(name, modalities, wts, offset, lam, eps, speed_ref, peak_speeds(frames), fp,
+                   "grasp": grasp.to_dict(), "cv_accuracy": acc})
+    model = ContinuousModel(name, modalities, wts, grasp, lam, eps, speed_ref, peak_speeds(frames), fp,
                             front_end=report)
     return model, report
 

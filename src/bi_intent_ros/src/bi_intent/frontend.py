@@ -36,7 +36,7 @@ REST_MULTIPLES = (1.0, 1.5, 2.0, 3.0, 4.0)
 MIN_TRAJECTORIES = 4
 K_FOLDS = 5
 CV_EM_ITERATIONS = 40      # EM sweeps per cross-validation fit (the final fit runs to convergence)
-VELOCITY_ATTRS = ("vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved")
+VELOCITY_ATTRS = ("vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved", "origin")
 
 
 class FrontEndWarning(UserWarning):

@@ -24,7 +24,7 @@ from .dataset import Dataset
 from .features import DEFAULT_FEATURE_PARAMS
 from .frontend import (MIN_SPEED_GRID, REST_MULTIPLES, FeatureCache, _parents, _with_min_speed,
                        filter_codes, rest_speed_noise, score_posteriors, window_candidates)
-from .generator import GeneratorConfig, generate
+from .generator import GeneratorConfig, generate, person_names
 from .metrics import early_fraction, score
 from .models import DiscreteBN, MODALITIES
 
@@ -72,12 +72,15 @@ def variant_dataset(v, seed=0, per_object=None):
     knobs = dict(v.knobs, per_object=per_object or v.per_object)
     cfg = replace(GeneratorConfig(), **knobs)
     test_cfg = replace(cfg, **v.test_knobs) if v.test_knobs else None
-    out = generate(seed, cfg, test_cfg=test_cfg) if test_cfg is not None else generate(seed, cfg)
-    scene, trajs, splits = out[:3]
-    ds = Dataset(Path(f"<{v.name}>"), scene, {t.id: t for t in trajs}, splits)
-    people = splits.get("people") if isinstance(splits, dict) else None
-    ds.people = dict(people) if people else {}
-    return ds
+    scene, trajs, splits = generate(seed, cfg, test_cfg=test_cfg)
+    people = person_names(splits) if test_cfg is not None else {}
+    return Dataset(Path(f"<{v.name}>"), scene, {t.id: t for t in trajs}, splits, people=people)
+
+
+def reach_order(ids):
+    """Test trajectories in the order a person would do them: the k-th reach to every object,
+    then the (k+1)-th (ids are OBJECT_KK)."""
+    return sorted(ids, key=lambda i: (i.rsplit("_", 1)[-1], i))
 
 
 def _bn_accuracy(ds, train_cache, test_cache, params, modalities):
@@ -124,14 +127,15 @@ def oracle(ds, train_cache, test_cache, modalities, params):
     return best
 
 
-def run_model(ds, model, test_cache, adapt=True):
+def run_model(ds, model, test_cache, adapt=True, halves=False):
     """A trained model through IntentFilter.step on the test split's frames (its own feature
-    parameters), the trajectories in order through one filter: (accuracy %, early median)."""
+    parameters), the trajectories in reach order through one filter: (accuracy %, early
+    median), and with `halves` also the accuracy on the first and the second half of the reaches."""
     from .filter import IntentFilter
     filt = IntentFilter(model, ds.scene.objects, ds.scene.camera, adapt=adapt)
     labels = [o.name for o in ds.scene.objects]
-    y_true, y_pred, early = [], [], []
-    for i in test_cache.ids:
+    y_true, y_pred, early, per = [], [], [], []
+    for i in reach_order(test_cache.ids):
         filt.reset()
         preds = []
         for f in test_cache.frames(i, model.feature_params):
@@ -140,8 +144,34 @@ def run_model(ds, model, test_cache, adapt=True):
         tr = ds.trajectories[i]
         y_true += tr.target
         y_pred += preds
+        per.append((tr.target, preds))
         early.append(early_fraction(tr.target, preds))
-    return score(y_true, y_pred, labels)["accuracy"], float(np.median(early))
+    out = (score(y_true, y_pred, labels)["accuracy"], float(np.median(early)))
+    if not halves:
+        return out
+    h = len(per) // 2
+    part = [score(sum((t for t, _ in per[a:b]), []), sum((p for _, p in per[a:b]), []), labels)["accuracy"]
+            for a, b in ((0, h), (h, len(per)))]
+    return out + tuple(part)
+
+
+def adaptation_study(v, seed, per_object, ours, ds, test_cache, say):
+    """On a variant with a test person: ours with and without adaptation on the first and the
+    second half of that person's reaches, and the within-person figure (trained on the test
+    person's own train split)."""
+    from .pipeline import train
+    out = {}
+    acc, early, a1, a2 = run_model(ds, ours, test_cache, adapt=True, halves=True)
+    out.update(adapt_first_half=a1, adapt_second_half=a2)
+    acc, early, n1, n2 = run_model(ds, ours, test_cache, adapt=False, halves=True)
+    out.update(no_adapt_first_half=n1, no_adapt_second_half=n2)
+    same = Variant(v.name + "_within", v.what, dict(v.knobs, **v.test_knobs), {}, v.modalities, v.per_object)
+    ds2 = variant_dataset(same, seed, per_object)
+    within = train(ds2, "continuous_intention", tuple(v.modalities.split(",")))
+    out["within_person"] = run_model(ds2, within, FeatureCache(ds2.scene, ds2.split("test")), adapt=False)[0]
+    say(f"{v.name}: adaptation first/second half {a1:.1f}/{a2:.1f}, without {n1:.1f}/{n2:.1f}, "
+        f"within-person {out['within_person']:.1f}")
+    return out
 
 
 def bench_variant(v, seed=0, per_object=None, say=None):
@@ -169,6 +199,7 @@ def bench_variant(v, seed=0, per_object=None, say=None):
     row["ours_fit"] = {k: ours.front_end[k] for k in ("lam", "eps", "speed_ref", "offset", "cv_accuracy")}
     if v.test_knobs:
         row["ours_no_adapt"], row["ours_no_adapt_early"] = run_model(ds, ours, test_cache, adapt=False)
+        row["adaptation"] = adaptation_study(v, seed, per_object, ours, ds, test_cache, say)
     row["seconds"] = round(time.monotonic() - t0, 1)
     say(f"{v.name}: BN defaults {row['bn_defaults']:.1f}, fitted {row['bn_fitted']:.1f}, oracle "
         f"{row['bn_oracle']:.1f}; ours {row['ours']:.1f} ({row['seconds']} s)")
@@ -221,6 +252,13 @@ def _run(a):
     Path(a.json).parent.mkdir(parents=True, exist_ok=True)
     Path(a.json).write_text(json.dumps({"seed": a.seed, "variants": rows}, indent=2) + "\n")
     print(table(rows))
+    for r in rows:
+        if "adaptation" in r:
+            ad = r["adaptation"]
+            print(f"{r['variant']}: ours on the test person's first / second half of reaches: with adaptation "
+                  f"{ad['adapt_first_half']:.1f} / {ad['adapt_second_half']:.1f} %, without "
+                  f"{ad['no_adapt_first_half']:.1f} / {ad['no_adapt_second_half']:.1f} %; trained on that "
+                  f"person (within-person) {ad['within_person']:.1f} %")
     print(f"wrote {a.json}")
     return 0
 
