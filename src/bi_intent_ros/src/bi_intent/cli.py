@@ -160,11 +160,12 @@ register("evaluate", "train every method and score it on the test split (Table I
 
 if __name__ == "__main__":             # run as `python -m bi_intent.cli`: plug-ins importing
     sys.modules.setdefault("bi_intent.cli", sys.modules[__name__])  # bi_intent.cli register here
-try:                                   # issue 4's score-bag, if present, registers itself
-    importlib.import_module("bi_intent.bag_score")
-except ImportError as e:
-    if getattr(e, "name", None) != "bi_intent.bag_score":
-        raise
+for _plugin in ("bi_intent.bag_score", "bi_intent.export_bag"):  # score-bag, export-bag: if
+    try:                                                         # present, they register
+        importlib.import_module(_plugin)                         # themselves
+    except ImportError as e:
+        if getattr(e, "name", None) != _plugin:
+            raise
 
 
 def main(argv=None):

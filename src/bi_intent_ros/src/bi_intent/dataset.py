@@ -341,7 +341,8 @@ def write_dataset(root, scene, trajectories, splits=None):
     for traj in sorted(trajectories, key=lambda x: x.id):
         (root / "trajectories" / f"{traj.id}.csv").write_text(trajectory_to_csv(traj))
     if splits is not None:
-        (root / "splits.yaml").write_text(yaml.safe_dump({"train": list(splits["train"]),
-                                                          "test": list(splits["test"])},
-                                                         default_flow_style=None, width=120))
+        doc = {"train": list(splits["train"]), "test": list(splits["test"])}
+        if splits.get("people"):            # optional {ID: person name}
+            doc["people"] = {str(k): str(v) for k, v in sorted(splits["people"].items())}
+        (root / "splits.yaml").write_text(yaml.safe_dump(doc, default_flow_style=None, width=120))
     return root
