@@ -21,13 +21,16 @@ How the stream becomes reaches (plain functions below, no ROS needed):
 3. the hand is still where the speed is below rest_speed; moving spells shorter than
    min_move_s between two still ones (noise, a dropped detection) count as still; a rest is a
    still spell lasting at least min_rest_s;
-4. each rest inside a run is cut in its middle: the first half ends the reach that came to rest
-   there, the second half starts the next one (the hand waiting before it moves). A rest at the
-   start of a run belongs to the first reach, one at its end to the last;
-5. a reach is labelled by the object whose bounding box (axis-aligned in the base frame) is
-   nearest to the median wrist position over the rest that ends it, if within max_distance_m;
-   otherwise (a return to the home position, a run that ends in motion) it is unlabelled, left
-   out of the dataset and reported;
+4. where the hand rests: the median observed wrist position over the rest, against the
+   bounding box (axis-aligned in the base frame) of every object: "at" the nearest one when
+   within max_distance_m;
+5. a rest inside a run at an object is cut in its middle: the first half ends the reach that
+   came to rest there (the hold), the second half starts the next one (the hand waiting before
+   it moves). A rest away from every object (the hand back at its home position) goes wholly to
+   the next reach. A run's first rest belongs to its first reach, its last rest to its last;
+   each reach is labelled by the object it comes to rest at; a reach that rests away from the
+   objects (a return home) or ends its run still moving is unlabelled, left out of the
+   dataset and reported;
 6. every frame of a reach carries its label, the frames before the hand starts moving included.
    The generator leaves the frames before its intent onset (the head's turn) unlabelled; a
    recording shows no intent onset, and the person waiting at the start of a reach already
@@ -159,7 +162,7 @@ def read_bag(path, keypoints_topic=KEYPOINTS_TOPIC, objects_topic=OBJECTS_TOPIC)
                     for tf in msg.transforms:
                         rec.transforms.append((tf.header.frame_id.lstrip("/"),
                                                tf.child_frame_id.lstrip("/"),
-                                               tf.header.stamp.to_sec(), transform_to_matrix(tf)))
+                                               tf.header.stamp.to_sec(), transform_to_matrix(tf.transform)))
     except rosbag.ROSBagException as e:
         raise ExportBagError(f"{path}: not a readable bag ({e})") from None
     if not stamps:
@@ -347,8 +350,44 @@ def rests(t, speed, cfg, wrist=None):
     return out
 
 
-def find_reaches(rec, cfg):
-    """[Reach] of the recording, unlabelled, in time order (module docstring, steps 1-4)."""
+def box_distance(p, obj):
+    """Distance from point p to the object's axis-aligned bounding box (0 inside)."""
+    d = np.abs(np.asarray(p) - obj.position) - np.asarray(obj.size) / 2
+    return float(np.linalg.norm(np.maximum(d, 0.0)))
+
+
+@dataclass
+class RestPlace:
+    target: str = ""                       # the object within max_distance_m, "" = none
+    nearest: str = ""
+    distance_m: float = float("nan")
+    note: str = ""
+
+
+def rest_place(rest, start, t, wrist_base, objects, cfg):
+    """Where the wrist rests during frames rest = (first, last): the median observed position
+    (unobserved all along: the last position within speed_window_s before, not before frame
+    `start`) against every object's box (step 5)."""
+    p = wrist_base[rest[0]:rest[1] + 1]
+    p = p[np.all(np.isfinite(p), axis=1)]
+    if not len(p):
+        lo = int(np.searchsorted(t, t[rest[0]] - cfg.speed_window_s))
+        p = wrist_base[max(lo, start):rest[0]]
+        p = p[np.all(np.isfinite(p), axis=1)][-1:]
+    if not len(p):
+        return RestPlace(note="wrist unobserved at rest")
+    at = np.median(p, axis=0)
+    d = [box_distance(at, o) for o in objects]
+    k = int(np.argmin(d))
+    if d[k] <= cfg.max_distance_m:
+        return RestPlace(objects[k].name, objects[k].name, d[k])
+    return RestPlace("", objects[k].name, d[k], f"rests {d[k]:.3f} m from the nearest object "
+                     f"{objects[k].name} (max {cfg.max_distance_m} m)")
+
+
+def find_reaches(rec, wrist_base, objects, cfg):
+    """[Reach] of the recording in time order, auto-labelled (module docstring, steps 1-5).
+    wrist_base: (N, 3) the wrist in the base frame."""
     reaches = []
     wrist = rec.points["wrist"]
     for a, b in person_runs(rec.person):
@@ -357,48 +396,29 @@ def find_reaches(rec, cfg):
         stops = [(a + i, a + j) for i, j in rests(t, speed, cfg, wrist[a:b])]
         if len(stops) == 1 and stops[0] == (a, b - 1):
             continue                                      # the hand never moved
-        cuts = [a] + [(s + e) // 2 + 1 for s, e in stops if s > a and e < b - 1] + [b]
-        for s0, s1 in zip(cuts[:-1], cuts[1:]):
-            # the rest the reach ends in: the one cut at s1, or one that lasts to the run's end
-            end_rest = next(((s, e) for s, e in stops
-                             if (s < s1 <= e and s1 < b) or (s1 == b and e == b - 1)), None)
-            reaches.append(Reach(id="", person=rec.person[a], start=s0, end=s1, rest=end_rest))
+        # (first frame of a reach, the rest that ended the one before)
+        starts, prev = [(a, None)], a
+        for s, e in stops:
+            if s == a or e == b - 1:
+                continue              # a run's first and last rest: its first and last reach's
+            place = rest_place((s, e), prev, rec.t, wrist_base, objects, cfg)
+            prev = (s + e) // 2 + 1 if place.target else s   # away from objects: all the next's
+            starts.append((prev, ((s, e), place)))
+        last = stops[-1] if stops and stops[-1][1] == b - 1 else None
+        ends = starts[1:] + [(b, (last, rest_place(last, prev, rec.t, wrist_base, objects, cfg))
+                                  if last else None)]
+        for (s0, _), (s1, end) in zip(starts, ends):
+            r = Reach(id="", person=rec.person[a], start=s0, end=s1)
+            if end is None:
+                r.note = "the hand did not come to rest"
+            else:
+                r.rest, place = end
+                r.auto_target = r.target = place.target
+                r.nearest, r.distance_m, r.note = place.nearest, place.distance_m, place.note
+            reaches.append(r)
     width = max(3, len(str(max(len(reaches) - 1, 0))))
     for i, r in enumerate(reaches):
         r.id = f"reach_{i:0{width}d}"
-    return reaches
-
-
-def box_distance(p, obj):
-    """Distance from point p to the object's axis-aligned bounding box (0 inside)."""
-    d = np.abs(np.asarray(p) - obj.position) - np.asarray(obj.size) / 2
-    return float(np.linalg.norm(np.maximum(d, 0.0)))
-
-
-def label_reaches(reaches, t, wrist_base, objects, cfg):
-    """Fill auto_target/target, distance_m, nearest and note (step 5)."""
-    for r in reaches:
-        if r.rest is None:
-            r.note = "the hand did not come to rest"
-            continue
-        p = wrist_base[r.rest[0]:r.rest[1] + 1]
-        p = p[np.all(np.isfinite(p), axis=1)]
-        if not len(p):       # unobserved at rest: the last positions before it, moving slowly
-            lo = int(np.searchsorted(t, t[r.rest[0]] - cfg.speed_window_s))
-            p = wrist_base[max(lo, r.start):r.rest[0]]
-            p = p[np.all(np.isfinite(p), axis=1)][-1:]
-        if not len(p):
-            r.note = "wrist unobserved at rest"
-            continue
-        at = np.median(p, axis=0)
-        d = [box_distance(at, o) for o in objects]
-        k = int(np.argmin(d))
-        r.distance_m, r.nearest = d[k], objects[k].name
-        if d[k] <= cfg.max_distance_m:
-            r.auto_target = r.target = objects[k].name
-        else:
-            r.note = (f"rests {d[k]:.3f} m from the nearest object {objects[k].name} "
-                      f"(max {cfg.max_distance_m} m)")
     return reaches
 
 
@@ -477,15 +497,13 @@ def build(rec, objects, base_T_camera, base_frame, cfg=SegmentConfig(), labels=N
           camera=None, labels_path="labels CSV"):
     """(scene, trajectories, splits, reaches) of a recording; ExportBagError for no reach or
     no labelled reach."""
-    reaches = find_reaches(rec, cfg)
-    n = len(rec.t)
+    wb = rec.points["wrist"] @ base_T_camera[:3, :3].T + base_T_camera[:3, 3]
+    reaches = find_reaches(rec, wb, objects, cfg)
     if not reaches:
         raise ExportBagError(
-            f"{rec.bag}: no reach found in {n} frames of {rec.keypoints_topic}: the wrist never "
-            f"moved and came to rest (rest below {cfg.rest_speed} m/s for {cfg.min_rest_s} s; "
-            "see --rest-speed, --min-rest)")
-    wb = rec.points["wrist"] @ base_T_camera[:3, :3].T + base_T_camera[:3, 3]
-    label_reaches(reaches, rec.t, wb, objects, cfg)
+            f"{rec.bag}: no reach found in {len(rec.t)} frames of {rec.keypoints_topic}: the "
+            f"wrist never moved and came to rest (rest below {cfg.rest_speed} m/s for "
+            f"{cfg.min_rest_s} s; see --rest-speed, --min-rest)")
     if labels:
         apply_labels(reaches, labels, rec.t[0], rec.t, labels_path)
     kept = [r for r in reaches if r.target]
