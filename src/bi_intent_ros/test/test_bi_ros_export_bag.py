@@ -2,7 +2,6 @@
 datasets (through the replay's message conversions), exported, and read back with
 bi_intent.dataset.load_dataset; and every bad input, each a one-line error naming what is wrong."""
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -19,10 +18,9 @@ from bi_intent.export_bag import (ExportBagError, Recording, SegmentConfig, expo
                                   find_reaches, lookup, rests, wrist_speed)
 from bi_intent.generator import GeneratorConfig, generate
 from bi_intent.ros import conversions as C
-from bi_intent.ros.replay_schedule import schedule
+from bi_intent.ros.session_bag import START as T0, replay_frames, session_frames, write_session_bag
 
 CLEAN = GeneratorConfig(per_object=4, p_drop=0.0, p_from_object=0.0)
-T0 = 1000.0                       # bag time origin (s)
 
 
 def dataset(seed=0, cfg=CLEAN, switches=False):
@@ -30,55 +28,8 @@ def dataset(seed=0, cfg=CLEAN, switches=False):
     return Dataset(root=None, scene=scene, trajectories={t.id: t for t in trajs}, splits=splits)
 
 
-def replay_frames(ds, ids=None):
-    """(time, trajectory id, points) per frame, as replay_node publishes them."""
-    ids = sorted(ds.trajectories) if ids is None else ids
-    return [(f.time, f.trajectory, f.points) for f in schedule(ds, ids, start=T0)]
-
-
-def continuous_frames(ds, ids, return_s=0.8):
-    """One person's session: the trajectories in a row, the hand (and face) moving back from
-    where each ends to where the next starts in a minimum-jerk return of return_s."""
-    period = 1.0 / ds.scene.fps
-    out, t = [], T0
-    for i, tid in enumerate(ids):
-        tr = ds.trajectories[tid]
-        for k in range(len(tr)):
-            out.append((t + tr.t[k] - tr.t[0], tid, {n: tr.points[n][k] for n in KEYPOINT_NAMES}))
-        t = out[-1][0] + period
-        if i + 1 < len(ids):
-            nxt = ds.trajectories[ids[i + 1]]
-            a = {n: tr.points[n][-1] for n in KEYPOINT_NAMES}
-            b = {n: nxt.points[n][0] for n in KEYPOINT_NAMES}
-            n_ret = int(round(return_s / period))
-            for k in range(1, n_ret):
-                s = k / n_ret
-                mj = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
-                out.append((t, "", {n: a[n] + mj * (b[n] - a[n]) for n in KEYPOINT_NAMES}))
-                t += period
-    return out
-
-
-def write_bag(path, ds, frames, person=lambda tid: tid, tf=True, objects=True,
-              objects_frame=None, keypoints_topic="/person/keypoints"):
-    scene = ds.scene
-    stamp0 = rospy.Time.from_sec(T0 - 0.5)
-    with rosbag.Bag(str(path), "w") as bag:
-        if tf:
-            bag.write("/tf_static", TFMessage(transforms=[C.transform_stamped(
-                scene.base_T_camera, scene.base_frame, scene.frame, stamp0)]), stamp0)
-        if objects:
-            frame, objs = scene.base_frame, scene.objects
-            if objects_frame:     # objects given in the camera frame: tf moves them back
-                frame = objects_frame
-                inv = np.linalg.inv(scene.base_T_camera)
-                objs = [replace(o, position=inv[:3, :3] @ o.position + inv[:3, 3]) for o in objs]
-            bag.write("/scene/objects", C.scene_objects_to_msg(objs, frame, stamp0), stamp0)
-        for t, tid, pts in frames:
-            st = rospy.Time.from_sec(t)
-            bag.write(keypoints_topic, C.keypoints_to_msg(pts, st, scene.frame,
-                                                          person_id=person(tid)), st)
-    return path
+def write_bag(path, ds, frames, **kw):
+    return write_session_bag(path, ds.scene, frames, **kw)
 
 
 def expected_ids(frames):
@@ -143,7 +94,7 @@ def test_noisy_replay_labels_are_right_or_left_out(tmp_path):
 def test_continuous_session_splits_at_rests_and_drops_the_returns(tmp_path):
     ds = dataset(seed=3)
     ids = sorted(ds.trajectories)
-    frames = continuous_frames(ds, ids)
+    frames = session_frames(ds, ids)
     # two people: a person change always ends a reach
     half = {tid: ("alice" if i < len(ids) // 2 else "bob") for i, tid in enumerate(ids)}
     last = ["alice"]
