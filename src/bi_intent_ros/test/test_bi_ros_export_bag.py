@@ -320,3 +320,15 @@ def test_rests_bridge_noise_and_dropouts_but_not_motion():
     (r,) = find_reaches(rec, x, [obj], cfg)       # the rests at the run's edges are the reach's
     assert (r.start, r.end, r.rest, r.target) == (0, 90, got[1], "cup")
     assert math.isclose(r.distance_m, 0.02, abs_tol=1e-9)
+
+
+def test_a_dropout_over_a_move_is_not_a_rest():
+    cfg = SegmentConfig()
+    t = np.arange(90) / 30.0
+    x = np.zeros((90, 3))
+    x[30:60, 0] = np.linspace(0, 0.4, 30)
+    x[60:, 0] = 0.4
+    x[28:66] = np.nan                            # the hand unseen through the whole move
+    sp = wrist_speed(t, x, cfg.speed_window_s)
+    got = rests(t, sp, cfg, x)
+    assert len(got) == 2 and got[0][1] < 40 and got[1][0] > 50

@@ -307,13 +307,17 @@ def wrist_speed(t, wrist, window_s):
 
 
 def _slow_across(t, wrist, lo, hi, rest_speed):
-    """Whether the observed wrist positions of frames lo..hi moved slower than rest_speed
-    (first to last, with REST_JITTER_M of slack for the sensor's noise); True with fewer than
-    two observations."""
-    ok = lo + np.flatnonzero(np.all(np.isfinite(wrist[lo:hi + 1]), axis=1))
-    if len(ok) < 2:
+    """Whether the wrist moved slower than rest_speed from frame lo to frame hi: between the
+    last observation at or before lo and the first at or after hi (the last before hi when
+    none comes after), with REST_JITTER_M of slack for the sensor's noise. True when the wrist
+    is observed on one side only (nothing says it moved)."""
+    ok = np.flatnonzero(np.all(np.isfinite(wrist), axis=1))
+    before, after = ok[ok <= lo], ok[ok >= hi]
+    if not len(after):
+        after = ok[(ok > lo) & (ok < hi)][-1:]
+    if not len(before) or not len(after):
         return True
-    i, j = ok[0], ok[-1]
+    i, j = before[-1], after[0]
     return bool(np.linalg.norm(wrist[j] - wrist[i]) < rest_speed * (t[j] - t[i]) + REST_JITTER_M)
 
 

@@ -23,7 +23,8 @@ def replay_frames(dataset, ids=None, start=START):
 
 def session_frames(dataset, ids, return_s=0.8, start=START):
     """One person's session: the trajectories in a row, each followed by a minimum-jerk return
-    of every keypoint (return_s long) to where the next one starts; return frames have id ""."""
+    of every keypoint (return_s long, from where it was last seen to where it is first seen in
+    the next trajectory); return frames have id ""."""
     period = 1.0 / dataset.scene.fps
     out, t = [], start
     for i, tid in enumerate(ids):
@@ -33,8 +34,8 @@ def session_frames(dataset, ids, return_s=0.8, start=START):
         t = out[-1][0] + period
         if i + 1 < len(ids):
             nxt = dataset.trajectories[ids[i + 1]]
-            a = {n: tr.points[n][-1] for n in KEYPOINT_NAMES}
-            b = {n: nxt.points[n][0] for n in KEYPOINT_NAMES}
+            a = {n: _observed(tr.points[n], -1) for n in KEYPOINT_NAMES}
+            b = {n: _observed(nxt.points[n], 0) for n in KEYPOINT_NAMES}
             steps = int(round(return_s / period))
             for k in range(1, steps):
                 s = k / steps
@@ -42,6 +43,12 @@ def session_frames(dataset, ids, return_s=0.8, start=START):
                 out.append((t, "", {n: a[n] + mj * (b[n] - a[n]) for n in KEYPOINT_NAMES}))
                 t += period
     return out
+
+
+def _observed(points, end):
+    """The last (end=-1) or first (end=0) observed row of (N, 3) points, NaN if none."""
+    ok = np.flatnonzero(np.all(np.isfinite(points), axis=1))
+    return points[ok[end]] if len(ok) else np.full(3, np.nan)
 
 
 def write_session_bag(path, scene, frames, person=None, tf=True, objects=True,
