@@ -2,7 +2,6 @@
 datasets (through the replay's message conversions), exported, and read back with
 bi_intent.dataset.load_dataset; and every bad input, each a one-line error naming what is wrong."""
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -10,17 +10,19 @@ What is read from the bag:
   base frame; or the objects of `--scene scene.yaml` instead;
 - /tf_static and /tf (tf2_msgs/TFMessage): base_T_camera, the chain of transforms from the base
   frame (`--base-frame`, default base_link) to the keypoints' frame. mrl-1 has one camera pose:
-  a camera that moves during the recording is an error. Without any transform in the bag, the
-  base_T_camera of `--scene` is used when its frame is the keypoints' frame.
+  a camera that moves during the recording is an error. When the bag's tf has no chain to the
+  keypoints' frame, the base_T_camera of `--scene` is used if that scene's frame is theirs.
 
 How the stream becomes reaches (plain functions below, no ROS needed):
 1. frames are ordered by stamp; a change of person_id starts a new run (frames of one run are
    never in two people's trajectories);
 2. wrist speed per frame: the least-squares slope of the wrist position over the observed frames
    within +-speed_window_s/2 of it (at least 3 of them; otherwise unknown), in the same run;
-3. the hand is still where the speed is below rest_speed; moving spells shorter than
-   min_move_s between two still ones (noise, a dropped detection) count as still; a rest is a
-   still spell lasting at least min_rest_s;
+3. the hand is still where the speed is below rest_speed; not-still spells shorter than
+   min_move_s next to still ones (noise) count as still, and so do longer ones of mostly
+   unknown speed (a dropped detection) across which the wrist, seen on both sides, moved
+   slower than rest_speed; a rest is a still spell lasting at least min_rest_s, or any still
+   spell that lasts to the end of its run (the recording stopped with the hand still);
 4. where the hand rests: the median observed wrist position over the rest, against the
    bounding box (axis-aligned in the base frame) of every object: "at" the nearest one when
    within max_distance_m;
@@ -33,8 +35,7 @@ How the stream becomes reaches (plain functions below, no ROS needed):
    dataset and reported;
 6. every frame of a reach carries its label, the frames before the hand starts moving included.
    The generator leaves the frames before its intent onset (the head's turn) unlabelled; a
-   recording shows no intent onset, and the person waiting at the start of a reach already
-   looks at and means its target more often than not, so the whole reach is labelled.
+   recording shows no intent onset to start a label from, so the whole reach carries it.
 7. `--labels CSV` overrides the automatic labels: a header row with `target` and either `id`
    (the reach ids the export prints and writes to OUT/reaches.csv) or `start` and `end`
    (seconds since the bag's first keypoints message, the times OUT/reaches.csv gives; a row
