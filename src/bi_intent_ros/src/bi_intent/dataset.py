@@ -398,7 +398,8 @@ def write_dataset(root, scene, trajectories, splits=None, people=None, keypoints
         (root / "trajectories" / f"{traj.id}.csv").write_text(trajectory_to_csv(traj, keypoints))
     if splits is not None:
         doc = {"train": list(splits["train"]), "test": list(splits["test"])}
+        people = people or splits.get("people")     # optional {ID: person name}
         if people:
-            doc["people"] = {str(i): people[i] for i in sorted(people)}
+            doc["people"] = {str(i): str(people[i]) for i in sorted(people)}
         (root / "splits.yaml").write_text(yaml.safe_dump(doc, default_flow_style=None, width=120))
     return root
