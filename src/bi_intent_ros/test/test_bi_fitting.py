@@ -196,3 +196,17 @@ def test_ours_beats_the_paper_network_fitted_the_same_way():
         assert m["continuous_intention"]["accuracy"] > m["bayesian_intention"]["accuracy"] + 5
         assert m["continuous_intention"]["f1"] > m["bayesian_intention"]["f1"]
         assert m["bayesian_intention"]["front_end"]["fitted"]
+
+
+def test_the_plain_float_step_is_the_batched_one(small, ours):
+    """scores_one (the node's hot path) against block_scores on every test frame, with the
+    person adaptation moved off zero and on a frame with nothing observed."""
+    cache = FeatureCache(small.scene, small.split("test"))
+    bound = ours.bind(small.scene.objects)
+    bound.offset = np.array([0.02, -0.01, 0.03])
+    bound.speed_scale = 1.2
+    for tid in small.splits["test"]:
+        frames = cache.frames(tid, ours.feature_params) + [Frame(99.0)]
+        batched = bound.scores(frames)
+        for f, row in zip(frames, batched):
+            np.testing.assert_allclose(bound.scores_one(f), row, atol=1e-9)

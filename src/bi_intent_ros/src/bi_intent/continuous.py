@@ -29,6 +29,7 @@ their peak speed to the train people's; both are bounded (ADAPT_MAX_OFFSET_M, AD
 so they cannot run away, and need no labels.
 """
 import math
+from bisect import bisect_right
 
 import numpy as np
 
@@ -64,6 +65,20 @@ ADAPT_SPEED_RANGE = (0.6, 1.6)
 REST_TIME_S = 0.1          # s the hand must stay slow before a rest counts
 REST_SPEED = 2.0           # x the at-rest speed noise: slower counts as at rest
 WINDOW_TIMES_S = (2 / 30, 4 / 30, 8 / 30)      # velocity windows tried by the cross-validation
+
+
+SMALL_N = 16     # up to this many objects a step runs in plain floats (scores_one)
+
+
+def _interp(x, knots, values):
+    """np.interp for one x (clamped at the ends)."""
+    if x <= knots[0]:
+        return values[0]
+    if x >= knots[-1]:
+        return values[-1]
+    j = bisect_right(knots, x) - 1
+    a = (x - knots[j]) / (knots[j + 1] - knots[j])
+    return values[j] + a * (values[j + 1] - values[j])
 
 
 def hat(x, knots):
@@ -254,7 +269,7 @@ class GraspModel:
 
     def goals(self, positions, aff_idx, origin, shift=None):
         """(F, n, 3) goal points for origins (F, 3) (nan rows: no step toward the person)."""
-        u = np.nan_to_num(self._toward(positions, np.nan_to_num(origin, nan=np.inf)), nan=0.0)
+        u = self._toward(positions, np.nan_to_num(origin, nan=0.0))
         u = np.where(np.isfinite(origin)[..., None, :1], u, 0.0)
         g = positions[None] + np.array([self.c[0], self.c[1], 0.0]) + self.a[aff_idx][None, :, None] * u
         g = g + (self.b[aff_idx][None, :, None] * np.array([0.0, 0.0, 1.0]))
@@ -355,6 +370,11 @@ class BoundContinuous:
         self.positions = np.array([o.position for o in objects], float).reshape(-1, 3)
         self.aff_idx = np.array([AFFORDANCES.index(o.affordance) for o in objects])
         self.adapt = adapt
+        self._blocks = self._weights_by_block()
+        self._pos = [tuple(float(x) for x in p) for p in self.positions]
+        self._aff = [int(a) for a in self.aff_idx]
+        self._a = [float(x) for x in model.grasp.a]
+        self._b = [float(x) for x in model.grasp.b]
         self.reset_person()
 
     def reset_person(self):
@@ -371,6 +391,82 @@ class BoundContinuous:
         other.adapt, other.offset, other.speed_scale = self.adapt, self.offset.copy(), self.speed_scale
         other.adaptations = self.adaptations
 
+    def _weights_by_block(self):
+        w = self.model.weights
+        return {name: (tuple(float(k) for k in KNOTS[name]), tuple(float(v) for v in w[COLUMNS[name]]))
+                for name, _ in BLOCKS}
+
+    def scores_one(self, f):
+        """scores([f])[0] for one frame in plain floats (the hot path of the node, a few
+        objects); test_bi_fitting checks it against the batched block_scores."""
+        m, B = self.model, self._blocks
+        n = self.n
+        out = [0.0] * n
+        w = f.wrist if "velocity" in self.modalities else None
+        if w is not None:
+            gr = m.grasp
+            c0, c1 = float(gr.c[0]), float(gr.c[1])
+            org = f.origin
+            dd, us = [], []
+            for i in range(n):
+                ox, oy, oz = self._pos[i]
+                af = self._aff[i]
+                gx, gy, gz = ox + c0, oy + c1, oz + self._b[af]
+                if org is not None:
+                    hx, hy = org[0] - ox, org[1] - oy
+                    hn = math.sqrt(hx * hx + hy * hy)
+                    if hn > 0.05:
+                        gx += self._a[af] * hx / hn
+                        gy += self._a[af] * hy / hn
+                sx, sy, sz = self.offset
+                ex, ey, ez = gx + sx - w[0], gy + sy - w[1], gz + sz - w[2]
+                d = max(math.sqrt(ex * ex + ey * ey + ez * ez), 1e-3)
+                dd.append(d)
+                us.append((ex / d, ey / d, ez / d))
+            dmin = min(dd)
+            mv = min(max(f.moved / MOVED_SCALE_M, 0.0), 1.0)
+            v = f.velocity
+            D = f.displacement
+            if v is not None:
+                sp = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                rs = sp / m.speed_ref
+                g1 = min(max(rs - 1.0, 0.0), 1.0)
+                g4 = min(max(rs / 4.0 - 1.0, 0.0), 1.0)
+                cs = _interp(rs, *B["cos_speed"])
+                along = [u[0] * v[0] + u[1] * v[1] + u[2] * v[2] for u in us]
+                cos = [a / max(sp, 1e-9) for a in along]
+                beta = [math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)) for c in cos]
+                bmin = min(beta)
+            if D is not None:
+                dn = math.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
+                cl = _interp(dn, *B["cos_long"])
+                gd = min(max(dn / 0.03, 0.0), 1.0)
+            for i in range(n):
+                d = dd[i]
+                ld = math.log(d)
+                s = _interp(ld, *B["dist"]) + mv * _interp(ld, *B["dist_moved"]) + _interp(d - dmin, *B["rel"])
+                if v is not None:
+                    s += cos[i] * cs + g1 * _interp(beta[i] - bmin, *B["rel_beta"])
+                    s += g4 * _interp(beta[i] - bmin, *B["rel_beta_fast"])
+                    s += g1 * _interp(along[i] / max(d, 0.03) / self.speed_scale, *B["rate"])
+                if D is not None:
+                    u = us[i]
+                    al = u[0] * D[0] + u[1] * D[1] + u[2] * D[2]
+                    s += cl * al / max(dn, 1e-9)
+                    s += gd * _interp(al / max(d, 0.03) / self.speed_scale, *B["progress"])
+                out[i] = s
+        if "head" in self.modalities and f.head_ok:
+            th = f.theta
+            tmin = min(th)
+            for i in range(n):
+                out[i] += _interp(th[i], *B["head"]) + _interp(th[i] - tmin, *B["rel_theta"])
+        if "hand" in self.modalities and f.hand_ok:
+            moving = 1 if (f.velocity is not None and f.speed > m.speed_ref) else 0
+            wh = B["hand"][1]
+            for i in range(n):
+                out[i] += wh[(f.state * len(AFFORDANCES) + self._aff[i]) * 2 + moving]
+        return out
+
     def scores(self, frames):
         arr = FrameArrays(frames)
         goals = self.model.grasp.goals(self.positions, self.aff_idx, arr.origin, self.offset)
@@ -379,11 +475,19 @@ class BoundContinuous:
 
     def step(self, post, frame):
         m = self.model
-        s = self.scores([frame])[0] * m.lam
-        prior = (1.0 - m.eps) * np.asarray(post, float) + m.eps / self.n
-        q = prior * np.exp(s - s.max())
-        z = q.sum()
-        out = q / z if z > 0 else np.full(self.n, 1.0 / self.n)
+        if self.n <= SMALL_N:
+            sc = self.scores_one(frame)
+            top = max(sc)
+            k, e = 1.0 - m.eps, m.eps / self.n
+            q = [(k * p + e) * math.exp(m.lam * (x - top)) for p, x in zip(post, sc)]
+            z = sum(q)
+            out = [x / z for x in q] if z > 0 else [1.0 / self.n] * self.n
+        else:
+            s = self.scores([frame])[0] * m.lam
+            prior = (1.0 - m.eps) * np.asarray(post, float) + m.eps / self.n
+            q = prior * np.exp(s - s.max())
+            z = q.sum()
+            out = q / z if z > 0 else np.full(self.n, 1.0 / self.n)
         if self.adapt:
             self._observe(frame, out)
         return out
@@ -408,7 +512,7 @@ class BoundContinuous:
             self._rest_since = f.t
         if self._adapted_this_rest or f.t - self._rest_since < REST_TIME_S:
             return
-        k = int(np.argmax(post))
+        k = max(range(self.n), key=post.__getitem__)
         if post[k] < ADAPT_CONFIDENCE:
             return
         self._adapted_this_rest = True

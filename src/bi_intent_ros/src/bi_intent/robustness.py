@@ -62,8 +62,9 @@ VARIANTS = (
             {"layout": "grid", "n_objects": 49, "spacing_m": 0.05, "observed": "wrist"}, modalities="velocity",
             per_object=3),
     Variant("wrist", "only the wrist observed", {"observed": "wrist"}, modalities="velocity"),
-    Variant("person", "test person: other grasp point (+3, -3, +2 cm) and x1.3 speed",
-            test_knobs={"grasp_offset_m": (0.03, -0.03, 0.02), "speed_scale": 1.3}),
+    Variant("person", "6 objects 10 cm apart; test person: grasp point 6 cm along the row and 3 cm higher, "
+            "reaches x1.4 as fast", {"layout": "row", "n_objects": 6, "spacing_m": 0.10},
+            test_knobs={"grasp_offset_m": (0.0, 0.06, 0.03), "speed_scale": 1.4}, per_object=10),
 )
 
 
@@ -196,7 +197,7 @@ def bench_variant(v, seed=0, per_object=None, say=None):
     ours = train(ds, "continuous_intention", mods, cache=cache)
     row["ours"], row["ours_early"] = run_model(ds, ours, test_cache, adapt=True)
     row["ours_params"] = _params(ours.feature_params)
-    row["ours_fit"] = {k: ours.front_end[k] for k in ("lam", "eps", "speed_ref", "offset", "cv_accuracy")}
+    row["ours_fit"] = {k: ours.front_end[k] for k in ("lam", "eps", "speed_ref", "grasp", "cv_accuracy")}
     if v.test_knobs:
         row["ours_no_adapt"], row["ours_no_adapt_early"] = run_model(ds, ours, test_cache, adapt=False)
         row["adaptation"] = adaptation_study(v, seed, per_object, ours, ds, test_cache, say)
