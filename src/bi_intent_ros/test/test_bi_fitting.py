@@ -173,10 +173,10 @@ def test_adaptation_is_bounded_and_can_be_turned_off(ours, small):
     bound = BoundContinuous(ours, small.scene.objects, adapt=True)
     far = np.asarray(small.scene.objects[0].position) + [0.3, 0.3, 0.3]
     post = np.array([1.0, 0.0, 0.0])
-    for k in range(200):                          # the hand rests 30+ cm from the object, again and again
+    for k in range(200):                          # reaches that end 30+ cm from object 0, again and again
         f = Frame(k * 0.05)
         f.wrist, f.velocity, f.speed, f.moved, f.origin = tuple(far), (0.0, 0.0, 0.0), 0.0, 0.5, (0.9, 0.0, 0.1)
-        if k % 20 == 0:                           # a reach in between (fast), then rest again
+        if k % 20 < 5:                            # the reach (fast), then rest
             f.velocity, f.speed = (1.0, 0.0, 0.0), 1.0
         bound._observe(f, post)
     assert bound.adaptations >= 5

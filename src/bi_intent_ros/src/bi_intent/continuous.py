@@ -23,8 +23,8 @@ the velocity window are chosen by grouped cross-validation on the train split (h
 per-frame accuracy, ties by the mean log-probability of the true target).
 
 Adaptation (on by default, `adapt=False` turns it off): when the hand comes to rest after a
-reach at an object the filter is confident about (posterior >= ADAPT_CONFIDENCE), the person's
-grasp offset moves toward the observed rest point, and their speed scale toward the ratio of
+reach, the object the posterior favoured while the hand moved (mean >= ADAPT_CONFIDENCE) is taken
+as the one reached, and the person's shift of the grasp points moves toward the observed rest point, and their speed scale toward the ratio of
 their peak speed to the train people's; both are bounded (ADAPT_MAX_OFFSET_M, ADAPT_SPEED_RANGE)
 so they cannot run away, and need no labels.
 """
@@ -58,7 +58,7 @@ EPSILONS = (1e-4, 1e-3, 0.01, 0.05, 0.2, 0.5, 1.0)   # 1.0: no memory
 L2 = 1.0
 MAX_TRAIN_FRAMES = 8000
 MAX_ALTERNATIVES = 16
-ADAPT_CONFIDENCE = 0.7
+ADAPT_CONFIDENCE = 0.6     # mean posterior of the reach's object while the hand moved
 ADAPT_RATE = 0.3
 ADAPT_MAX_OFFSET_M = 0.08
 ADAPT_SPEED_RANGE = (0.6, 1.6)
@@ -381,10 +381,8 @@ class BoundContinuous:
         """Forget the adaptation: back to the train people's grasp points and speed."""
         self.offset = np.zeros(3)           # the person's shift of every grasp point, m
         self.speed_scale = 1.0
-        self._rest_since = None
-        self._adapted_this_rest = False
-        self._peak = 0.0
         self.adaptations = 0
+        self.reset_reach()
 
     def carry_to(self, other):
         """Hand the person adaptation over to a binding of the same model to other objects."""
@@ -498,24 +496,41 @@ class BoundContinuous:
         lik = e / e.sum()
         return {mod: lik for mod in self.modalities}
 
+    def reset_reach(self):
+        """Forget the reach in progress (a new trajectory); the person adaptation stays."""
+        self._rest_since = None
+        self._adapted_this_rest = False
+        self._peak = 0.0
+        self._reach_post = None
+        self._reach_frames = 0
+
     def _observe(self, f, post):
-        """Adaptation at the end of a reach (see the module docstring)."""
+        """Adaptation at the end of a reach (see the module docstring). The object the reach
+        went to is the one the posterior favoured while the hand moved (where the direction of
+        motion, not the distance to a grasp point, carries the evidence); the rest point then
+        says where this person's grasp point for it is."""
         if f.velocity is None or f.wrist is None:
             return
         m = self.model
-        if f.speed > self._peak:
-            self._peak = f.speed
         if f.speed >= REST_SPEED * m.speed_ref or f.moved < MOVED_SCALE_M:
+            if f.speed >= REST_SPEED * m.speed_ref:
+                self._peak = max(self._peak, f.speed)
+                p = np.asarray(post, float)
+                self._reach_post = p if self._reach_post is None else self._reach_post + p
+                self._reach_frames += 1
             self._rest_since, self._adapted_this_rest = None, False
             return
         if self._rest_since is None:
             self._rest_since = f.t
-        if self._adapted_this_rest or f.t - self._rest_since < REST_TIME_S:
+        if self._adapted_this_rest or f.t - self._rest_since < REST_TIME_S or not self._reach_frames:
             return
-        k = max(range(self.n), key=post.__getitem__)
-        if post[k] < ADAPT_CONFIDENCE:
-            return
+        mean = self._reach_post / self._reach_frames
+        k = int(np.argmax(mean))
         self._adapted_this_rest = True
+        peak = self._peak
+        self._peak, self._reach_post, self._reach_frames = 0.0, None, 0
+        if mean[k] < ADAPT_CONFIDENCE:
+            return
         origin = np.full((1, 3), np.nan) if f.origin is None else np.asarray(f.origin, float)[None]
         goal = m.grasp.goals(self.positions[k:k + 1], self.aff_idx[k:k + 1], origin)[0, 0]
         shift = self.offset + ADAPT_RATE * (np.asarray(f.wrist) - goal - self.offset)
@@ -523,11 +538,9 @@ class BoundContinuous:
         if norm > ADAPT_MAX_OFFSET_M:
             shift *= ADAPT_MAX_OFFSET_M / norm
         self.offset = shift
-        if math.isfinite(m.peak_speed) and m.peak_speed > 0 and self._peak > m.speed_ref:
-            ratio = self._peak / m.peak_speed
-            s = (1.0 - ADAPT_RATE) * self.speed_scale + ADAPT_RATE * ratio
+        if math.isfinite(m.peak_speed) and m.peak_speed > 0 and peak > m.speed_ref:
+            s = (1.0 - ADAPT_RATE) * self.speed_scale + ADAPT_RATE * peak / m.peak_speed
             self.speed_scale = float(np.clip(s, *ADAPT_SPEED_RANGE))
-        self._peak = 0.0
         self.adaptations += 1
 
 

@@ -102,6 +102,8 @@ class IntentFilter:
         learnt of the person: see reset_person)."""
         self.post = [1.0 / self.n] * self.n
         self.extractor.reset()
+        if hasattr(self.bound, "reset_reach"):
+            self.bound.reset_reach()
 
     def reset_person(self):
         """reset() and forget the adaptation to the person (a new person in front of the camera)."""
