@@ -210,3 +210,29 @@ def test_the_plain_float_step_is_the_batched_one(small, ours):
         batched = bound.scores(frames)
         for f, row in zip(frames, batched):
             np.testing.assert_allclose(bound.scores_one(f), row, atol=1e-9)
+
+
+@pytest.mark.parametrize("kind, field, value, expect", [
+    ("bayesian_intention", "counts", float("nan"), "counts"),
+    ("bayesian_intention", "counts", -1.0, "counts"),
+    ("bayesian_intention", "alpha", 0.0, "alpha"),
+    ("switching_intention", "head_lr", float("nan"), "head_lr"),
+    ("continuous_intention", "lam", float("nan"), "lam"),
+])
+def test_a_model_file_with_bad_numbers_is_refused_naming_the_field(small, tmp_path, kind, field, value, expect):
+    """A model file whose checksum is right but whose numbers are not usable (NaN, negative,
+    zero smoothing) is refused at load, before any posterior is computed."""
+    import json, yaml
+    from bi_intent.model_io import _checksum
+    model = train(small, kind, ("velocity",), fixed_features=True)
+    body = model.to_dict()
+    if isinstance(body[field], list):
+        body[field][0] = value
+    else:
+        body[field] = value
+    doc = {"format": "bi-intent-model", "version": 1, "checksum": _checksum(body), "model": body}
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    with pytest.raises(ModelFileError, match=expect) as e:
+        load_model(path)
+    assert str(path) in str(e.value)

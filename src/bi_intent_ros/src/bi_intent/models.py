@@ -95,6 +95,13 @@ class DiscreteBN:
                 n if "velocity" in self.modalities else 1)
         if self.counts.shape != want:
             raise ValueError(f"counts: shape {self.counts.shape}, expected {want} for {n} objects and {self.modalities}")
+        if not np.all(np.isfinite(self.counts)) or np.any(self.counts < 0):
+            bad = np.argwhere(~np.isfinite(self.counts) | (self.counts < 0))[0]
+            raise ValueError(f"field 'counts': entry {tuple(int(i) for i in bad)} is "
+                             f"{self.counts[tuple(bad)]!r}; counts must be finite and >= 0")
+        if not (math.isfinite(self.alpha) and self.alpha > 0):
+            raise ValueError(f"field 'alpha' is {self.alpha!r}; the smoothing must be finite and > 0 "
+                             f"(it keeps every likelihood normalisable)")
 
     @classmethod
     def fit(cls, name, modalities, objects, sequences, alpha=1.0, feature_params=None, em_iterations=200):
@@ -278,6 +285,13 @@ class SwitchingModel:
         self.hand_lp = {a: np.asarray(hand_lp[a], float).reshape(N_MOTION, N_STATES) for a in AFFORDANCES}
         self.weights = {k: float(weights.get(k, 0.0)) for k in WEIGHT_KEYS}
         self.epsilon = float(epsilon)
+        for key, arr in (("head_lr", self.head_lr), ("vel_lr", self.vel_lr)) + tuple(
+                (f"hand_lp.{a}", self.hand_lp[a]) for a in AFFORDANCES):
+            if not np.all(np.isfinite(arr)):
+                raise ValueError(f"field '{key}' has non-finite entries")
+        bad = [k for k, v in self.weights.items() if not (math.isfinite(v) and v >= 0)]
+        if bad:
+            raise ValueError(f"field 'weights': {', '.join(bad)} must be finite and >= 0")
         if not 0.0 <= self.epsilon < 1.0:
             raise ValueError(f"epsilon must be in [0, 1), got {self.epsilon}")
         self.feature_params = check_feature_params(feature_params or {})
