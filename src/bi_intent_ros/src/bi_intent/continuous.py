@@ -375,6 +375,7 @@ class BoundContinuous:
         self._aff = [int(a) for a in self.aff_idx]
         self._a = [float(x) for x in model.grasp.a]
         self._b = [float(x) for x in model.grasp.b]
+        self._last = None
         self.reset_person()
 
     def reset_person(self):
@@ -396,7 +397,17 @@ class BoundContinuous:
 
     def scores_one(self, f):
         """scores([f])[0] for one frame in plain floats (the hot path of the node, a few
-        objects); test_bi_fitting checks it against the batched block_scores."""
+        objects); test_bi_fitting checks it against the batched block_scores. The last frame's
+        scores are kept (the step and the Evidence message ask for the same frame)."""
+        last = self._last
+        if last is not None and last[0] is f and last[1] == (self.offset[0], self.offset[1], self.offset[2],
+                                                              self.speed_scale):
+            return last[2]
+        out = self._scores_one(f)
+        self._last = (f, (self.offset[0], self.offset[1], self.offset[2], self.speed_scale), out)
+        return out
+
+    def _scores_one(self, f):
         m, B = self.model, self._blocks
         n = self.n
         out = [0.0] * n
@@ -491,7 +502,9 @@ class BoundContinuous:
         return out
 
     def modality_likelihoods(self, frame):
-        s = self.scores([frame])[0] * self.model.lam
+        """The frame's normalised evidence exp(lam s) (one joint term, reported per modality)."""
+        sc = self.scores_one(frame) if self.n <= SMALL_N else self.scores([frame])[0]
+        s = np.asarray(sc, float) * self.model.lam
         e = np.exp(s - s.max())
         lik = e / e.sum()
         return {mod: lik for mod in self.modalities}
