@@ -87,10 +87,10 @@ class ReplayScore(unittest.TestCase):
         self.assertEqual(got["pairing"], "keypoints stamp")
 
         ev = tmp / "evaluate.json"
-        r = F.run_cli("evaluate", data, "--json", ev, "--quiet")
+        model = model_io.load_model(model_io.default_model_path())
+        r = F.run_cli("evaluate", data, "--json", ev, "--quiet", "--methods", model.name)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         want = json.loads(ev.read_text())
-        model = model_io.load_model(model_io.default_model_path())
         # the node ran the shipped model: it must be the one evaluate trains for its name
         trained = tmp / "trained.yaml"
         r = F.run_cli("train", data, "--out", trained, "--method", model.name)
