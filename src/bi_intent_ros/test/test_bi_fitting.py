@@ -236,3 +236,15 @@ def test_a_model_file_with_bad_numbers_is_refused_naming_the_field(small, tmp_pa
     with pytest.raises(ModelFileError, match=expect) as e:
         load_model(path)
     assert str(path) in str(e.value)
+
+
+def test_the_node_s_filter_parameters_are_checked_against_the_model(small):
+    from bi_intent.filter import check_filter_params
+    fitted = train(small, "bayesian_intention", ("velocity",))
+    check_filter_params(fitted, {"adapt": False, "hand": "right"})
+    with pytest.raises(ValueError, match="velocity_window_s"):
+        check_filter_params(fitted, {"velocity_window_s": 0.5})
+    with pytest.raises(ValueError, match="adapt"):
+        check_filter_params(fitted, {"adapt": "yes"})
+    fixed = train(small, "bayesian_intention", ("velocity",), fixed_features=True)
+    check_filter_params(fixed, {"min_speed": 0.1})               # constants may be overridden

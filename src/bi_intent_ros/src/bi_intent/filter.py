@@ -59,6 +59,19 @@ def check_overrides(model, params):
                          f"(bi-intent train --fixed-features)")
 
 
+def check_filter_params(model, params):
+    """What IntentFilter(model, ..., **params) would refuse, raised now (a node checks its
+    `~filter` at start-up, before any object arrives): `adapt` a bool, the feature parameters
+    valid, no override of a value the model's front end fitted."""
+    from .features import check_feature_params
+    p = dict(params)
+    adapt = p.pop("adapt", True)
+    if not isinstance(adapt, bool):
+        raise ValueError(f"adapt must be true or false, got {adapt!r}")
+    check_overrides(model, p)
+    check_feature_params(dict(model.feature_params, **p))
+
+
 class IntentFilter:
     """Recursive intent posterior. **params override the model's feature parameters
     (gamma_h, gamma_v, velocity_window_s, min_speed, long_window_s, hand, head_method); a model
