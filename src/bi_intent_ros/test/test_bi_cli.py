@@ -72,7 +72,7 @@ def test_modalities_restrict_the_methods(data, tmp_path):
     assert set(res["methods"]) == {"bayesian_intention", "head_baseline", "switching_intention",
                                    "continuous_intention"}
     assert res["methods"]["bayesian_intention"]["modalities"] == ["head"]
-    with pytest.raises(ValueError, match="--modalities"):
+    with pytest.raises(SystemExit, match="--modalities: unknown"):
         cli.main(["evaluate", str(data), "--json", str(tmp_path / "x.json"), "--modalities", "nose"])
 
 
