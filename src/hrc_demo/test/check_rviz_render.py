@@ -4,7 +4,6 @@ really draws markers, each where it should be. Three cubes in base_link seen fro
 (render_test.rviz: TopDownOrtho, x to the right, y up): red at +x, blue at +y, green at -x.
 The screenshot (`import -window root`) must show each colour as a blob, placed accordingly."""
 import pathlib
-import subprocess
 import tempfile
 import time
 import unittest
@@ -15,6 +14,8 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from visualization_msgs.msg import Marker, MarkerArray
+
+from hrc_demo.xvfb import read_rgb, screenshot
 
 CUBES = {"red": ((0.6, 0.0), (1.0, 0.0, 0.0)), "blue": ((0.0, 0.6), (0.0, 0.0, 1.0)),
          "green": ((-0.6, 0.0), (0.0, 1.0, 0.0))}
@@ -57,7 +58,7 @@ class RvizRender(unittest.TestCase):
         tfb.sendTransform(t)
         pub = rospy.Publisher("/render_test/markers", MarkerArray, queue_size=1, latch=True)
         pub.publish(markers())
-        deadline = time.monotonic() + 40
+        deadline = time.monotonic() + 90  # rviz with software GL starts slowly on a loaded machine
         display = ""
         while time.monotonic() < deadline and not display:
             display = rospy.get_param("/headless_display", "")
@@ -65,14 +66,10 @@ class RvizRender(unittest.TestCase):
         self.assertTrue(display, "headless_rviz never set /headless_display")
         shot = pathlib.Path(tempfile.mkdtemp()) / "render.png"
         found = None
-        import matplotlib.image as mpimg
         while time.monotonic() < deadline:
             pub.publish(markers())
-            subprocess.run(["import", "-display", display, "-window", "root", str(shot)],
-                           capture_output=True, timeout=20)
-            if shot.exists():
-                img = (mpimg.imread(str(shot))[:, :, :3] * 255).astype(np.uint8)
-                found = blobs(img)
+            if screenshot(display, shot):
+                found = blobs(read_rgb(shot))
                 if all(v[2] > 200 for v in found.values()):
                     break
             time.sleep(1.0)
