@@ -5,7 +5,8 @@ from bi_msgs.msg import IntentHypothesis, IntentPosterior, Keypoint, PersonKeypo
 from vo_testlib import assert_clean_replacement
 
 from ur5_virtual_obstacle import ros_io
-from ur5_virtual_obstacle.markers import NS_ELLIPSOID, NS_SPHERES, obstacle_markers
+from ur5_virtual_obstacle.markers import (HAND_LABEL, NS_ELLIPSOID, NS_LABEL, NS_SPHERES,
+                                          obstacle_markers)
 from ur5_virtual_obstacle.policy import (KIND_ELLIPSOID, KIND_HAND_SPHERE, KIND_NONE,
                                          ObstaclePolicy)
 from ur5_virtual_obstacle.tasks import TaskSequence
@@ -45,6 +46,17 @@ def test_replacement_from_ellipsoid_to_hand_to_none():
         assert_clean_replacement(arr)
     assert len([m for m in hand.markers if m.ns == NS_SPHERES]) == 1
     assert len(none.markers) == 1
+
+
+def test_one_label_per_object():
+    """The ellipsoid's target is labelled by the intent markers alone (no second "milk 0.99");
+    the hand-sphere fallback, which no other display explains, keeps its own text."""
+    p = ObstaclePolicy()
+    big = obstacle_markers(p.decide(0.0, [0.9, -0.1, 0.3], "banana", 0.9, TARGETS), "base_link", STAMP)
+    hand = obstacle_markers(p.decide(0.1, [0.9, -0.1, 0.3], "banana", 0.2, TARGETS), "base_link", STAMP)
+    assert not [m for m in big.markers if m.type == m.TEXT_VIEW_FACING]
+    texts = [m for m in hand.markers if m.type == m.TEXT_VIEW_FACING]
+    assert [(m.ns, m.text) for m in texts] == [(NS_LABEL, HAND_LABEL)]
 
 
 def test_markers_refuse_an_empty_frame():

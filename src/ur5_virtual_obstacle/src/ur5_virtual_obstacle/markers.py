@@ -8,8 +8,10 @@ without one), then
   (rviz scales the unit-diameter sphere mesh), pose = centre and the ellipsoid's rotation,
   translucent;
 - ns ``virtual_obstacle/spheres`` ids 0 .. n-1: the covering spheres, scale = 2 r;
-- ns ``virtual_obstacle/label`` id 0: a text with the target and its probability, or the reason
-  of the fallback.
+- ns ``virtual_obstacle/label`` id 0, only for the hand-sphere fallback: the text "hand (intent
+  not confident)". The ellipsoid has no label of its own: each object's name and probability is
+  labelled once, by the intent markers (bi_intent.ros.markers, ns ``probability``), and a
+  second "milk 0.99" here overlapped it.
 
 KIND_NONE gives the DELETEALL alone. The node latches the topic so a late rviz gets the last set.
 """
@@ -23,6 +25,7 @@ from .policy import KIND_ELLIPSOID, KIND_HAND_SPHERE, KIND_NONE
 NS_ELLIPSOID = "virtual_obstacle/ellipsoid"
 NS_SPHERES = "virtual_obstacle/spheres"
 NS_LABEL = "virtual_obstacle/label"
+HAND_LABEL = "hand (intent not confident)"
 
 _COLORS = {  # (ellipsoid, spheres)
     KIND_ELLIPSOID: (ColorRGBA(1.0, 0.55, 0.0, 0.30), ColorRGBA(0.9, 0.1, 0.1, 0.25)),
@@ -65,11 +68,11 @@ def obstacle_markers(obstacle, frame_id, stamp):
         s.scale = Vector3(2.0 * float(r), 2.0 * float(r), 2.0 * float(r))
         s.color = sph_color
         out.markers.append(s)
-    t = _marker(header, NS_LABEL, 0, Marker.TEXT_VIEW_FACING)
-    t.pose.position = Point(float(ell.center[0]), float(ell.center[1]),
-                            float(ell.center[2] + ell.semi_axes.max() + 0.05))
-    t.scale.z = 0.05
-    t.text = (f"{obstacle.target} {obstacle.probability:.2f}" if obstacle.kind == KIND_ELLIPSOID
-              else "hand (intent not confident)")
-    out.markers.append(t)
+    if obstacle.kind == KIND_HAND_SPHERE:
+        t = _marker(header, NS_LABEL, 0, Marker.TEXT_VIEW_FACING)
+        t.pose.position = Point(float(ell.center[0]), float(ell.center[1]),
+                                float(ell.center[2] + ell.semi_axes.max() + 0.05))
+        t.scale.z = 0.05
+        t.text = HAND_LABEL
+        out.markers.append(t)
     return out
