@@ -105,3 +105,35 @@ def test_reaction_stages_and_their_breakdown():
     # every reaction's shares add up to its reaction time
     for stages, total in zip(st, s["cases"][0]["reaction_times_ms"]):
         assert stages["sim"] == pytest.approx(total)
+
+
+def test_posterior_figure_one_time_axis_per_case_and_marks():
+    import matplotlib.pyplot as plt
+    from hrc_demo.report import posterior_figure
+    r = recorded_episode()                      # case 1: posterior 0.0-0.3 s, replan at 0.25 s
+    r.start_case("2_milk", "milk", ["milk", "banana", "cereal"], 30.0)
+    for k in range(40):                         # case 2: posterior 3.0-6.9 s of a 60 s case
+        r.posterior(33.0 + 0.1 * k, ["milk", "banana", "cereal"], [0.7, 0.2, 0.1], "milk", "milk")
+    r.end_case(90.0, True)
+    fig = posterior_figure(r)
+    try:
+        a1, a2 = fig.axes
+        lo1, hi1 = a1.get_xlim()
+        lo2, hi2 = a2.get_xlim()
+        assert lo1 <= 0.0 and 0.3 <= hi1 < 0.5            # case 1 is not stretched to case 2
+        assert 2.5 < lo2 <= 3.0 and 6.9 <= hi2 < 7.5       # nor to its own 60 s
+        # the replan line at 0.25 s and its reaction span 0.20 -> 0.262 s in case 1
+        assert any(list(line.get_xdata()) == [0.25, 0.25] for line in a1.lines)
+        def x_range(p):     # axvspan gives a Polygon or a Rectangle (matplotlib >= 3.9)
+            if hasattr(p, "get_width"):
+                return p.get_x(), p.get_x() + p.get_width()
+            return p.get_xy()[:, 0].min(), p.get_xy()[:, 0].max()
+        spans = [x_range(p) for p in a1.patches]
+        assert any(abs(a - 0.2) < 1e-6 and abs(b - 0.262) < 1e-6 for a, b in spans), spans
+        assert any("reaction 62 ms" in t.get_text() for t in a1.texts)
+        fig.canvas.draw()
+        rend = fig.canvas.get_renderer()
+        box = fig.legends[0].get_window_extent(rend)
+        assert not any(box.overlaps(ax.get_window_extent(rend)) for ax in fig.axes)
+    finally:
+        plt.close(fig)

@@ -1,13 +1,87 @@
-"""evaluate --plots: a confusion-matrix PNG per method and posterior-over-time PNGs."""
+"""evaluate --plots: a confusion-matrix PNG per method and posterior-over-time PNGs; and the
+pieces every posterior plot of the workspace is drawn with (the demo's report uses them too).
+
+A posterior panel: one line per object, the true target as a band of the object's colour along
+the top of the panel (white where there is no ground truth), the time axis fitted to the data,
+and the legend outside the data, at the right of the figure.
+"""
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches as mpatches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 COLORS = ("tab:red", "tab:green", "tab:blue", "tab:orange", "tab:purple", "tab:brown")
+BAND = (1.03, 0.08)     # the true-target band: from y = 1.03, 0.08 high (posterior axis units)
+Y_TOP = BAND[0] + BAND[1] + 0.01
+
+
+def object_colours(names):
+    """{name: colour}, in the order given (the same object keeps its colour across panels)."""
+    return {n: COLORS[k % len(COLORS)] for k, n in enumerate(names)}
+
+
+def truth_spans(t, truth):
+    """[(start, end, name)] of the runs of a constant, non-empty ground truth; frame k covers
+    t[k] to t[k+1] (the last frame: the median frame period)."""
+    t = np.asarray(t, float)
+    if len(t) == 0:
+        return []
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    ends = np.append(t[1:], t[-1] + dt)
+    spans = []
+    for k, name in enumerate(truth):
+        if not name:
+            continue
+        if spans and spans[-1][2] == name and spans[-1][1] == t[k]:
+            spans[-1] = (spans[-1][0], float(ends[k]), name)
+        else:
+            spans.append((float(t[k]), float(ends[k]), name))
+    return spans
+
+
+def posterior_panel(ax, t, probs, names, truth, colours, title=""):
+    """Draw one posterior panel; returns the (lo, hi) time range of the data drawn."""
+    t = np.asarray(t, float)
+    probs = np.asarray(probs, float).reshape(len(t), -1) if len(t) else np.zeros((0, len(names)))
+    for j, name in enumerate(names):
+        ax.plot(t, probs[:, j], color=colours[name], lw=1.4, label=f"P({name})")
+    for a, b, name in truth_spans(t, truth):
+        ax.add_patch(plt.Rectangle((a, BAND[0]), b - a, BAND[1], color=colours.get(name, "0.5"),
+                                   lw=0, clip_on=False))
+    ax.axhline(1.0, color="0.85", lw=0.6, zorder=0)
+    ax.set_ylim(0, Y_TOP)
+    ax.set_yticks([0, 0.5, 1])
+    ax.set_ylabel("posterior", fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=9, loc="left")
+    return (float(t[0]), float(t[-1])) if len(t) else (0.0, 1.0)
+
+
+def fit_time_axis(ax, lo, hi, margin=0.04):
+    span = max(hi - lo, 1e-3)
+    ax.set_xlim(lo - margin * span, hi + margin * span)
+
+
+def legend_outside(fig, axes, extra=()):
+    """One legend for the figure, at its right, outside every panel: the objects' lines, the
+    band, and any `extra` (handle, label) pairs. Returns the legend."""
+    handles, labels = [], []
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels and not lab.startswith("_"):
+                handles.append(h)
+                labels.append(lab)
+    band = mpatches.Patch(facecolor="0.6", label="true target: the band\nat the top, in the\nobject's colour")
+    for h, lab in [(band, band.get_label()), *extra]:
+        handles.append(h)
+        labels.append(lab)
+    fig.tight_layout(rect=(0, 0, 0.8, 1))
+    return fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(0.8, 0.98), fontsize=7,
+                      frameon=False)
 
 
 def confusion_png(conf, labels, title, path):
@@ -30,25 +104,23 @@ def confusion_png(conf, labels, title, path):
     plt.close(fig)
 
 
-def posterior_png(traj, labels, runs, methods, path):
-    fig, axes = plt.subplots(len(methods), 1, figsize=(6.4, 1.7 * len(methods) + 0.5), dpi=110, sharex=True)
-    axes = np.atleast_1d(axes)
-    t = traj.t
+def posterior_figure(traj, labels, runs, methods):
+    """One panel per method over one trajectory (the same time axis: the same frames)."""
+    fig, axes = plt.subplots(len(methods), 1, figsize=(8.4, 1.45 * len(methods) + 0.7), dpi=110,
+                             sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    colours = object_colours(labels)
+    lo, hi = 0.0, 1.0
     for ax, m in zip(axes, methods):
-        probs = runs[m][traj.id]
-        for j, name in enumerate(labels):
-            ax.plot(t, probs[:, j], color=COLORS[j % len(COLORS)], label=name, lw=1.4)
-        # true target as a coloured band at the top
-        for k in range(len(t) - 1):
-            if traj.target[k]:
-                j = labels.index(traj.target[k])
-                ax.axvspan(t[k], t[k + 1], ymin=1.04 / 1.12, ymax=1.0, color=COLORS[j % len(COLORS)], lw=0)
-        ax.set_ylim(0, 1.12)
-        ax.set_ylabel("P", fontsize=8)
-        ax.set_title(m, fontsize=8, loc="left")
-    axes[0].legend(fontsize=7, ncol=len(labels), loc="center right")
-    axes[-1].set_xlabel(f"t (s), {traj.id}; band = true target")
-    fig.tight_layout()
+        lo, hi = posterior_panel(ax, traj.t, runs[m][traj.id], labels, traj.target, colours, m)
+    fit_time_axis(axes[-1], lo, hi)
+    axes[-1].set_xlabel(f"t (s) in trajectory {traj.id}")
+    legend_outside(fig, axes)
+    return fig
+
+
+def posterior_png(traj, labels, runs, methods, path):
+    fig = posterior_figure(traj, labels, runs, methods)
     fig.savefig(path)
     plt.close(fig)
 

@@ -322,30 +322,68 @@ def write_report(summary, outdir, images=()):
     return js, md
 
 
+def reaction_marks(c):
+    """[(replan time, cause stamp or None, simulator start or None, trigger)] of a case, in case
+    time (seconds since its start)."""
+    out = []
+    for k, (t, cause, traj) in enumerate(c.replans):
+        got = c.received.get(traj)
+        trig = c.replan_triggers[k] if k < len(c.replan_triggers) else ""
+        out.append((t - c.t_start, None if cause is None else cause - c.t_start,
+                    None if got is None or cause is None else got - c.t_start, trig))
+    return out
+
+
 def plot_posterior(record, path):
-    """Posterior over time, one panel per case, with the replan moments marked."""
-    import matplotlib
-    matplotlib.use("Agg")
+    """posterior_figure(record) saved as a PNG at `path`; returns `path`."""
     import matplotlib.pyplot as plt
-    cases = [c for c in record.cases if c.posterior_t]
-    fig, axes = plt.subplots(max(len(cases), 1), 1, figsize=(9, 3.2 * max(len(cases), 1)),
-                             squeeze=False)
-    for ax, c in zip(axes[:, 0], cases):
-        t0 = c.t_start
-        t = np.asarray(c.posterior_t) - t0
-        P = np.asarray(c.posterior_p)
-        for k, name in enumerate(c.names):
-            ax.plot(t, P[:, k], label=f"P({name})")
-        for i, (tr, _, _) in enumerate(c.replans):
-            ax.axvline(tr - t0, color="k", ls="--", lw=0.8, label="replan" if i == 0 else None)
-        ax.set_ylim(0, 1.02)
-        if c.t_end > t0:
-            ax.set_xlim(0, c.t_end - t0)
-        ax.set_ylabel("posterior")
-        ax.set_title(f"{c.name}: person reaches for {c.person_target}")
-        ax.legend(loc="upper left", fontsize=8)
-    axes[-1, 0].set_xlabel("time since case start (s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    fig = posterior_figure(record)
+    fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def posterior_figure(record):
+    """Posterior over time, one panel per case on its own time axis (the span of the person's
+    frames and the replans), the true target as a band at the top, each replan a dashed line
+    and its reaction (keypoints of the cause -> simulator following the new trajectory) a
+    shaded span with its time in ms; one legend, outside the panels."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.lines as mlines
+    import matplotlib.patches as mpatches
+    import matplotlib.pyplot as plt
+    from bi_intent.plots import fit_time_axis, legend_outside, object_colours, posterior_panel
+    cases = [c for c in record.cases if c.posterior_t]
+    names = []
+    for c in cases:
+        names += [n for n in c.names if n not in names]
+    colours = object_colours(names)
+    fig, axes = plt.subplots(max(len(cases), 1), 1, figsize=(9, 2.6 * max(len(cases), 1) + 0.4),
+                             squeeze=False, dpi=100)
+    for ax, c in zip(axes[:, 0], cases):
+        t = np.asarray(c.posterior_t) - c.t_start
+        lo, hi = posterior_panel(ax, t, c.posterior_p, c.names, c.truth, colours,
+                                 f"{c.name}: the person reaches for {c.person_target} "
+                                 f"(case {c.t_end - c.t_start:.1f} s long)")
+        marks = reaction_marks(c)
+        # the axis spans the person's frames, the replans and the reactions' ends; a reaction
+        # whose cause lies before that is cut at the axis' left end (its ms are in the text)
+        for tr, _, got, _ in marks:
+            lo, hi = min(lo, tr), max(hi, tr, got if got is not None else tr)
+        for k, (tr, cause, got, trig) in enumerate(marks):
+            ax.axvline(tr, color="k", ls="--", lw=0.9)
+            text = f"{trig} replan" if trig else "replan"
+            if cause is not None and got is not None:
+                ax.axvspan(max(cause, lo), got, color="0.3", alpha=0.25, lw=0)
+                text += f"\nreaction {1000 * (got - cause):.0f} ms"
+            ax.annotate(text, (tr, 0.62 - 0.22 * (k % 3)), xytext=(4, 0), textcoords="offset points",
+                        fontsize=7, va="center", bbox=dict(fc="white", ec="none", alpha=0.8, pad=1))
+        fit_time_axis(ax, lo, hi)
+        ax.set_xlabel("time since the case started (s)", fontsize=8)
+    if not cases:
+        axes[0, 0].text(0.5, 0.5, "no posterior recorded", ha="center", transform=axes[0, 0].transAxes)
+    extra = [(mlines.Line2D([], [], color="k", ls="--", lw=0.9), "replan (new motion sent)"),
+             (mpatches.Patch(color="0.3", alpha=0.25), "reaction: cause keypoints\nto the simulator following")]
+    legend_outside(fig, axes[:, 0], extra)
+    return fig
