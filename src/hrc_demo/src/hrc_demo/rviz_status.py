@@ -28,8 +28,9 @@ def status_pixels(img, panel_fraction=PANEL_FRACTION, tol=TOLERANCE):
             for name, rgb in STATUS_RGB.items()}
 
 
-def in_error(counts, min_pixels=20):
-    """True when the Error colour covers enough pixels to be a display's name or icon."""
+def in_error(counts, min_pixels=40):
+    """True when the Error colour covers enough pixels to be a display's name or icon (a name
+    in error is about 200 pixels; the red ball of the MarkerArray icon is 4-12)."""
     return counts["error"] >= min_pixels
 
 
