@@ -1,6 +1,6 @@
 # The two commands of the README: `make demo` (the main job) and `make test` (the whole suite).
 # Both depend on `make setup`, which is idempotent and takes seconds when nothing is missing.
-.PHONY: setup demo test test-unit test-ros bench clean
+.PHONY: setup demo test test-unit test-ros bench figures clean
 SHELL := /bin/bash
 
 setup:
@@ -18,8 +18,12 @@ test-unit: setup
 test-ros: setup
 	@bin/ws-env bash scripts/run-tests.sh --ros
 
-bench: setup
-	@bin/ws-env bash scripts/run-benchmarks.sh
+# every figure the README quotes, rerun on this machine into out/figures/ (summary.md);
+# a benchmark run, not a test: FIGURES_ARGS=--quick for a short check, --images for the pictures
+figures: setup
+	@bin/ws-env python scripts/figures.py $(FIGURES_ARGS)
+
+bench: figures
 
 clean:
 	rm -rf build devel .setup out
