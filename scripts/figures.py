@@ -23,6 +23,7 @@ import datetime
 import json
 import os
 import platform
+import shlex
 import shutil
 import socket
 import subprocess
@@ -72,9 +73,16 @@ def steps():
         Step("table1", "Intent prediction, Table I protocol (README: Results / Intent prediction)",
              ["bin/bi-intent", "evaluate", DATA, "--json", "{out}/table1.json", "--plots",
               "{out}/bi_plots", "--force"], needs=["bin/bi-intent"],
-             installs={f"{{out}}/bi_plots/{n}": f"src/bi_intent_ros/docs/img/{n}" for n in (
-                 "confusion_bayesian_intention.png", "confusion_switching_intention.png",
-                 "posterior_milk_06.png")}),
+             installs={f"{{out}}/bi_plots/{n}.png": f"src/bi_intent_ros/docs/img/{n}.png" for n in (
+                 [f"confusion_{m}" for m in ("bayesian_intention", "switching_intention", "head_baseline",
+                                             "hand_orientation_baseline", "hand_velocity_baseline")]
+                 + [f"posterior_{t}" for t in ("milk_06", "cereal_07", "banana_07", "banana_08")])}),
+        Step("switches", "Intent prediction with an intent switch in every trajectory",
+             ["bash", "-c", "bin/bi-intent generate {out}/mrl1_switches --seed 1 --switches --force && "
+              "bin/bi-intent evaluate {out}/mrl1_switches --json {out}/switches.json "
+              "--plots {out}/switches_plots --force"], needs=["bin/bi-intent"],
+             installs={"{out}/switches_plots/posterior_banana_07.png":
+                       "src/bi_intent_ros/docs/img/switches_posterior_banana_07.png"}),
         Step("robustness", "Intent prediction under perturbations (bi-intent bench-robustness)",
              ["bin/bi-intent", "bench-robustness"], needs=["bin/bi-intent"],
              probe=["bin/bi-intent", "bench-robustness", "--help"],
@@ -183,7 +191,7 @@ def select(all_steps, only, skip, images):
 
 def run_step(step, cmd, out, timeout):
     log, err = out / f"{step.name}.log", out / f"{step.name}.err"
-    rec = {"name": step.name, "title": step.title, "command": " ".join(cmd), "load_before": loadavg()}
+    rec = {"name": step.name, "title": step.title, "command": shlex.join(cmd), "load_before": loadavg()}
     t0 = time.monotonic()
     with open(log, "w") as fo, open(err, "w") as fe:
         try:
@@ -268,7 +276,7 @@ def main(argv=None):
     if a.list:
         for s in chosen:
             reason = skip_reason(s)
-            print(f"{s.name:17s} " + (f"(skipped: {reason})" if reason else " ".join(s.command(a.quick, out))))
+            print(f"{s.name:17s} " + (f"(skipped: {reason})" if reason else shlex.join(s.command(a.quick, out))))
         return 0
     out.mkdir(parents=True, exist_ok=True)
     now = lambda: datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M")  # noqa: E731
@@ -284,7 +292,7 @@ def main(argv=None):
             print(f"[figures] {s.name}: skipped ({reason})", flush=True)
             continue
         cmd = s.command(a.quick, out)
-        print(f"[figures] {s.name}: {' '.join(cmd)}", flush=True)
+        print(f"[figures] {s.name}: {shlex.join(cmd)}", flush=True)
         rec = run_step(s, cmd, out, a.timeout)
         if a.install_images and rec["status"] == "ok":
             rec["installed"] = []
