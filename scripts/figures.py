@@ -195,7 +195,9 @@ def run_step(step, cmd, out, timeout):
     t0 = time.monotonic()
     with open(log, "w") as fo, open(err, "w") as fe:
         try:
-            r = subprocess.run(cmd, cwd=ROOT, stdout=fo, stderr=fe, timeout=timeout or None)
+            # unbuffered: a step's log shows its progress while it runs (and up to where it stopped)
+            r = subprocess.run(cmd, cwd=ROOT, stdout=fo, stderr=fe, timeout=timeout or None,
+                               env=dict(os.environ, PYTHONUNBUFFERED="1"))
             rec["status"] = "ok" if r.returncode == 0 else "failed"
             rec["exit"] = r.returncode
         except subprocess.TimeoutExpired:
