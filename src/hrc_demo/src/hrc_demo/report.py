@@ -364,8 +364,7 @@ def posterior_figure(record):
     for ax, c in zip(axes[:, 0], cases):
         t = np.asarray(c.posterior_t) - c.t_start
         lo, hi = posterior_panel(ax, t, c.posterior_p, c.names, c.truth, colours,
-                                 f"{c.name}: the person reaches for {c.person_target} "
-                                 f"(case {c.t_end - c.t_start:.1f} s long)")
+                                 f"{c.name}: the person reaches for {c.person_target}")
         marks = reaction_marks(c)
         # the axis spans the person's frames, the replans and the reactions' ends; a reaction
         # whose cause lies before that is cut at the axis' left end (its ms are in the text)
