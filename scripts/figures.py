@@ -45,7 +45,8 @@ class Step:
     needs: list = field(default_factory=list)   # files that must exist, else skipped
     probe: list = None         # a command that must succeed, else skipped
     images: bool = False       # only with --images
-    installs: dict = field(default_factory=dict)  # image ({out}/{root} relative) -> README path
+    installs: dict = field(default_factory=dict)  # image ({out}/{root} relative) -> README path;
+                                                  # "DIR/*.png" -> "DOCS/": those already in DOCS
     offered: dict = field(default_factory=dict)   # flag -> its arguments, added when the probe's
     help: str = ""                                # --help output mentions the flag ("quick:" flags
                                                   # only with --quick)
@@ -73,10 +74,7 @@ def steps():
         Step("table1", "Intent prediction, Table I protocol (README: Results / Intent prediction)",
              ["bin/bi-intent", "evaluate", DATA, "--json", "{out}/table1.json", "--plots",
               "{out}/bi_plots", "--force"], needs=["bin/bi-intent"],
-             installs={f"{{out}}/bi_plots/{n}.png": f"src/bi_intent_ros/docs/img/{n}.png" for n in (
-                 [f"confusion_{m}" for m in ("bayesian_intention", "switching_intention", "head_baseline",
-                                             "hand_orientation_baseline", "hand_velocity_baseline")]
-                 + [f"posterior_{t}" for t in ("milk_06", "cereal_07", "banana_07", "banana_08")])}),
+             installs={"{out}/bi_plots/*.png": "src/bi_intent_ros/docs/img/"}),
         Step("switches", "Intent prediction with an intent switch in every trajectory",
              ["bash", "-c", "bin/bi-intent generate {out}/mrl1_switches --seed 1 --switches --force && "
               "bin/bi-intent evaluate {out}/mrl1_switches --json {out}/switches.json "
@@ -131,6 +129,20 @@ def steps():
              [py, "scripts/replay_snapshot.py", "{out}/rviz_replay.png"], needs=["scripts/replay_snapshot.py"],
              images=True, installs={"{out}/rviz_replay.png": "src/ur5_virtual_obstacle/doc/rviz_replay.png"}),
     ]
+
+
+def install_pairs(installs, out):
+    """(made file, README path) to copy: a plain entry when the file was made; a "*" entry for
+    each match whose name the README's folder already has (the pictures it shows)."""
+    pairs = []
+    for src, dst in installs.items():
+        src = Path(fill(src, out))
+        if "*" in src.name:
+            pairs += [(f, str(Path(dst) / f.name)) for f in sorted(src.parent.glob(src.name))
+                      if (ROOT / dst / f.name).exists()]
+        elif src.exists():
+            pairs.append((src, dst))
+    return pairs
 
 
 def loadavg():
@@ -299,10 +311,9 @@ def main(argv=None):
         rec = run_step(s, cmd, out, a.timeout)
         if a.install_images and rec["status"] == "ok":
             rec["installed"] = []
-            for src, dst in s.installs.items():
-                if Path(fill(src, out)).exists():
-                    shutil.copyfile(fill(src, out), ROOT / dst)
-                    rec["installed"].append(dst)
+            for src, dst in install_pairs(s.installs, out):
+                shutil.copyfile(src, ROOT / dst)
+                rec["installed"].append(dst)
         records.append(rec)
         print(f"[figures] {s.name}: {rec['status']} in {rec['wall_s']} s, load {rec['load_after']}", flush=True)
     meta["finished"], meta["load_after"] = now(), loadavg()

@@ -58,3 +58,14 @@ def test_one_quick_step_writes_the_summary(tmp_path):
     md = (tmp_path / "summary.md").read_text()
     assert "cores" in md and "Load average" in md and step["command"] in md
     assert (tmp_path / "virtual_obstacle.log").stat().st_size > 0
+
+
+def test_install_pairs_only_replace_pictures_the_readme_has(tmp_path):
+    made = tmp_path / "plots"
+    made.mkdir()
+    for n in ("confusion_bayesian_intention.png", "confusion_no_such_method.png"):
+        (made / n).write_bytes(b"png")
+    pairs = figures.install_pairs({f"{made}/*.png": "src/bi_intent_ros/docs/img/",
+                                   f"{tmp_path}/missing.png": "x.png"}, tmp_path)
+    assert [(p.name, d) for p, d in pairs] == [
+        ("confusion_bayesian_intention.png", "src/bi_intent_ros/docs/img/confusion_bayesian_intention.png")]
