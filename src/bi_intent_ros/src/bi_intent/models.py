@@ -76,8 +76,12 @@ def _uniform(n):
 
 # ============================================================================ the paper's BN
 
+EM_TOLERANCE = 1e-6   # counts: stop when no expected count moves by more than this
+
+
 class DiscreteBN:
     kind = "discrete_bn"
+    front_end = None        # how the feature parameters were fitted (a dict), if they were
 
     def __init__(self, name, modalities, objects, counts, alpha=1.0, feature_params=None):
         self.name = name
@@ -91,6 +95,13 @@ class DiscreteBN:
                 n if "velocity" in self.modalities else 1)
         if self.counts.shape != want:
             raise ValueError(f"counts: shape {self.counts.shape}, expected {want} for {n} objects and {self.modalities}")
+        if not np.all(np.isfinite(self.counts)) or np.any(self.counts < 0):
+            bad = np.argwhere(~np.isfinite(self.counts) | (self.counts < 0))[0]
+            raise ValueError(f"field 'counts': entry {tuple(int(i) for i in bad)} is "
+                             f"{self.counts[tuple(bad)]!r}; counts must be finite and >= 0")
+        if not (math.isfinite(self.alpha) and self.alpha > 0):
+            raise ValueError(f"field 'alpha' is {self.alpha!r}; the smoothing must be finite and > 0 "
+                             f"(it keeps every likelihood normalisable)")
 
     @classmethod
     def fit(cls, name, modalities, objects, sequences, alpha=1.0, feature_params=None, em_iterations=200):
@@ -100,37 +111,45 @@ class DiscreteBN:
         missing data; complete frames are plain counts), so e.g. the hand-at-rest frames, where
         velocity is unobserved, shape P(head, hand | T) too. Frames with no used parent observed
         carry no information about the table and are skipped."""
-        modalities = parse_modalities(modalities)
         index = {o: i for i, o in enumerate(objects)}
+        coded = [(np.array([discrete_codes(f) for f in frames], dtype=np.int64).reshape(-1, 3),
+                  np.array([index[y] if y else -1 for y in labels], dtype=np.int64))
+                 for frames, labels in sequences]
+        return cls.fit_codes(name, modalities, objects, coded, alpha, feature_params, em_iterations)
+
+    @classmethod
+    def fit_codes(cls, name, modalities, objects, coded, alpha=1.0, feature_params=None, em_iterations=200):
+        """`fit` on precomputed parent codes: `coded` is a list of (codes (F, 3) ints, -1 =
+        unobserved, in MODALITIES order; labels (F,) object indices, -1 = none)."""
+        modalities = parse_modalities(modalities)
         n = len(objects)
-        shape = (n, n if "head" in modalities else 1, N_STATES if "hand" in modalities else 1,
-                 n if "velocity" in modalities else 1)
-        groups = {}
-        for frames, labels in sequences:
-            for f, y in zip(frames, labels):
-                if not y:
-                    continue
-                codes = [c if m in modalities else 0 for m, c in zip(MODALITIES, discrete_codes(f))]
-                if all(c < 0 for m, c in zip(MODALITIES, codes) if m in modalities):
-                    continue
-                key = (index[y],) + tuple(codes)
-                groups[key] = groups.get(key, 0) + 1
-        complete = np.zeros(shape)
-        partial = []
-        for key, cnt in sorted(groups.items()):
-            if min(key[1:]) >= 0:
-                complete[key] += cnt
-            else:
-                sl = (key[0],) + tuple(slice(None) if c < 0 else c for c in key[1:])
-                partial.append((sl, cnt))
+        used = np.array([m in modalities for m in MODALITIES])
+        shape = (n, n if used[0] else 1, N_STATES if used[1] else 1, n if used[2] else 1)
+        codes = np.concatenate([c for c, _ in coded]) if coded else np.zeros((0, 3), np.int64)
+        labels = np.concatenate([y for _, y in coded]) if coded else np.zeros(0, np.int64)
+        codes = np.where(used, codes, 0)
+        keep = (labels >= 0) & np.any((codes >= 0) & used, axis=1)
+        codes, labels = codes[keep], labels[keep]
+        missing = codes < 0
+        # one count array per pattern of missing parents, size 1 along the missing axes: the EM
+        # step spreads it over those axes in proportion to the current table
+        patterns = {}
+        for pat in np.unique(missing, axis=0) if len(codes) else []:
+            rows = np.all(missing == pat, axis=1)
+            sub = (1,) + tuple(1 if m else d for m, d in zip(pat, shape[1:]))
+            C = np.zeros((shape[0],) + sub[1:])
+            c = np.where(pat, 0, codes[rows])
+            np.add.at(C, (labels[rows], c[:, 0], c[:, 1], c[:, 2]), 1.0)
+            patterns[tuple(bool(m) for m in pat)] = C
+        complete = patterns.pop((False, False, False), np.zeros(shape))
         counts = complete.copy()
-        for _ in range(em_iterations if partial else 0):
+        for _ in range(em_iterations if patterns else 0):
             theta = counts + alpha                          # the table the smoothed CPT uses
             new = complete.copy()
-            for sl, cnt in partial:
-                w = theta[sl]
-                new[sl] += cnt * w / w.sum()
-            done = np.abs(new - counts).max() < 1e-10
+            for pat, C in patterns.items():
+                axes = tuple(1 + a for a, m in enumerate(pat) if m)
+                new += C * theta / theta.sum(axis=axes, keepdims=True)
+            done = np.abs(new - counts).max() < EM_TOLERANCE
             counts = new
             if done:
                 break
@@ -141,12 +160,15 @@ class DiscreteBN:
                 "objects": list(self.objects), "alpha": self.alpha,
                 "feature_params": dict(self.feature_params),
                 "counts_shape": list(self.counts.shape),
-                "counts": [float(v) for v in self.counts.ravel()]}
+                "counts": [float(v) for v in self.counts.ravel()],
+                **({"front_end": self.front_end} if self.front_end else {})}
 
     @classmethod
     def from_dict(cls, d):
         counts = np.array(d["counts"], dtype=float).reshape([int(s) for s in d["counts_shape"]])
-        return cls(d["name"], d["modalities"], d["objects"], counts, d["alpha"], d["feature_params"])
+        model = cls(d["name"], d["modalities"], d["objects"], counts, d["alpha"], d["feature_params"])
+        model.front_end = d.get("front_end")
+        return model
 
     def bind(self, objects):
         return BoundDiscreteBN(self, objects)
@@ -192,6 +214,10 @@ class BoundDiscreteBN:
             marg = joint.sum(axis=tuple(a for a in (1, 2, 3) if a != ax + 1))   # (n, d)
             self.single[m] = [_normalised(marg[:, k] / total) for k in range(dims[ax])]
         self.uniform = _uniform(n)
+        # the same table dense, indexed by code + 1 (0 = unobserved), for batched filtering
+        self.dense = np.zeros((dims[0] + 1, dims[1] + 1, dims[2] + 1, n))
+        for (h, o, v), lik in self.table.items():
+            self.dense[h + 1, o + 1, v + 1] = lik
 
     def step(self, post, frame):
         """The paper's update: prior = previous posterior, times P(observed parents | T)."""
@@ -243,6 +269,7 @@ def _log_ratio(pos, neg, smooth=1.0):
 
 
 class SwitchingModel:
+    front_end = None
     """Ours (see the module docstring). Per object i, the log-likelihood of the frame is
       w_head * LR_head[bin theta_i] + w_hand * log P(state | affordance_i, motion)
       + w_velocity * LR_vel[speed band][bin beta_i]
@@ -258,6 +285,13 @@ class SwitchingModel:
         self.hand_lp = {a: np.asarray(hand_lp[a], float).reshape(N_MOTION, N_STATES) for a in AFFORDANCES}
         self.weights = {k: float(weights.get(k, 0.0)) for k in WEIGHT_KEYS}
         self.epsilon = float(epsilon)
+        for key, arr in (("head_lr", self.head_lr), ("vel_lr", self.vel_lr)) + tuple(
+                (f"hand_lp.{a}", self.hand_lp[a]) for a in AFFORDANCES):
+            if not np.all(np.isfinite(arr)):
+                raise ValueError(f"field '{key}' has non-finite entries")
+        bad = [k for k, v in self.weights.items() if not (math.isfinite(v) and v >= 0)]
+        if bad:
+            raise ValueError(f"field 'weights': {', '.join(bad)} must be finite and >= 0")
         if not 0.0 <= self.epsilon < 1.0:
             raise ValueError(f"epsilon must be in [0, 1), got {self.epsilon}")
         self.feature_params = check_feature_params(feature_params or {})
@@ -394,14 +428,17 @@ class SwitchingModel:
                 "vel_lr": [[float(v) for v in row] for row in self.vel_lr],
                 "hand_lp": {a: [[float(v) for v in row] for row in self.hand_lp[a]] for a in AFFORDANCES},
                 "weights": dict(self.weights), "epsilon": self.epsilon,
-                "feature_params": dict(self.feature_params)}
+                "feature_params": dict(self.feature_params),
+                **({"front_end": self.front_end} if self.front_end else {})}
 
     @classmethod
     def from_dict(cls, d):
         if int(d["angle_bins"]) != ANGLE_BINS or [float(x) for x in d["speed_edges"]] != list(SPEED_EDGES):
             raise ValueError(f"fields 'angle_bins', 'speed_edges': this library uses {ANGLE_BINS}, {list(SPEED_EDGES)}")
-        return cls(d["name"], d["modalities"], d["head_lr"], d["vel_lr"], d["hand_lp"],
-                   d["weights"], d["epsilon"], d["feature_params"])
+        model = cls(d["name"], d["modalities"], d["head_lr"], d["vel_lr"], d["hand_lp"],
+                    d["weights"], d["epsilon"], d["feature_params"])
+        model.front_end = d.get("front_end")
+        return model
 
     def bind(self, objects):
         return BoundSwitching(self, objects)
