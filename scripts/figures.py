@@ -75,6 +75,9 @@ def steps():
              ["bin/bi-intent", "evaluate", DATA, "--json", "{out}/table1.json", "--plots",
               "{out}/bi_plots", "--force"], needs=["bin/bi-intent"],
              installs={"{out}/bi_plots/*.png": "src/bi_intent_ros/docs/img/"}),
+        Step("velocity", "Intent prediction from the wrist's velocity alone (evaluate --modalities velocity)",
+             ["bin/bi-intent", "evaluate", DATA, "--modalities", "velocity", "--json", "{out}/velocity.json",
+              "--force"], needs=["bin/bi-intent"]),
         Step("switches", "Intent prediction with an intent switch in every trajectory",
              ["bash", "-c", "bin/bi-intent generate {out}/mrl1_switches --seed 1 --switches --force && "
               "bin/bi-intent evaluate {out}/mrl1_switches --json {out}/switches.json "
