@@ -4,7 +4,7 @@ import numpy as np
 
 from chomp_lite import tabletop as tt
 from hrc_demo.episode import person_may_start, redundant_and_interrupted
-from hrc_demo.executive import DESCEND, LIFT, Executive
+from hrc_demo.executive import DESCEND, LIFT, Executive, State
 from hrc_demo.planning import RETREAT_ACCELERATION, RETREAT_VELOCITY_SCALING
 from demo_testlib import Recorder, world  # noqa: F401 (pytest fixture)
 
@@ -145,6 +145,6 @@ def test_a_descent_whose_grasp_the_person_s_obstacle_takes_backs_up(world):
     exe.set_obstacles([(grasp_point, 0.08)], cause=t, now=t)
     back = [e for e in exe.events if e.kind == "replan"][-1]
     assert "backing up" in back.detail["note"] and back.detail["cause"] == t
-    assert exe.phase == "approach" and not exe.holding_for_failure
+    assert exe.phase == "approach" and exe.state is State.BACK_UP
     np.testing.assert_allclose(robot.followed[-1].positions[-1], poses.grasp["milk"][0], atol=1e-6)
     assert robot.held == 0

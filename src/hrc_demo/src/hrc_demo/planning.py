@@ -24,7 +24,7 @@ from chomp_lite.planner import Planner
 from chomp_lite.timing import time_parameterize
 from hrc_sim.trajectory import JointPath
 
-from hrc_demo.executive import Plan
+from hrc_demo.executive import Plan, PlanCode
 from hrc_demo.retiming import retime_from_velocity
 
 
@@ -40,6 +40,32 @@ RETREAT_ACCELERATION = 8.0          # rad/s^2
 
 def _path_of(result):
     return JointPath.from_arrays(result.times, result.trajectory, result.velocities)
+
+
+def plan_code(success, reason):
+    """The failure code of a chomp_lite result (or of the planner service's reply, which
+    carries the same reason text). The one place that reads the reason's text."""
+    if success:
+        return PlanCode.OK
+    if reason.startswith("start in collision"):
+        return PlanCode.START_IN_PERSON if "person" in reason else PlanCode.START_IN_COLLISION
+    if reason.startswith("start in self-collision"):
+        return PlanCode.START_IN_COLLISION
+    if reason.startswith("goal in"):
+        return PlanCode.GOAL_IN_COLLISION
+    if reason.startswith("no verified trajectory"):
+        return PlanCode.NO_TRAJECTORY
+    return PlanCode.BAD_REQUEST
+
+
+def _failed(result, **kw):
+    return Plan(False, reason=result.reason, planning_time=result.planning_time,
+                code=plan_code(False, result.reason), **kw)
+
+
+def _deeper(planning_time):
+    return Plan(False, reason="escape path goes deeper into the person's obstacle",
+                planning_time=planning_time, code=PlanCode.ESCAPE_DEEPER)
 
 
 class _Checker:
@@ -81,12 +107,11 @@ class _Checker:
         keep = [s for i, s in enumerate(spheres) if i not in inside]
         r = self.planner.plan(start, goal, spheres=keep, time_limit=time_limit or 0.5)
         if not r.success:
-            return Plan(False, reason=r.reason, planning_time=r.planning_time)
+            return _failed(r)
         if not self.not_deeper(r.trajectory, start, [spheres[i] for i in inside]):
-            return Plan(False, reason="escape path goes deeper into the person's obstacle",
-                        planning_time=r.planning_time)
+            return _deeper(r.planning_time)
         return Plan(True, _path_of(r), f"escape: {len(inside)} spheres around the start left out",
-                    r.planning_time, r.min_clearance)
+                    r.planning_time, r.min_clearance, escape=True)
 
     def _limits(self, retreat):
         p, kin = self.planner.params, self.planner.kin
@@ -166,9 +191,9 @@ class LibraryPlanner(_Checker):
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
                               warm_start=warm_start, time_limit=self.time_limit)
-        reason = "ok"
-        if not r.success and self.escape_start and spheres and r.reason.startswith("start in collision") \
-                and "person" in r.reason:
+        reason, escape = "ok", False
+        if not r.success and self.escape_start and spheres and \
+                plan_code(False, r.reason) is PlanCode.START_IN_PERSON:
             inside = set(self.enclosing(start, spheres))
             keep = [s for i, s in enumerate(spheres) if i not in inside]
             if len(keep) < len(spheres):
@@ -177,13 +202,17 @@ class LibraryPlanner(_Checker):
                                       exclude_static=tuple(ignore), time_limit=self.time_limit)
                 r.planning_time += t_first
                 reason = f"escape: {len(spheres) - len(keep)} spheres around the start left out"
+                escape = True
                 if r.success and not self.not_deeper(r.trajectory, start,
                                                      [spheres[i] for i in sorted(inside)]):
-                    return Plan(False, reason="escape path goes deeper into the person's obstacle",
-                                planning_time=r.planning_time)
+                    return _deeper(r.planning_time)
         if not r.success:
-            return Plan(False, reason=r.reason, planning_time=r.planning_time)
-        return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance)
+            return _failed(r)
+        return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance, escape=escape)
+
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+        """Everything is in this process already."""
+        return self.plan(start, goal, spheres, ignore, boxes, warm_start)
 
 
 class ServicePlanner(_Checker):
@@ -260,8 +289,9 @@ class ServicePlanner(_Checker):
                           or r.person_clearance >= margin):
             return Plan(True, _path_of(r), "straight line" if straight else "ok",
                         r.planning_time, r.min_clearance)
-        if not r.success and not r.reason.startswith("start in collision"):
-            return Plan(False, reason=r.reason, planning_time=r.planning_time)
+        if not r.success and plan_code(False, r.reason) not in (PlanCode.START_IN_PERSON,
+                                                                PlanCode.START_IN_COLLISION):
+            return _failed(r)
         out = self.local.plan(start, goal, spheres, ignore, boxes, None)
         out.planning_time += r.planning_time
         return out
@@ -293,11 +323,13 @@ class ServicePlanner(_Checker):
                               obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
                               max_planning_time=float(self.time_limit or 0.0))
         except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
-            return Plan(False, reason=f"planner service {self.service}: {exc}")
+            return Plan(False, reason=f"planner service {self.service}: {exc}",
+                        code=PlanCode.UNAVAILABLE)
         if not resp.success:
-            if resp.reason.startswith("start in collision") and spheres:
+            code = plan_code(False, resp.reason)
+            if code in (PlanCode.START_IN_PERSON, PlanCode.START_IN_COLLISION) and spheres:
                 return self.local.plan(start, goal, spheres, ignore, boxes)   # escape
-            return Plan(False, reason=resp.reason, planning_time=resp.planning_time)
+            return _failed(resp)
         names = list(resp.trajectory.joint_names) or list(self.planner.joint_names)
         order = [names.index(n) for n in self.planner.joint_names]
         pts = resp.trajectory.points
