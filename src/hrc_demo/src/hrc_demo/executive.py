@@ -102,8 +102,12 @@ INPUTS = {
 }
 
 
+TABLE = []       # the rows as written: (sources, input, targets, why), each a cross product
+
+
 def _rows(sources, on, targets, why=""):
-    targets = targets if isinstance(targets, (list, tuple)) else [targets]
+    targets = list(targets) if isinstance(targets, (list, tuple)) else [targets]
+    TABLE.append((list(sources), on, targets, why))
     return [Transition(s, on, s if t is SAME else t, why) for s in sources for t in targets]
 
 
@@ -117,34 +121,39 @@ TRANSITIONS = tuple(
     + _rows(FREE, "resume", S.TRANSPORT, "carry the held object on to the bowl")
     + _rows([S.IDLE, S.DONE], "contested", S.WAIT_HOME, "away from home: go there, wait")
     + _rows([S.WAIT_HOME], "arrived", S.IDLE, "at home: wait for the intent to settle")
-    + _rows([S.IDLE], "finished", S.HOMING)
-    + _rows([S.HOMING], "arrived", S.DONE)
+    + _rows([S.IDLE], "finished", S.HOMING, "plan to home")
+    + _rows([S.HOMING], "arrived", S.DONE, "event `home` (the task time)")
     # the subtask's legs
     + _rows([S.APPROACH, S.BACK_UP], "arrived", S.DESCEND, "not contested")
     + _rows([S.APPROACH, S.BACK_UP], "contested", S.YIELD, "wait at the pre-grasp")
-    + _rows([S.YIELD], "settled", S.DESCEND)
-    + _rows([S.DESCEND], "grasped", S.LIFT)
+    + _rows([S.YIELD], "settled", S.DESCEND, "the object left the contested set")
+    + _rows([S.DESCEND], "grasped", S.LIFT, "`/robot/holding` (node)")
     + _rows([S.DESCEND], "grasp_failed", S.BACK_OFF, "the subtask reported failed")
-    + _rows([S.LIFT], "arrived", S.TRANSPORT)
+    + _rows([S.LIFT], "arrived", S.TRANSPORT, "the person's spheres raised by the hang")
     + _rows([S.TRANSPORT], "released", S.IDLE, "the subtask reported done")
-    + _rows([S.BACK_OFF], "arrived", S.IDLE)
+    + _rows([S.BACK_OFF], "arrived", S.IDLE, "at the pre-grasp, empty-handed")
     # task adaptation
     + _rows([S.APPROACH, S.YIELD, S.BACK_UP, S.HOLD, S.ESCAPE, S.WAIT_CLEAR], "dropped", S.IDLE,
             "abandoned (not during the descent); a next subtask starts in the same tick")
     + _rows([S.DESCEND, S.HOLD, S.ESCAPE], "dropped", S.BACK_OFF,
             "abandoned during the descent: straight up first")
     # a new obstacle set cutting the motion: replanned from where the robot is
-    + _rows(MOVING + [S.IDLE], "cut", SAME, "the same state (IDLE: an abandoned motion going on)")
+    + _rows(MOVING + [S.IDLE], "cut", SAME, "warm-started from the rest of the motion, at the arm's velocity (IDLE: an abandoned "
+            "motion still going on)")
     + _rows([S.BACK_UP], "cut", S.APPROACH, "replanned at the working pace")
-    + _rows(list(RETRYING), "cut", LEG_STATES, "the retried leg's state")
+    + _rows([S.ESCAPE], "cut", LEG_STATES, "the retried leg's state (HOLD is still: no cut)")
+    + _rows([S.WAIT_CLEAR], "cut", S.APPROACH, "the retried approach")
     # a plan that failed (a start, a cut or a retry)
     + _rows(MOVING + [S.IDLE, S.BACK_UP] + list(RETRYING), "plan_failed", [S.HOLD, S.ESCAPE],
-            "ESCAPE when inside some of the person's spheres (back off toward home), else HOLD")
+            "ESCAPE when inside some of the person's spheres (back off toward home), else HOLD "
+            "(from HOLD/ESCAPE: a retry of an obstacle's reaction, or a cut of the escape; "
+            "other failed retries change nothing)")
     + _rows([S.APPROACH, S.WAIT_CLEAR], "plan_failed", S.WAIT_CLEAR,
             "the adaptation's next approach (or a cut of that wait): home along a verified path")
     + _rows([S.DESCEND, S.HOLD, S.ESCAPE], "plan_failed", S.BACK_UP,
             "a cut of the descent: back up to the pre-grasp at the retreat pace")
-    + _rows(list(RETRYING), "retry_ok", LEG_STATES, "the retried leg's state")
+    + _rows([S.HOLD, S.ESCAPE], "retry_ok", LEG_STATES, "the retried leg's state")
+    + _rows([S.WAIT_CLEAR], "retry_ok", S.APPROACH, "the retried approach")
 )
 del S
 
@@ -154,6 +163,16 @@ _ALLOWED = {(t.source, t.on, t.target) for t in TRANSITIONS}
 def allowed(source, on, target):
     """Is `source --on--> target` a row of TRANSITIONS?"""
     return (source, on, target) in _ALLOWED
+
+
+def transition_table():
+    """TRANSITIONS as a markdown table, one line per group of rows as written (every source
+    with every target); the README shows this text, a test compares them."""
+    lines = ["| from | input | to | note |", "| --- | --- | --- | --- |"]
+    for sources, on, targets, why in TABLE:
+        to = ", ".join("(the same)" if t is SAME else t.value for t in targets)
+        lines.append(f"| {', '.join(x.value for x in sources)} | {on} | {to} | {why} |")
+    return "\n".join(lines)
 
 
 class PlanCode(str, Enum):
