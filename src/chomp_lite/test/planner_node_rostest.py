@@ -8,7 +8,7 @@ import numpy as np
 import rospy
 import rostest
 from bi_msgs.msg import Sphere, VirtualObstacle
-from bi_msgs.srv import PlanTrajectory, PlanTrajectoryRequest
+from bi_msgs.srv import PlanTrajectory, PlanTrajectoryRequest, PlanTrajectoryResponse
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from chomp_lite.planner import Planner
@@ -53,6 +53,7 @@ class PlannerNodeTest(unittest.TestCase):
         resp = self.plan(req)
         self.assertTrue(resp.success, resp.reason)
         self.assertEqual(resp.reason, "ok")
+        self.assertEqual(resp.code, PlanTrajectoryResponse.NONE)
         self.assertGreaterEqual(resp.min_clearance, 0.0)
         pos, times, _ = trajectory_arrays(resp.trajectory, self.checker.joint_names)
         self.assertTrue(np.all(np.diff(times) > 0))
@@ -68,6 +69,7 @@ class PlannerNodeTest(unittest.TestCase):
         self.assertFalse(resp.success)
         self.assertIn("NaN", resp.reason)
         self.assertIn("elbow_joint", resp.reason)
+        self.assertEqual(resp.code, PlanTrajectoryResponse.BAD_INPUT)
         self.assertEqual(len(resp.trajectory.points), 0)
         empty = obstacle_msg([])
         resp = self.plan(PlanTrajectoryRequest(start=list(self.sc.start), goal=list(self.sc.goal),
@@ -78,6 +80,7 @@ class PlannerNodeTest(unittest.TestCase):
                                                goal=list(self.sc.goal)))
         self.assertFalse(resp.success)
         self.assertIn("joint_names", resp.reason)
+        self.assertEqual(resp.code, PlanTrajectoryResponse.BAD_INPUT)
 
     def test_replanning_repairs_cut_trajectory(self):
         got = []

@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 import yaml
 from bi_msgs.msg import CollisionBox, Sphere, VirtualObstacle
-from bi_msgs.srv import PlanTrajectoryRequest
+from bi_msgs.srv import PlanTrajectoryRequest, PlanTrajectoryResponse
 
 from chomp_lite import ros_conversions as rc
+from chomp_lite.failures import PlanFailure
 from chomp_lite.kinematics import UR5_JOINTS
 from chomp_lite.node_params import load_node_params
 from chomp_lite.parameters import ChompParameters
@@ -112,3 +113,16 @@ def test_wrong_frame_and_bad_quaternion():
     ob.kind = VirtualObstacle.KIND_NONE
     ob.spheres = []
     assert rc.obstacle_spheres([ob], "base_link") == []    # no person: nothing to avoid
+
+
+def test_service_codes_are_the_library_codes():
+    # every PlanFailure is a constant of the response, with the same value, and nothing else is
+    consts = {k: v for k, v in vars(PlanTrajectoryResponse).items() if k.isupper() and isinstance(v, int)}
+    assert consts == {f.name: int(f) for f in PlanFailure}
+
+
+def test_fill_response_carries_the_code():
+    from chomp_lite.planner import PlanResult
+    resp = rc.fill_response(PlanTrajectoryResponse(), PlanResult(False, "start in collision: x",
+                                                                 code=PlanFailure.START_IN_COLLISION_PERSON))
+    assert resp.code == PlanTrajectoryResponse.START_IN_COLLISION_PERSON and not resp.success

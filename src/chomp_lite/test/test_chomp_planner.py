@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from chomp_lite import tabletop as tt
+from chomp_lite.failures import PlanFailure
 from chomp_lite.make_scenarios import pregrasp_configs
 from chomp_lite.parameters import ChompParameters
 from chomp_lite.planner import Planner
@@ -39,6 +40,7 @@ def test_plans_around_the_person_and_verifies(planner, scenarios):
     assert dense_person_clearance(planner, straight, spheres) < 0       # the straight path cuts
     r = planner.plan(sc.start, sc.goal, spheres, boxes)
     assert r.success, r.reason
+    assert r.code is PlanFailure.NONE
     np.testing.assert_allclose(r.trajectory[0], sc.start)
     np.testing.assert_allclose(r.trajectory[-1], sc.goal)
     assert np.all(r.trajectory >= planner.kin.lower) and np.all(r.trajectory <= planner.kin.upper)
@@ -95,11 +97,14 @@ def test_failed_plan_is_never_a_colliding_success(planner, configs):
     r = pl.plan(q0, q1, boxes=walls)
     assert not r.success
     assert len(r.trajectory) == 0 and "no verified trajectory" in r.reason
+    assert r.code in (PlanFailure.TIMEOUT, PlanFailure.NO_VERIFIED_PATH)
+    assert (r.code is PlanFailure.TIMEOUT) == ("time limit" in r.reason)
     # and a budget too small to clear the person: refused, not returned half-done
     sc_sph = [((0.528, -0.163, 0.439), 0.122)]
     tiny = Planner(ChompParameters(max_iterations=1, enable_failure_recovery=False), kinematics=planner.kin)
     r = tiny.plan(q0, q1, sc_sph)
     assert not r.success and "short of the clearances" in r.reason
+    assert r.code is PlanFailure.NO_VERIFIED_PATH and r.code.retry_may_help
 
 
 # ---------------------------------------------------------------- bad input, each with a reason
@@ -108,8 +113,10 @@ def test_nan_in_request(planner, configs):
     q[3] = np.nan
     r = planner.plan(q, configs["cereal"])
     assert not r.success and "NaN" in r.reason and "wrist_1_joint" in r.reason
+    assert r.code is PlanFailure.BAD_INPUT and not r.code.retry_may_help
     r = planner.plan(configs["milk"], configs["cereal"], [((0.5, np.nan, 0.2), 0.1)])
     assert not r.success and "spheres[0]" in r.reason
+    assert r.code is PlanFailure.BAD_OBSTACLE
     r = planner.plan(configs["milk"], configs["cereal"], [((0.5, 0.0, 0.2), np.nan)])
     assert not r.success and "radius" in r.reason
 
@@ -117,6 +124,7 @@ def test_nan_in_request(planner, configs):
 def test_wrong_sizes(planner, configs):
     r = planner.plan([0.0] * 5, configs["cereal"])
     assert not r.success and "start has 5 values" in r.reason
+    assert r.code is PlanFailure.BAD_INPUT
 
 
 def test_goal_outside_joint_limits(planner, configs):
@@ -124,6 +132,9 @@ def test_goal_outside_joint_limits(planner, configs):
     g[2] = 3.5                                  # elbow limit is +-pi
     r = planner.plan(configs["milk"], g)
     assert not r.success and "goal outside joint limits" in r.reason and "elbow_joint" in r.reason
+    assert r.code is PlanFailure.GOAL_OUT_OF_LIMITS and r.code.endpoint == "goal"
+    r = planner.plan(g, configs["milk"])
+    assert r.code is PlanFailure.START_OUT_OF_LIMITS and "start outside" in r.reason
 
 
 def test_goal_unreachable_in_the_table(planner, configs):
@@ -132,6 +143,7 @@ def test_goal_unreachable_in_the_table(planner, configs):
     g, _ = planner.kin.ik(target, configs["banana"])
     r = planner.plan(configs["milk"], g)
     assert not r.success and "goal in collision" in r.reason and "unreachable" in r.reason
+    assert r.code is PlanFailure.GOAL_IN_COLLISION_STATIC
 
 
 def test_start_in_collision_with_an_object(planner, configs):
@@ -140,12 +152,16 @@ def test_start_in_collision_with_an_object(planner, configs):
     q, _ = planner.kin.ik(target, configs["milk"])
     r = planner.plan(q, configs["cereal"])
     assert not r.success and "start in collision" in r.reason and "milk" in r.reason
+    assert r.code is PlanFailure.START_IN_COLLISION_STATIC and not r.code.involves_person
 
 
 def test_obstacle_enclosing_the_start(planner, configs):
     tcp = planner.kin.link_pose(configs["milk"], "tcp")[:3, 3]
     r = planner.plan(configs["milk"], configs["cereal"], [(tcp, 0.25)])
     assert not r.success and "encloses the start" in r.reason and "spheres[0]" in r.reason
+    assert r.code is PlanFailure.START_IN_COLLISION_PERSON and r.code.involves_person
+    r = planner.plan(configs["cereal"], configs["milk"], [(tcp, 0.25)])
+    assert r.code is PlanFailure.GOAL_IN_COLLISION_PERSON and "encloses the goal" in r.reason
 
 
 def test_empty_obstacle_list_plans_against_the_static_world(planner, configs):
@@ -158,7 +174,21 @@ def test_empty_obstacle_list_plans_against_the_static_world(planner, configs):
 def test_bad_box_and_warm_start(planner, configs):
     r = planner.plan(configs["bowl"], configs["milk"], boxes=[((0.5, 0, 0.2), (0.1, -0.1, 0.1))])
     assert not r.success and "boxes[0]" in r.reason and "size" in r.reason
+    assert r.code is PlanFailure.BAD_OBSTACLE
     r = planner.plan(configs["bowl"], configs["milk"], warm_start=np.zeros((3, 5)))
     assert not r.success and "warm_start" in r.reason
+    assert r.code is PlanFailure.BAD_INPUT
     r = planner.plan(configs["bowl"], configs["milk"], exclude_static=["toaster"])
     assert not r.success and "toaster" in r.reason
+    assert r.code is PlanFailure.BAD_OBSTACLE
+
+
+def test_self_collision_has_its_code(planner, configs):
+    # upper arm straight up, elbow folded back: the forearm lies in the upper arm (table clear)
+    q = np.array([0.0, -1.571, 3.0, 0.0, 0.0, 0.0])
+    v = planner.build_scene().check(q, (0.0, 0.0, 0.0))
+    assert v.static_distance > 0 and v.self_distance < 0
+    r = planner.plan(configs["cereal"], q)
+    assert r.code is PlanFailure.GOAL_SELF_COLLISION and "goal in self-collision" in r.reason
+    r = planner.plan(q, configs["cereal"])
+    assert r.code is PlanFailure.START_SELF_COLLISION and r.code.endpoint == "start"

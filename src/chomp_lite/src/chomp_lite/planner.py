@@ -17,6 +17,7 @@ import numpy as np
 from . import tabletop
 from .chomp import Metric, initial_trajectory, optimize, warm_interior
 from .collision_world import RobotCollision, Scene
+from .failures import PlanFailure, in_collision, out_of_limits
 from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, check_box, check_sphere
 from .kinematics import Kinematics
 from .obstacle_cost import ObstacleCost
@@ -42,6 +43,7 @@ class PlanResult:
     planning_time: float = 0.0               # s
     warm_started: bool = False
     joint_names: tuple = ()
+    code: PlanFailure = PlanFailure.NONE     # why it failed (NONE on success); see failures.py
 
     @property
     def path_length(self):
@@ -139,22 +141,22 @@ class Planner:
         dof = self.kin.dof
         names = self.kin.joint_names
 
-        def fail(reason, **kw):
+        def fail(code, reason, **kw):
             return PlanResult(False, reason, planning_time=time.perf_counter() - t0,
-                              joint_names=names, **kw)
+                              joint_names=names, code=code, **kw)
 
         q0, err = _vector(start, "start", dof, names)
         if err:
-            return fail(err)
+            return fail(PlanFailure.BAD_INPUT, err)
         q1, err = _vector(goal, "goal", dof, names)
         if err:
-            return fail(err)
+            return fail(PlanFailure.BAD_INPUT, err)
         for label, q in (("start", q0), ("goal", q1)):
             lo = q < self.kin.lower - LIMIT_TOLERANCE
             hi = q > self.kin.upper + LIMIT_TOLERANCE
             if np.any(lo | hi):
                 j = int(np.nonzero(lo | hi)[0][0])
-                return fail(f"{label} outside joint limits: {names[j]} = {q[j]:.4f} rad not in "
+                return fail(out_of_limits(label), f"{label} outside joint limits: {names[j]} = {q[j]:.4f} rad not in "
                             f"[{self.kin.lower[j]:.4f}, {self.kin.upper[j]:.4f}]"
                             + (" (goal unreachable)" if label == "goal" else ""))
         q0 = np.clip(q0, self.kin.lower, self.kin.upper)
@@ -162,11 +164,11 @@ class Planner:
         try:
             scene = self.build_scene(spheres, boxes, exclude_static)
         except ValueError as exc:
-            return fail(f"bad obstacle: {exc}")
+            return fail(PlanFailure.BAD_OBSTACLE, f"bad obstacle: {exc}")
         if warm_start is not None:
             W = np.asarray(warm_start, float)
             if W.ndim != 2 or W.shape[1] != dof or len(W) < 2 or not np.all(np.isfinite(W)):
-                return fail(f"warm_start must be a finite (M >= 2, {dof}) array, got shape {W.shape}")
+                return fail(PlanFailure.BAD_INPUT, f"warm_start must be a finite (M >= 2, {dof}) array, got shape {W.shape}")
 
         # endpoints must be collision-free; a start closer than required relaxes the requirement
         checks = []
@@ -174,16 +176,16 @@ class Planner:
             v = scene.check(q, (0.0, 0.0, 0.0))
             checks.append(v)
             if v.person_distance <= 0:
-                return fail(f"{label} in collision: {v.link} is inside the person's obstacle "
+                return fail(in_collision(label, "person"), f"{label} in collision: {v.link} is inside the person's obstacle "
                             f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m); the obstacle "
                             f"encloses the {label} configuration" , min_clearance=v.min_distance)
             if v.static_distance <= 0:
-                return fail(f"{label} in collision: {v.link} penetrates '{v.obstacle}' "
+                return fail(in_collision(label, "static"), f"{label} in collision: {v.link} penetrates '{v.obstacle}' "
                             f"(signed distance {v.static_distance:.3f} m)" +
                             (" (goal unreachable)" if label == "goal" else ""),
                             min_clearance=v.min_distance)
             if v.self_distance <= 0:
-                return fail(f"{label} in self-collision (link distance {v.self_distance:.3f} m)")
+                return fail(in_collision(label, "self"), f"{label} in self-collision (link distance {v.self_distance:.3f} m)")
         need_person, need_static, need_self = self.requirements(*checks)
         thresholds = (need_person, need_static, need_self)
         n = p.num_waypoints
@@ -247,6 +249,7 @@ class Planner:
             best = (-1.0, f"attempt {k + 1} ({label}) failed the dense FCL check: {v.link} vs "
                           f"'{v.obstacle}' at {v.min_distance:.3f} m, self {v.self_distance:.3f} m")
         timed_out = time.perf_counter() > deadline
-        return fail("no verified trajectory" + (f" within the planning time limit {limit:.3f} s"
+        return fail(PlanFailure.TIMEOUT if timed_out else PlanFailure.NO_VERIFIED_PATH,
+                    "no verified trajectory" + (f" within the planning time limit {limit:.3f} s"
                                                 if timed_out else f" after {tried} attempts")
                     + (f"; best: {best[1]}" if best else ""), iterations=iterations, attempts=tried)

@@ -152,4 +152,5 @@ def fill_response(resp, result, frame_id="base_link"):
     mc = result.min_clearance
     resp.min_clearance = float(mc) if np.isfinite(mc) else (1e9 if mc == np.inf else float("nan"))
     resp.iterations = int(result.iterations)
+    resp.code = int(result.code)
     return resp
