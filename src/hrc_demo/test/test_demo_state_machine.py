@@ -6,8 +6,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pytest
 
-from hrc_demo.executive import (TRANSITIONS, Executive, IllegalTransition, Leg, Plan,
-                                PlanCode, Poses, State, transition_table)
+from chomp_lite.failures import PlanFailure
+from hrc_demo.executive import (TRANSITIONS, Executive, IllegalTransition, Leg, Plan, Poses,
+                                State, transition_table)
 
 S = State
 HOME = np.zeros(6)
@@ -47,7 +48,7 @@ class FakePlanner:
     def _plan(self, start, goal, fails):
         self.calls.append(np.asarray(goal, float))
         if fails(np.asarray(goal, float)):
-            return Plan(False, reason="goal in collision", code=PlanCode.GOAL_IN_COLLISION)
+            return Plan(False, reason="goal in collision", code=PlanFailure.GOAL_IN_COLLISION_PERSON)
         return Plan(True, FakePath(np.vstack([start, goal])), "ok")
 
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
@@ -385,7 +386,7 @@ def test_a_failed_plan_holds(source):
     assert r.did(source, "plan_failed", S.HOLD) and r.robot.holds == 1
     assert len(r.robot.followed) == n              # nothing unverified sent
     fail = [e for e in r.exe.events if e.kind == "plan_failed"][-1]
-    assert fail.detail["code"] == "goal_in_collision"
+    assert fail.detail["code"] == "GOAL_IN_COLLISION_PERSON"
 
 
 @pytest.mark.parametrize("source", MOVING + [S.IDLE, S.BACK_UP])

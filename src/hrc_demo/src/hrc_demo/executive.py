@@ -31,6 +31,8 @@ from typing import Optional, Protocol, Sequence
 
 import numpy as np
 
+from chomp_lite.failures import PlanFailure
+
 
 class State(str, Enum):
     """Every situation the robot can be in (str values: they go into the event log)."""
@@ -175,18 +177,6 @@ def transition_table():
     return "\n".join(lines)
 
 
-class PlanCode(str, Enum):
-    """Why a plan failed (OK when it succeeded). planning.plan_code maps the planner's result."""
-    OK = "ok"
-    START_IN_PERSON = "start_in_person"      # the start inside the person's obstacle
-    START_IN_COLLISION = "start_in_collision"   # the start against the static world / itself
-    GOAL_IN_COLLISION = "goal_in_collision"
-    NO_TRAJECTORY = "no_trajectory"          # no verified trajectory within the time limit
-    ESCAPE_DEEPER = "escape_deeper"          # the escape path goes deeper into the person
-    BAD_REQUEST = "bad_request"              # invalid input (joint limits, shapes, obstacles)
-    UNAVAILABLE = "unavailable"              # the planner service failed
-
-
 @dataclass
 class Plan:
     success: bool
@@ -194,7 +184,7 @@ class Plan:
     reason: str = ""             # for people (the log); decisions use `code` and `escape`
     planning_time: float = 0.0   # s
     min_clearance: float = float("nan")
-    code: PlanCode = PlanCode.OK
+    code: PlanFailure = PlanFailure.NONE   # the planner's failure code (chomp_lite.failures)
     escape: bool = False         # planned without the spheres around the start (an escape)
 
 
@@ -551,7 +541,7 @@ class Executive:
         first = self.state not in RETRYING
         self.next_retry = now + self.retry_period
         self._emit(now, "plan_failed", self.subtask, phase=self.leg.value, reason=plan.reason,
-                   code=plan.code.value, planning_time=plan.planning_time)
+                   code=plan.code.name, planning_time=plan.planning_time)
         if self.leg is Leg.DESCEND and trigger == "obstacle" and \
                 self._back_up(now, start, cause, plan.reason):
             return

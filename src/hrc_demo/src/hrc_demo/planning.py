@@ -24,7 +24,8 @@ from chomp_lite.planner import Planner
 from chomp_lite.timing import time_parameterize
 from hrc_sim.trajectory import JointPath
 
-from hrc_demo.executive import Plan, PlanCode
+from chomp_lite.failures import PlanFailure
+from hrc_demo.executive import Plan
 from hrc_demo.retiming import retime_from_velocity
 
 
@@ -42,30 +43,18 @@ def _path_of(result):
     return JointPath.from_arrays(result.times, result.trajectory, result.velocities)
 
 
-def plan_code(success, reason):
-    """The failure code of a chomp_lite result (or of the planner service's reply, which
-    carries the same reason text). The one place that reads the reason's text."""
-    if success:
-        return PlanCode.OK
-    if reason.startswith("start in collision"):
-        return PlanCode.START_IN_PERSON if "person" in reason else PlanCode.START_IN_COLLISION
-    if reason.startswith("start in self-collision"):
-        return PlanCode.START_IN_COLLISION
-    if reason.startswith("goal in"):
-        return PlanCode.GOAL_IN_COLLISION
-    if reason.startswith("no verified trajectory"):
-        return PlanCode.NO_TRAJECTORY
-    return PlanCode.BAD_REQUEST
-
-
-def _failed(result, **kw):
+def _failed(result):
+    """A failed chomp_lite result (or the service's reply: the same integer codes)."""
     return Plan(False, reason=result.reason, planning_time=result.planning_time,
-                code=plan_code(False, result.reason), **kw)
+                code=PlanFailure(result.code))
 
 
 def _deeper(planning_time):
     return Plan(False, reason="escape path goes deeper into the person's obstacle",
-                planning_time=planning_time, code=PlanCode.ESCAPE_DEEPER)
+                planning_time=planning_time, code=PlanFailure.NO_VERIFIED_PATH)
+
+
+START_BLOCKED = (PlanFailure.START_IN_COLLISION_PERSON, PlanFailure.START_IN_COLLISION_STATIC)
 
 
 class _Checker:
@@ -193,7 +182,7 @@ class LibraryPlanner(_Checker):
                               warm_start=warm_start, time_limit=self.time_limit)
         reason, escape = "ok", False
         if not r.success and self.escape_start and spheres and \
-                plan_code(False, r.reason) is PlanCode.START_IN_PERSON:
+                r.code is PlanFailure.START_IN_COLLISION_PERSON:
             inside = set(self.enclosing(start, spheres))
             keep = [s for i, s in enumerate(spheres) if i not in inside]
             if len(keep) < len(spheres):
@@ -289,8 +278,7 @@ class ServicePlanner(_Checker):
                           or r.person_clearance >= margin):
             return Plan(True, _path_of(r), "straight line" if straight else "ok",
                         r.planning_time, r.min_clearance)
-        if not r.success and plan_code(False, r.reason) not in (PlanCode.START_IN_PERSON,
-                                                                PlanCode.START_IN_COLLISION):
+        if not r.success and r.code not in START_BLOCKED:
             return _failed(r)
         out = self.local.plan(start, goal, spheres, ignore, boxes, None)
         out.planning_time += r.planning_time
@@ -323,11 +311,12 @@ class ServicePlanner(_Checker):
                               obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
                               max_planning_time=float(self.time_limit or 0.0))
         except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
-            return Plan(False, reason=f"planner service {self.service}: {exc}",
-                        code=PlanCode.UNAVAILABLE)
+            # the service broke mid-call: the same library here (checked plans either way)
+            self.rospy.logwarn(f"executive: planner service {self.service}: {exc}: planning "
+                               "in-process")
+            return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
         if not resp.success:
-            code = plan_code(False, resp.reason)
-            if code in (PlanCode.START_IN_PERSON, PlanCode.START_IN_COLLISION) and spheres:
+            if PlanFailure(resp.code) in START_BLOCKED and spheres:
                 return self.local.plan(start, goal, spheres, ignore, boxes)   # escape
             return _failed(resp)
         names = list(resp.trajectory.joint_names) or list(self.planner.joint_names)
