@@ -9,6 +9,7 @@
   <exec_depend>bi_geometry</exec_depend>
   <exec_depend>bi_tabletop</exec_depend>  <!-- the generator's scene: objects and the person's points -->
   <exec_depend>bi_msgs</exec_depend>
+  <exec_depend>bi_conversions</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

@@ -7,10 +7,12 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>bi_msgs</exec_depend>
+  <exec_depend>bi_conversions</exec_depend>
   <exec_depend>bi_intent_ros</exec_depend>
   <exec_depend>ur5_virtual_obstacle</exec_depend>
   <exec_depend>chomp_lite</exec_depend>
   <exec_depend>hrc_sim</exec_depend>
+  <exec_depend>bi_robot</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

@@ -7,11 +7,13 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>bi_msgs</exec_depend>
+  <exec_depend>bi_conversions</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>ur5_description</exec_depend>
   <exec_depend>bi_geometry</exec_depend>
+  <exec_depend>bi_robot</exec_depend>
   <exec_depend>chomp_lite</exec_depend>  <!-- layout.py: the tabletop layout (chomp_lite.tabletop) -->
   <exec_depend>robot_state_publisher</exec_depend>
 </package>

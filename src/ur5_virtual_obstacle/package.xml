@@ -8,6 +8,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>bi_geometry</exec_depend>
   <exec_depend>bi_msgs</exec_depend>
+  <exec_depend>bi_conversions</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

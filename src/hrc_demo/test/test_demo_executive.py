@@ -79,7 +79,7 @@ def test_a_restarted_executive_carries_on_with_the_held_object(world):
     sim, planner, poses = world
     sim.reset(poses.home)
     # the robot holds the cereal at its pre-grasp, as a killed executive left it
-    from hrc_sim.trajectory import JointPath
+    from bi_robot.trajectory import JointPath
     for q in poses.grasp["cereal"]:
         sim.follow(JointPath.from_arrays([1.5], [q]))
         sim.step(400)

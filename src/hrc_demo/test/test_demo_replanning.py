@@ -5,7 +5,7 @@ backs straight up (the next plan would start against the object's box)."""
 import numpy as np
 
 from chomp_lite.timing import time_parameterize
-from hrc_sim.trajectory import JointPath, TrajectoryFollower
+from bi_robot.trajectory import JointPath, TrajectoryFollower
 from hrc_demo.episode import SimRobot
 from hrc_demo.executive import APPROACH, DESCEND, LIFT, Executive
 from hrc_demo.retiming import retime_from_velocity

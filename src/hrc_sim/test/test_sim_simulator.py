@@ -6,7 +6,7 @@ from chomp_lite import tabletop as tt
 from hrc_sim.ik import TopDownIK
 from hrc_sim.layout import demo_layout
 from hrc_sim.simulator import Simulator
-from hrc_sim.trajectory import JointPath
+from bi_robot.trajectory import JointPath
 
 HOME = np.array(tt.HOME_Q)
 

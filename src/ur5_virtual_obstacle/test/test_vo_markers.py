@@ -1,22 +1,16 @@
 """MarkerArray and bi_msgs building: rviz-valid markers, clean replacement, message fields."""
 import numpy as np
 import rospy
-from bi_msgs.msg import IntentHypothesis, IntentPosterior, Keypoint, PersonKeypoints, SceneObject, SceneObjects, VirtualObstacle
+from bi_msgs.msg import IntentHypothesis, IntentPosterior, SceneObject, SceneObjects, VirtualObstacle
 from vo_testlib import assert_clean_replacement
 
 from ur5_virtual_obstacle import ros_io
 from ur5_virtual_obstacle.markers import NS_ELLIPSOID, NS_SPHERES, obstacle_markers
-from ur5_virtual_obstacle.policy import (KIND_ELLIPSOID, KIND_HAND_SPHERE, KIND_NONE,
-                                         ObstaclePolicy)
+from ur5_virtual_obstacle.policy import ObstaclePolicy
 from ur5_virtual_obstacle.tasks import TaskSequence
 
 TARGETS = {"banana": [0.5, 0.0, 0.03]}
 STAMP = rospy.Time(12, 500)
-
-
-def test_kind_constants_match_bi_msgs():
-    assert (KIND_NONE, KIND_ELLIPSOID, KIND_HAND_SPHERE) == (
-        VirtualObstacle.KIND_NONE, VirtualObstacle.KIND_ELLIPSOID, VirtualObstacle.KIND_HAND_SPHERE)
 
 
 def test_ellipsoid_markers_valid_scaled_and_framed():
@@ -66,11 +60,6 @@ def test_obstacle_message_fields():
 
 def test_parsing_inputs_and_bad_input_errors():
     import pytest
-    kp = PersonKeypoints(points=[Keypoint(name="wrist", valid=True)])
-    kp.points[0].position.x = float("nan")
-    p, why = ros_io.keypoint(kp)
-    assert p is None and "not finite" in why
-    assert ros_io.keypoint(PersonKeypoints())[1] == "no 'wrist' among the keypoints"
     post = IntentPosterior(hypotheses=[IntentHypothesis("milk", 0.2), IntentHypothesis("banana", 0.8)])
     probs, top, ptop = ros_io.posterior(post)
     assert top == "banana" and ptop == 0.8 and probs == {"milk": 0.2, "banana": 0.8}

@@ -180,7 +180,7 @@ def transition_table():
 @dataclass
 class Plan:
     success: bool
-    path: object = None          # robot_side JointPath when success
+    path: object = None          # bi_robot.trajectory.JointPath when success
     reason: str = ""             # for people (the log); decisions use `code` and `escape`
     planning_time: float = 0.0   # s
     min_clearance: float = float("nan")

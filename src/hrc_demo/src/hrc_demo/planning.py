@@ -22,7 +22,7 @@ import numpy as np
 
 from chomp_lite.planner import Planner
 from chomp_lite.timing import time_parameterize
-from hrc_sim.trajectory import JointPath
+from bi_robot.trajectory import JointPath, TrajectoryError
 
 from chomp_lite.failures import PlanFailure
 from hrc_demo.executive import Plan
@@ -291,11 +291,11 @@ class ServicePlanner(_Checker):
             # the request has no field for left-out objects nor for a warm start (and a
             # reaction skips the round trip): in-process
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
-        from bi_msgs.msg import Sphere, VirtualObstacle
-        from geometry_msgs.msg import Point
+        import bi_conversions as conv
+        from bi_msgs.msg import VirtualObstacle
         ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
         ob.header.frame_id = "base_link"
-        ob.spheres = [Sphere(center=Point(*map(float, c)), radius=float(r)) for c, r in spheres]
+        ob.spheres = conv.sphere_msgs(spheres)
         try:
             self.proxy.wait_for_service(timeout=0.5)
         except self.rospy.ROSException:
@@ -319,15 +319,13 @@ class ServicePlanner(_Checker):
             if PlanFailure(resp.code) in START_BLOCKED and spheres:
                 return self.local.plan(start, goal, spheres, ignore, boxes)   # escape
             return _failed(resp)
-        names = list(resp.trajectory.joint_names) or list(self.planner.joint_names)
-        order = [names.index(n) for n in self.planner.joint_names]
-        pts = resp.trajectory.points
-        times = [p.time_from_start.to_sec() for p in pts]
-        pos = [[p.positions[i] for i in order] for p in pts]
-        vel = ([[p.velocities[i] for i in order] for p in pts]
-               if all(len(p.velocities) == len(names) for p in pts) else None)
-        return Plan(True, JointPath.from_arrays(times, pos, vel), "ok", resp.planning_time,
-                    resp.min_clearance)
+        try:
+            path = conv.path_from_joint_trajectory(resp.trajectory, self.planner.joint_names,
+                                                   f"{self.service} trajectory")
+        except TrajectoryError as exc:
+            self.rospy.logwarn(f"executive: {exc}: planning in-process")
+            return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
+        return Plan(True, path, "ok", resp.planning_time, resp.min_clearance)
 
 
 def _boxes(boxes):

@@ -8,7 +8,8 @@ forward kinematics: a solution farther than `tolerance` from the requested pose 
 import numpy as np
 import pybullet as pb
 
-from hrc_sim.simulator import ARM_JOINTS, default_urdf_path
+from bi_robot.joints import UR5_JOINT_NAMES as ARM_JOINTS
+from hrc_sim.simulator import default_urdf_path
 
 # tcp z axis pointing down (-z of base), tcp x along base -x: fingers close along base y
 DOWN_XYZW = (1.0, 0.0, 0.0, 0.0)

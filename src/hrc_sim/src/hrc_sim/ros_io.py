@@ -1,45 +1,6 @@
-"""Message <-> library conversions for the simulator node (the only module here importing ROS
-message types; rospy itself is not needed)."""
+"""The simulator's scene as rviz markers (the message conversions are bi_conversions')."""
 import numpy as np
 from visualization_msgs.msg import Marker
-
-from hrc_sim.trajectory import JointPath, TrajectoryError
-
-
-def path_from_joint_trajectory(msg, joint_names):
-    """A JointPath in `joint_names` order from a trajectory_msgs/JointTrajectory.
-    Raises TrajectoryError naming the field that is wrong."""
-    if not msg.points:
-        raise TrajectoryError("JointTrajectory.points is empty")
-    names = list(msg.joint_names) or list(joint_names)
-    missing = [n for n in joint_names if n not in names]
-    if missing:
-        raise TrajectoryError(f"JointTrajectory.joint_names lacks {missing}")
-    order = [names.index(n) for n in joint_names]
-    times, pos, vel = [], [], []
-    for k, pt in enumerate(msg.points):
-        if len(pt.positions) != len(names):
-            raise TrajectoryError(f"JointTrajectory.points[{k}].positions has {len(pt.positions)} "
-                                  f"values for {len(names)} joint_names")
-        times.append(pt.time_from_start.to_sec())
-        pos.append([pt.positions[i] for i in order])
-        vel.append([pt.velocities[i] for i in order] if len(pt.velocities) == len(names) else None)
-    velocities = None if any(v is None for v in vel) else vel
-    return JointPath.from_arrays(times, pos, velocities, n_joints=len(joint_names))
-
-
-def keypoints_to_dict(msg):
-    """{name: xyz or None} of a bi_msgs/PersonKeypoints (in its header frame)."""
-    out = {}
-    for kp in msg.points:
-        p = np.array([kp.position.x, kp.position.y, kp.position.z])
-        out[kp.name] = p if kp.valid and np.all(np.isfinite(p)) else None
-    return out
-
-
-def transform_points(points, T):
-    """Apply a 4x4 transform to every non-None point of a dict."""
-    return {n: (None if p is None else T[:3, :3] @ p + T[:3, 3]) for n, p in points.items()}
 
 
 def scene_markers(sim, frame_id, stamp):

@@ -22,11 +22,11 @@ import numpy as np
 import pybullet as pb
 from bi_geometry import quaternion_xyzw_z_onto
 
-from hrc_sim.person import PersonModel
-from hrc_sim.trajectory import TrajectoryFollower
+from bi_robot.joints import UR5_JOINT_NAMES as ARM_JOINTS
+from bi_robot.trajectory import TrajectoryFollower
 
-ARM_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
-              "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
+from hrc_sim.person import PersonModel
+
 FINGER_JOINTS = ("gripper_left_finger_joint", "gripper_right_finger_joint")
 FINGER_OPEN = 0.055
 GRIPPER_LINKS = ("gripper_base_link", "gripper_left_finger_link", "gripper_right_finger_link",

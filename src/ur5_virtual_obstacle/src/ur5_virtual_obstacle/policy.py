@@ -19,15 +19,17 @@ Every decision carries a one-line ``reason`` for logs. No ROS imports.
 from dataclasses import dataclass, field
 
 import numpy as np
+from bi_msgs.msg import VirtualObstacle
 
 from .ellipsoid import (MIN_SEMI_MAJOR_DEFAULT, R_B_DEFAULT, R_C_DEFAULT, Ellipsoid,
                         ellipsoid_from_reach)
 from .spheres import MAX_SPHERES_DEFAULT, SphereSet, decompose
 
-# Same values as bi_msgs/VirtualObstacle's KIND_ constants (checked by a test).
-KIND_NONE = 0
-KIND_ELLIPSOID = 1
-KIND_HAND_SPHERE = 2
+# the kinds are the message's constants (their one definition; the message class needs no
+# ROS master, only the workspace's generated bi_msgs)
+KIND_NONE = VirtualObstacle.KIND_NONE
+KIND_ELLIPSOID = VirtualObstacle.KIND_ELLIPSOID
+KIND_HAND_SPHERE = VirtualObstacle.KIND_HAND_SPHERE
 
 
 @dataclass

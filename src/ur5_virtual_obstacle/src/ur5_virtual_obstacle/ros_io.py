@@ -5,40 +5,16 @@ tf2 lookups go through a buffer the node passes in, so these functions test with
 import math
 
 import numpy as np
+from bi_conversions import sphere_msgs, transform_to_matrix
 from bi_geometry import matrix_to_quaternion_xyzw, quaternion_xyzw_to_matrix
-from bi_msgs.msg import Sphere, TaskState, VirtualObstacle
+from bi_msgs.msg import TaskState, VirtualObstacle
 from geometry_msgs.msg import Point, Quaternion, Vector3
 from std_msgs.msg import Header
 
 from .policy import KIND_NONE
 
-WRIST = "wrist"
-
-
 class InputError(ValueError):
     """A message the node cannot use; the text names the topic and the field."""
-
-
-def keypoint(msg, name=WRIST):
-    """(point as (3,) array or None, reason) for a named keypoint of bi_msgs/PersonKeypoints."""
-    for kp in msg.points:
-        if kp.name == name:
-            if not kp.valid:
-                return None, f"{name} not valid in this frame"
-            p = np.array([kp.position.x, kp.position.y, kp.position.z])
-            if not np.all(np.isfinite(p)):
-                return None, f"{name} marked valid but not finite: {p.tolist()}"
-            return p, ""
-    return None, f"no '{name}' among the keypoints"
-
-
-def transform_matrix(transform_stamped):
-    """4x4 homogeneous matrix of a geometry_msgs/TransformStamped (target <- source)."""
-    t = transform_stamped.transform
-    m = np.eye(4)
-    m[:3, :3] = quaternion_xyzw_to_matrix([t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w])
-    m[:3, 3] = [t.translation.x, t.translation.y, t.translation.z]
-    return m
 
 
 def to_frame(tf_buffer, points, source_frame, target_frame, stamp, timeout):
@@ -47,7 +23,7 @@ def to_frame(tf_buffer, points, source_frame, target_frame, stamp, timeout):
     if source_frame == target_frame:
         return pts
     tr = tf_buffer.lookup_transform(target_frame, source_frame, stamp, timeout)
-    m = transform_matrix(tr)
+    m = transform_to_matrix(tr)
     return pts @ m[:3, :3].T + m[:3, 3]
 
 
@@ -96,7 +72,7 @@ def scene_in_frame(objects, tf_buffer, source_frame, target_frame, stamp, timeou
     """Objects of scene_objects() moved into target_frame (positions and orientations)."""
     if source_frame == target_frame:
         return dict(objects)
-    m = transform_matrix(tf_buffer.lookup_transform(target_frame, source_frame, stamp, timeout))
+    m = transform_to_matrix(tf_buffer.lookup_transform(target_frame, source_frame, stamp, timeout))
     out = {}
     for name, (c, s, q) in objects.items():
         rot = m[:3, :3] @ quaternion_xyzw_to_matrix(q)
@@ -117,8 +93,7 @@ def obstacle_msg(obstacle, frame_id, stamp):
     msg.center = Point(*map(float, ell.center))
     msg.semi_axes = Vector3(*map(float, ell.semi_axes))
     msg.orientation = Quaternion(*map(float, ell.quaternion_xyzw()))
-    msg.spheres = [Sphere(center=Point(*map(float, c)), radius=float(r))
-                   for c, r in zip(obstacle.spheres.centers, obstacle.spheres.radii)]
+    msg.spheres = sphere_msgs(zip(obstacle.spheres.centers, obstacle.spheres.radii))
     return msg
 
 

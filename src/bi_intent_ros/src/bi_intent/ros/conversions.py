@@ -1,11 +1,13 @@
 """Conversions between bi_msgs / geometry_msgs messages and the library's plain types.
 
 Quaternions are ROS's (x, y, z, w) and go through bi_geometry, the workspace's one place for
-them. Nothing in this module needs a ROS master.
+them. The conversions every package shares (a transform to a 4 x 4, keypoints to points,
+applying a transform to them) are bi_conversions'; this module adds the intent side's own
+(the model's keypoint names, scene objects, the posterior). Nothing here needs a ROS master.
 """
-import math
-
+import bi_conversions as conv
 import numpy as np
+from bi_conversions import transform_points, transform_to_matrix  # noqa: F401 (this module's API)
 from bi_geometry import matrix_to_quaternion_xyzw, quaternion_xyzw_to_matrix
 from geometry_msgs.msg import Point, Pose, Quaternion, Transform, TransformStamped, Vector3
 
@@ -19,17 +21,6 @@ from bi_intent.dataset import AFFORDANCES, KEYPOINT_NAMES, SceneObject
 
 
 # --- rotations and transforms -------------------------------------------------------------
-
-def transform_to_matrix(tf):
-    """4x4 homogeneous matrix of a geometry_msgs/Transform (or TransformStamped)."""
-    if isinstance(tf, TransformStamped):
-        tf = tf.transform
-    T = np.eye(4)
-    r = tf.rotation
-    T[:3, :3] = quaternion_xyzw_to_matrix((r.x, r.y, r.z, r.w))
-    T[:3, 3] = (tf.translation.x, tf.translation.y, tf.translation.z)
-    return T
-
 
 def matrix_to_transform(T):
     """geometry_msgs/Transform of a 4x4 homogeneous matrix."""
@@ -59,40 +50,13 @@ def pose_to_matrix(pose):
     return T
 
 
-def transform_points(points, T):
-    """Apply 4x4 T to every point of a {name: xyz or None} dict (None stays None); one matrix
-    product for all points (this runs once per keypoints message)."""
-    names = [n for n, p in points.items() if p is not None]
-    out = dict.fromkeys(points)
-    if names:
-        moved = np.array([points[n] for n in names], dtype=float) @ T[:3, :3].T + T[:3, 3]
-        out.update(zip(names, moved))
-    return out
-
-
 # --- keypoints ---------------------------------------------------------------------------
 
 def keypoints_from_msg(msg):
-    """PersonKeypoints -> ({name: (x, y, z) or None}, [problems]).
-
-    Every name of KEYPOINT_NAMES is in the dict; a point that is missing, flagged invalid or not
-    finite is None (that modality then goes unobserved in the filter). Unknown names and
-    non-finite points flagged valid are reported in the problems list (for a throttled warning).
-    """
-    points = {name: None for name in KEYPOINT_NAMES}
-    problems = []
-    for kp in msg.points:
-        if kp.name not in points:
-            problems.append(f"unknown keypoint name {kp.name!r}")
-            continue
-        if not kp.valid:
-            continue
-        x, y, z = kp.position.x, kp.position.y, kp.position.z
-        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-            problems.append(f"keypoint {kp.name} flagged valid but not finite")
-            continue
-        points[kp.name] = (x, y, z)
-    return points, problems
+    """PersonKeypoints -> ({name: (x, y, z) or None}, [problems]) over KEYPOINT_NAMES (every
+    name in the dict; missing, invalid or non-finite points None, that modality then goes
+    unobserved in the filter): bi_conversions.keypoints_from_msg with the model's names."""
+    return conv.keypoints_from_msg(msg, KEYPOINT_NAMES)
 
 
 def keypoints_to_msg(points, stamp, frame_id, hand=PersonKeypoints.HAND_RIGHT, person_id=""):

@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>bi_robot</name>
+  <version>0.1.0</version>
+  <description>The robot side's plain-Python library, shared by the executive (hrc_demo) and the simulator (hrc_sim): the timed joint path and its follower (joint_trajectory_controller semantics), the UR5's joint names. numpy only: no ROS, no pybullet.</description>
+  <maintainer email="maintainers@bi-intent.org">BI maintainers</maintainer>
+  <license>BSD</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <test_depend>python3-pytest</test_depend>
+</package>
