@@ -13,6 +13,7 @@
   <exec_depend>chomp_lite</exec_depend>
   <exec_depend>hrc_sim</exec_depend>
   <exec_depend>bi_robot</exec_depend>
+  <exec_depend>bi_geometry</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

@@ -11,9 +11,14 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
   <exec_depend>ur5_description</exec_depend>
   <exec_depend>bi_geometry</exec_depend>
   <exec_depend>bi_robot</exec_depend>
-  <exec_depend>chomp_lite</exec_depend>  <!-- layout.py: the tabletop layout (chomp_lite.tabletop) -->
+  <exec_depend>bi_tabletop</exec_depend>  <!-- layout.py: the tabletop layout -->
+  <exec_depend>chomp_lite</exec_depend>  <!-- layout.py: HOME_Q (chomp_lite.tabletop) -->
   <exec_depend>robot_state_publisher</exec_depend>
 </package>

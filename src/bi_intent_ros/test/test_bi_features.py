@@ -8,7 +8,7 @@ import pytest
 from bi_intent.dataset import FACE_POINTS
 from bi_intent.features import FACE_MODEL_ARRAY, FeatureExtractor, HeadPose, angles_to
 from bi_intent.generator import default_scene
-from bi_intent.transforms import quat_xyzw_to_matrix
+from bi_geometry import quaternion_xyzw_to_matrix as quat_xyzw_to_matrix
 
 from bi_testutil import objects
 

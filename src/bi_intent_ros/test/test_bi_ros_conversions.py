@@ -15,7 +15,7 @@ from bi_msgs.msg import Keypoint, PersonKeypoints, SceneObjects  # noqa: E402
 from bi_intent.dataset import KEYPOINT_NAMES  # noqa: E402
 from bi_intent.filter import IntentFilter  # noqa: E402
 from bi_intent.ros import conversions as C  # noqa: E402
-from bi_intent.transforms import make_transform  # noqa: E402
+from bi_geometry import make_transform  # noqa: E402
 
 
 def random_transform(rng):

@@ -13,7 +13,7 @@ from bi_intent.dataset import load_dataset  # noqa: E402
 from bi_intent.filter import IntentFilter  # noqa: E402
 from bi_intent.pipeline import run  # noqa: E402
 from bi_intent.ros import intent_pipeline as P  # noqa: E402
-from bi_intent.transforms import invert_transform  # noqa: E402
+from bi_geometry import invert_transform  # noqa: E402
 
 DATA = F.PKG_DIR / "data" / "mrl1_default"
 

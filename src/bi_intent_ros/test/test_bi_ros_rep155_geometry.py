@@ -10,7 +10,7 @@ import bi_ros_fixtures as F  # noqa: E402
 
 from bi_intent.features import FeatureExtractor, HeadPose  # noqa: E402
 from bi_intent.ros import rep155  # noqa: E402
-from bi_intent.transforms import make_transform  # noqa: E402
+from bi_geometry import make_transform  # noqa: E402
 from bi_intent.dataset import FACE_POINTS  # noqa: E402
 
 

@@ -5,8 +5,7 @@ import numpy as np
 
 from bi_keypoints.camera import Intrinsics
 from bi_keypoints.head_pose import (FACE_MODEL_M, FRONTAL_R, estimate_head_pose, scale_to_depth)
-from bi_keypoints.rotations import (matrix_to_quaternion_xyzw, quaternion_xyzw_to_matrix,
-                                    rotation_angle)
+from bi_geometry import matrix_to_quaternion_xyzw, quaternion_xyzw_to_matrix, rotation_angle
 
 INTR = Intrinsics(600, 600, 320, 240, 640, 480)
 
@@ -65,7 +64,7 @@ def test_quaternion_round_trip_ros_order():
 
 
 def test_transform_points_matches_matrix_form():
-    from bi_keypoints.rotations import transform_points
+    from bi_geometry import transform_points
     q = matrix_to_quaternion_xyzw(rot([1, 2, 3], 70))
     pts = [(0.1, 0.2, 0.3), (-1, 0, 2)]
     got = transform_points(q, (0.5, -0.2, 1.0), pts)

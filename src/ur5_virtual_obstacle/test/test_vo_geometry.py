@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 from vo_testlib import distance_to_ellipsoid, sample_in_ellipsoid, sample_on_spheres
 
-from ur5_virtual_obstacle.ellipsoid import (Ellipsoid, ellipsoid_from_reach,
-                                            quaternion_xyzw_to_rotation,
-                                            rotation_to_quaternion_xyzw, semi_axes_for)
+from bi_geometry import matrix_to_quaternion_xyzw as rotation_to_quaternion_xyzw
+from bi_geometry import quaternion_xyzw_to_matrix as quaternion_xyzw_to_rotation
+from ur5_virtual_obstacle.ellipsoid import Ellipsoid, ellipsoid_from_reach, semi_axes_for
 from ur5_virtual_obstacle.spheres import MAX_SPHERES_DEFAULT, decompose, union_volume_mc
 
 

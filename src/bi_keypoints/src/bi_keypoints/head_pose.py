@@ -15,7 +15,7 @@ fixes that with a measured depth.
 """
 import numpy as np
 
-from .rotations import matrix_to_quaternion_xyzw
+from bi_geometry import matrix_to_quaternion_xyzw
 
 FACE_MODEL_M = {
     "nose": (0.020, 0.0, -0.048),
@@ -42,7 +42,8 @@ class HeadPose:
 
     @property
     def quaternion_xyzw(self):
-        return matrix_to_quaternion_xyzw(self.R)
+        """(x, y, z, w) as a tuple of floats, w >= 0."""
+        return tuple(float(v) for v in matrix_to_quaternion_xyzw(self.R))
 
     def facing(self):
         """Unit vector out of the face (head x axis) in the optical frame."""

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bi_intent.transforms import apply as apply_T
+from bi_geometry import apply_transform as apply_T
 from chomp_lite import tabletop as tt
 from ur5_virtual_obstacle.policy import KIND_HAND_SPHERE as obst_policy_hand_kind
 from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy

@@ -20,7 +20,7 @@ def reach_start(dataset, trajectory, margin=0.08):
     replay that began there would be read as the person grasping that object (task_node's
     "grasped": wrist within 0.08 m of its box). The replay starts at the first frame after which
     the wrist stays farther than `margin` from every other object's box."""
-    from bi_intent.transforms import apply
+    from bi_geometry import apply_transform as apply
     from ur5_virtual_obstacle.tasks import distance_to_box
     traj = dataset.trajectories[trajectory]
     target = traj.main_target

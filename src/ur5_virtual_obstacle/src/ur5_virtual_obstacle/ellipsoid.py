@@ -28,15 +28,13 @@ Degenerate cases:
   obstacle's axis) or else base x is used.
 
 Plain numpy, no ROS. Quaternions leave this module in ROS order (x, y, z, w) only; the
-conversions are bi_geometry's (``rotation_to_quaternion_xyzw`` and ``quaternion_xyzw_to_rotation``
-stay importable from here under their old names).
+conversions are bi_geometry's.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
-from bi_geometry import matrix_to_quaternion_xyzw as rotation_to_quaternion_xyzw
-from bi_geometry import quaternion_xyzw_to_matrix as quaternion_xyzw_to_rotation  # noqa: F401
+from bi_geometry import matrix_to_quaternion_xyzw
 
 R_B_DEFAULT = 0.5
 R_C_DEFAULT = 1.0 / 3.0
@@ -69,7 +67,7 @@ class Ellipsoid:
         return 4.0 / 3.0 * np.pi * float(np.prod(self.semi_axes))
 
     def quaternion_xyzw(self):
-        return rotation_to_quaternion_xyzw(self.rotation)
+        return matrix_to_quaternion_xyzw(self.rotation)
 
 
 def _as_point(value, name):
