@@ -14,6 +14,7 @@
   <exec_depend>hrc_sim</exec_depend>
   <exec_depend>bi_robot</exec_depend>
   <exec_depend>bi_geometry</exec_depend>
+  <exec_depend>bi_tabletop</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

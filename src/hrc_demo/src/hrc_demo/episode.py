@@ -19,10 +19,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bi_geometry import apply_transform as apply_T
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from ur5_virtual_obstacle.policy import KIND_HAND_SPHERE as obst_policy_hand_kind
 from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy
-from ur5_virtual_obstacle.tasks import TaskSequence
+from ur5_virtual_obstacle.tasks import DEFAULT_SEQUENCE, TaskSequence
 
 from hrc_demo.executive import DESCEND, Executive, contested_in_view, orphaned_subtasks
 from hrc_demo.scenario import reach_start
@@ -152,7 +152,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     res = EpisodeResult(policy, person)
     filt = IntentFilter(model, intent_objects or scene.objects, scene.camera)
     obst_policy = ObstaclePolicy()
-    tasks = TaskSequence(tt.DEFAULT_TASK_SEQUENCE)
+    tasks = TaskSequence(DEFAULT_SEQUENCE)
     targets = {o.name: np.asarray(o.position, float) for o in scene.objects}
     boxes = scene_boxes()
     robot = SimRobot(sim)
@@ -263,7 +263,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     res.moved_by_robot = list(sim.moved_by_robot)
     res.moved_by_person = list(sim.moved_by_person)
     handled = set(res.moved_by_robot) | set(res.moved_by_person)
-    res.task_completed = set(tt.DEFAULT_TASK_SEQUENCE) <= handled
+    res.task_completed = set(DEFAULT_SEQUENCE) <= handled
     res.redundant_actions, res.interrupted_reaches = redundant_and_interrupted(
         reached, failed_grasps, res.person_start, res.moved_by_person, res.moved_by_robot)
     return res
