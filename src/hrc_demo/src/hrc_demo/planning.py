@@ -22,8 +22,9 @@ import numpy as np
 
 from chomp_lite.planner import Planner
 from chomp_lite.timing import time_parameterize
-from hrc_sim.trajectory import JointPath
+from bi_robot.trajectory import JointPath, TrajectoryError
 
+from chomp_lite.failures import PlanFailure
 from hrc_demo.executive import Plan
 from hrc_demo.retiming import retime_from_velocity
 
@@ -40,6 +41,20 @@ RETREAT_ACCELERATION = 8.0          # rad/s^2
 
 def _path_of(result):
     return JointPath.from_arrays(result.times, result.trajectory, result.velocities)
+
+
+def _failed(result):
+    """A failed chomp_lite result (or the service's reply: the same integer codes)."""
+    return Plan(False, reason=result.reason, planning_time=result.planning_time,
+                code=PlanFailure(result.code))
+
+
+def _deeper(planning_time):
+    return Plan(False, reason="escape path goes deeper into the person's obstacle",
+                planning_time=planning_time, code=PlanFailure.NO_VERIFIED_PATH)
+
+
+START_BLOCKED = (PlanFailure.START_IN_COLLISION_PERSON, PlanFailure.START_IN_COLLISION_STATIC)
 
 
 class _Checker:
@@ -81,12 +96,11 @@ class _Checker:
         keep = [s for i, s in enumerate(spheres) if i not in inside]
         r = self.planner.plan(start, goal, spheres=keep, time_limit=time_limit or 0.5)
         if not r.success:
-            return Plan(False, reason=r.reason, planning_time=r.planning_time)
+            return _failed(r)
         if not self.not_deeper(r.trajectory, start, [spheres[i] for i in inside]):
-            return Plan(False, reason="escape path goes deeper into the person's obstacle",
-                        planning_time=r.planning_time)
+            return _deeper(r.planning_time)
         return Plan(True, _path_of(r), f"escape: {len(inside)} spheres around the start left out",
-                    r.planning_time, r.min_clearance)
+                    r.planning_time, r.min_clearance, escape=True)
 
     def _limits(self, retreat):
         p, kin = self.planner.params, self.planner.kin
@@ -166,9 +180,9 @@ class LibraryPlanner(_Checker):
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
                               warm_start=warm_start, time_limit=self.time_limit)
-        reason = "ok"
-        if not r.success and self.escape_start and spheres and r.reason.startswith("start in collision") \
-                and "person" in r.reason:
+        reason, escape = "ok", False
+        if not r.success and self.escape_start and spheres and \
+                r.code is PlanFailure.START_IN_COLLISION_PERSON:
             inside = set(self.enclosing(start, spheres))
             keep = [s for i, s in enumerate(spheres) if i not in inside]
             if len(keep) < len(spheres):
@@ -177,13 +191,17 @@ class LibraryPlanner(_Checker):
                                       exclude_static=tuple(ignore), time_limit=self.time_limit)
                 r.planning_time += t_first
                 reason = f"escape: {len(spheres) - len(keep)} spheres around the start left out"
+                escape = True
                 if r.success and not self.not_deeper(r.trajectory, start,
                                                      [spheres[i] for i in sorted(inside)]):
-                    return Plan(False, reason="escape path goes deeper into the person's obstacle",
-                                planning_time=r.planning_time)
+                    return _deeper(r.planning_time)
         if not r.success:
-            return Plan(False, reason=r.reason, planning_time=r.planning_time)
-        return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance)
+            return _failed(r)
+        return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance, escape=escape)
+
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+        """Everything is in this process already."""
+        return self.plan(start, goal, spheres, ignore, boxes, warm_start)
 
 
 class ServicePlanner(_Checker):
@@ -260,8 +278,8 @@ class ServicePlanner(_Checker):
                           or r.person_clearance >= margin):
             return Plan(True, _path_of(r), "straight line" if straight else "ok",
                         r.planning_time, r.min_clearance)
-        if not r.success and not r.reason.startswith("start in collision"):
-            return Plan(False, reason=r.reason, planning_time=r.planning_time)
+        if not r.success and r.code not in START_BLOCKED:
+            return _failed(r)
         out = self.local.plan(start, goal, spheres, ignore, boxes, None)
         out.planning_time += r.planning_time
         return out
@@ -273,11 +291,11 @@ class ServicePlanner(_Checker):
             # the request has no field for left-out objects nor for a warm start (and a
             # reaction skips the round trip): in-process
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
-        from bi_msgs.msg import Sphere, VirtualObstacle
-        from geometry_msgs.msg import Point
+        import bi_conversions as conv
+        from bi_msgs.msg import VirtualObstacle
         ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
         ob.header.frame_id = "base_link"
-        ob.spheres = [Sphere(center=Point(*map(float, c)), radius=float(r)) for c, r in spheres]
+        ob.spheres = conv.sphere_msgs(spheres)
         try:
             self.proxy.wait_for_service(timeout=0.5)
         except self.rospy.ROSException:
@@ -293,20 +311,21 @@ class ServicePlanner(_Checker):
                               obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
                               max_planning_time=float(self.time_limit or 0.0))
         except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
-            return Plan(False, reason=f"planner service {self.service}: {exc}")
+            # the service broke mid-call: the same library here (checked plans either way)
+            self.rospy.logwarn(f"executive: planner service {self.service}: {exc}: planning "
+                               "in-process")
+            return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
         if not resp.success:
-            if resp.reason.startswith("start in collision") and spheres:
+            if PlanFailure(resp.code) in START_BLOCKED and spheres:
                 return self.local.plan(start, goal, spheres, ignore, boxes)   # escape
-            return Plan(False, reason=resp.reason, planning_time=resp.planning_time)
-        names = list(resp.trajectory.joint_names) or list(self.planner.joint_names)
-        order = [names.index(n) for n in self.planner.joint_names]
-        pts = resp.trajectory.points
-        times = [p.time_from_start.to_sec() for p in pts]
-        pos = [[p.positions[i] for i in order] for p in pts]
-        vel = ([[p.velocities[i] for i in order] for p in pts]
-               if all(len(p.velocities) == len(names) for p in pts) else None)
-        return Plan(True, JointPath.from_arrays(times, pos, vel), "ok", resp.planning_time,
-                    resp.min_clearance)
+            return _failed(resp)
+        try:
+            path = conv.path_from_joint_trajectory(resp.trajectory, self.planner.joint_names,
+                                                   f"{self.service} trajectory")
+        except TrajectoryError as exc:
+            self.rospy.logwarn(f"executive: {exc}: planning in-process")
+            return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
+        return Plan(True, path, "ok", resp.planning_time, resp.min_clearance)
 
 
 def _boxes(boxes):
