@@ -38,7 +38,7 @@ def ours(small):
 def test_grasp_model_recovers_a_person_s_grasp_points():
     from bi_intent.continuous import GraspModel
     rng = np.random.default_rng(4)
-    truth = GraspModel((0.01, -0.02), (0.06, 0.09, 0.07), (0.08, 0.02, 0.05))
+    truth = GraspModel((0.05, -0.02), (0.0, 0.0, 0.0), (0.08, 0.02, 0.05))
     rests = []
     for _ in range(40):
         o = np.array([rng.uniform(0.4, 0.7), rng.uniform(-0.3, 0.3), 0.05])
@@ -47,10 +47,10 @@ def test_grasp_model_recovers_a_person_s_grasp_points():
         g = truth.goals(o[None], np.array([af]), org[None])[0, 0]
         rests.append((g + rng.normal(0, 0.002, 3), o, af, org))
     fit = GraspModel.fit(rests)
-    np.testing.assert_allclose(fit.a, truth.a, atol=0.01)
-    np.testing.assert_allclose(fit.b, truth.b, atol=0.01)
-    few = GraspModel.fit(rests[:5])                      # too few reaches: a constant offset only
-    assert np.all(few.a == 0)
+    np.testing.assert_allclose(fit.c, truth.c, atol=0.003)
+    np.testing.assert_allclose(fit.b, truth.b, atol=0.003)
+    few = GraspModel.fit(rests[:5])                      # too few reaches: one height for all
+    assert np.all(few.b == few.b[0])
 
 
 def test_window_candidates_are_whole_frames_at_the_data_rate():
@@ -171,7 +171,7 @@ def test_model_file_roundtrip_and_content_validation(ours, tmp_path, small):
 
 def test_adaptation_is_bounded_and_can_be_turned_off(ours, small):
     bound = BoundContinuous(ours, small.scene.objects, adapt=True)
-    far = np.asarray(small.scene.objects[0].position) + [0.3, 0.3, 0.3]
+    far = np.asarray(small.scene.objects[0].position) + [0.0, 0.0, 0.15]   # near enough to adapt
     post = np.array([1.0, 0.0, 0.0])
     for k in range(200):                          # reaches that end 30+ cm from object 0, again and again
         f = Frame(k * 0.05)
@@ -180,8 +180,9 @@ def test_adaptation_is_bounded_and_can_be_turned_off(ours, small):
             f.velocity, f.speed = (1.0, 0.0, 0.0), 1.0
         bound._observe(f, post)
     assert bound.adaptations >= 5
-    assert np.linalg.norm(bound.offset) <= ADAPT_MAX_OFFSET_M + 1e-12
-    assert np.linalg.norm(bound.offset) > 0.5 * ADAPT_MAX_OFFSET_M      # it did move, up to the bound
+    assert bound.max_shift <= ADAPT_MAX_OFFSET_M
+    assert np.linalg.norm(bound.offset) <= bound.max_shift + 1e-12
+    assert np.linalg.norm(bound.offset) > 0.5 * bound.max_shift          # it did move, up to the bound
     off = BoundContinuous(ours, small.scene.objects, adapt=False)
     off.step([1 / 3] * 3, f)
     assert np.allclose(off.offset, 0.0) and off.adaptations == 0

@@ -234,15 +234,16 @@ def fit_logit(X, y, l2=L2):
     return res.x
 
 
-GRASP_MIN_REACHES = 12     # fewer train reaches: only the constant offset is fitted
-GRASP_RIDGE = 1e-3
+GRASP_MIN_REACHES = 12     # fewer train reaches: one height for every affordance
 
 
 class GraspModel:
     """Where a person's wrist comes to rest when they take object i: the object's position plus
-    a constant horizontal offset c, plus, per affordance, a step a toward the person (along the
-    horizontal direction from the object to where the wrist started) and a height b. Fitted by
-    ridge least squares on the train reaches' rest points; object-agnostic (any layout)."""
+    a horizontal offset c, a height b per affordance (a grasp from above ends higher than one
+    from the side) and, optionally, a step a per affordance toward where the wrist started.
+    `fit` sets c and b (medians over the train reaches' rest points) and leaves a at 0: the
+    start is no reliable direction to the person (a reach often starts at another object).
+    Object-agnostic (any layout)."""
 
     def __init__(self, c=(0.0, 0.0), a=(0.0,) * len(AFFORDANCES), b=(0.0,) * len(AFFORDANCES)):
         self.c = np.asarray(c, float).reshape(2)
@@ -284,22 +285,10 @@ class GraspModel:
         if len(rests) < GRASP_MIN_REACHES:
             med = np.median(R, axis=0)
             return cls(med[:2], b=np.full(len(AFFORDANCES), med[2]))
-        rows, rhs = [], []
         k = len(AFFORDANCES)
-        for (r, o, af, org), d in zip(rests, R):
-            u = cls._toward(np.asarray(o)[None], np.asarray(org))[0]
-            for axis in range(3):
-                x = np.zeros(2 + 2 * k)
-                if axis < 2:
-                    x[axis] = 1.0
-                x[2 + af] = u[axis]
-                if axis == 2:
-                    x[2 + k + af] = 1.0
-                rows.append(x)
-                rhs.append(d[axis])
-        A, y = np.array(rows), np.array(rhs)
-        sol = np.linalg.solve(A.T @ A + GRASP_RIDGE * np.eye(A.shape[1]), A.T @ y)
-        return cls(sol[:2], sol[2:2 + k], sol[2 + k:])
+        afs = np.array([af for _, _, af, _ in rests])
+        b = np.array([np.median(R[afs == j, 2]) if np.any(afs == j) else np.median(R[:, 2]) for j in range(k)])
+        return cls(np.median(R[:, :2], axis=0), np.zeros(k), b)
 
 
 def rest_points(frames_by_traj, labels_by_traj, positions, affordances):
@@ -374,6 +363,14 @@ class BoundContinuous:
         self._pos = [tuple(float(x) for x in p) for p in self.positions]
         self._aff = [int(a) for a in self.aff_idx]
         self._a = [float(x) for x in model.grasp.a]
+        # the person's shift is bounded by half the spacing of the objects as well: a larger
+        # one would move a grasp point onto the neighbour's
+        if self.n > 1:
+            dist = np.linalg.norm(self.positions[:, None] - self.positions[None], axis=2)
+            np.fill_diagonal(dist, np.inf)
+            self.max_shift = float(min(ADAPT_MAX_OFFSET_M, 0.5 * np.median(dist.min(axis=1))))
+        else:
+            self.max_shift = ADAPT_MAX_OFFSET_M
         self._b = [float(x) for x in model.grasp.b]
         self._last = None
         self.reset_person()
@@ -546,10 +543,13 @@ class BoundContinuous:
             return
         origin = np.full((1, 3), np.nan) if f.origin is None else np.asarray(f.origin, float)[None]
         goal = m.grasp.goals(self.positions[k:k + 1], self.aff_idx[k:k + 1], origin)[0, 0]
-        shift = self.offset + ADAPT_RATE * (np.asarray(f.wrist) - goal - self.offset)
+        miss = np.asarray(f.wrist) - goal - self.offset
+        if np.linalg.norm(miss) > 2.0 * self.max_shift:
+            return                           # too far from that object's grasp point: not it
+        shift = self.offset + ADAPT_RATE * miss
         norm = float(np.linalg.norm(shift))
-        if norm > ADAPT_MAX_OFFSET_M:
-            shift *= ADAPT_MAX_OFFSET_M / norm
+        if norm > self.max_shift:
+            shift *= self.max_shift / norm
         self.offset = shift
         if math.isfinite(m.peak_speed) and m.peak_speed > 0 and peak > m.speed_ref:
             s = (1.0 - ADAPT_RATE) * self.speed_scale + ADAPT_RATE * peak / m.peak_speed
