@@ -1,6 +1,14 @@
 """chomp-bench: CHOMP against OMPL RRTConnect+simplify on the same scenarios and FCL checker.
 
     ./bin/chomp-bench SCENARIOS.yaml --json OUT.json [--repeats N] [--params chomp.yaml] [--no-peer]
+    ./bin/chomp-bench --random N --seed S [--no-tabletop] --json OUT.json [--peer-every K]
+
+Random mode draws N scenes with chomp_lite.random_scenes (and plans on the tabletop, or on the
+table alone with --no-tabletop). The peer runs on every K-th scene (default every scene) and on
+every scene CHOMP failed, there with --drop-time s (default 10): a scene neither solves is
+``dropped`` (kept in the JSON, out of the success rate). Each scene's entry also carries
+``category`` (tabletop, obstacles, hand_close) and ``code`` (PlanFailure name); the summary
+adds ``dropped``, ``time_ms_p95`` and ``failures_by_category``.
 
 For each scenario: a cold plan (``repeats`` times, timings median/p90); for scenarios with a
 ``motion`` the replans: before each, the obstacles move by ``wrist_step`` and the start moves
@@ -67,6 +75,7 @@ def run_scenario(planner, sc, repeats, peer=None):
         results.append(r)
     r = results[0]
     ok = all(x.success for x in results)
+    rec["code"] = next((x.code.name for x in results if not x.success), "NONE")
     check = scene.verify_path(r.trajectory, p.verify_resolution, (-np.inf,) * 3) if r.success else None
     med, p90 = _stats(times)
     rec.update({
@@ -140,7 +149,52 @@ def run_scenario(planner, sc, repeats, peer=None):
     return rec
 
 
+def decide_dropped(planner, sc, rec, peer, drop_time):
+    """A scene CHOMP failed on is dropped when the peer, given ``drop_time`` s, finds no
+    verified path either (no planner solved it: not counted as a CHOMP failure)."""
+    rec["dropped"] = False
+    if rec["success"] or peer is None:
+        return rec
+    pe = rec.get("peer")
+    if pe is None or pe["success_rate"] == 0:
+        spheres, boxes = sc.spheres_and_boxes(0)
+        scene = planner.build_scene(spheres, boxes)
+        thresholds = planner.requirements(scene.check(np.vstack([sc.start, sc.goal]), (0.0, 0.0, 0.0)))
+        keep = peer.time_limit
+        peer.time_limit = drop_time
+        try:
+            P, dt, _ = peer.plan(scene, sc.start, sc.goal, thresholds)
+        finally:
+            peer.time_limit = keep
+        solved = P is not None and _free(scene.verify_path(P, planner.params.verify_resolution, (-np.inf,) * 3))
+        rec["drop_check"] = {"peer_time_limit_s": drop_time, "peer_solved": bool(solved), "time_ms": dt * 1e3}
+        rec["dropped"] = not solved
+    return rec
+
+
+def _free(chk):
+    return bool(chk.min_distance > 0 and chk.self_distance > 0)
+
+
+def category_breakdown(recs):
+    """Failures (non-dropped scenes CHOMP failed) per category value: {key: {value: [failed, scenes]}}."""
+    out = {}
+    for key in ("tabletop", "obstacles", "hand_close"):
+        d = {}
+        for r in recs:
+            if r.get("dropped") or "category" not in r:
+                continue
+            v = str(r["category"][key])
+            d.setdefault(v, [0, 0])
+            d[v][0] += int(not r["success"])
+            d[v][1] += 1
+        out[key] = d
+    return out
+
+
 def summarize(recs):
+    dropped = [r for r in recs if r.get("dropped")]
+    recs = [r for r in recs if not r.get("dropped")]
     def col(key, sub=None):
         vals = [(r[sub][key] if sub else r[key]) for r in recs if (sub is None or sub in r)]
         return np.array([v for v in vals if v is not None], float)
@@ -148,6 +202,8 @@ def summarize(recs):
            "success_rate": float(np.mean([r["success"] for r in recs])),
            "time_ms_median": float(np.median(col("time_ms_median"))),
            "time_ms_p90_max": float(np.max(col("time_ms_p90"))),
+           "time_ms_p95": float(np.percentile(col("time_ms_median"), 95)),
+           "dropped": len(dropped),
            "cpu_ms_median": float(np.median(col("cpu_ms_median"))),
            "min_clearance_m": float(np.nanmin(col("min_clearance_m"))),
            "person_clearance_m": float(np.nanmin(col("person_clearance_m"))),
@@ -160,6 +216,7 @@ def summarize(recs):
         out["replan_min_clearance_m"] = float(np.nanmin(col("min_clearance_m", "replans")))
     pr = [r for r in recs if "peer" in r]
     if pr:
+        pr = [r for r in pr if r["success"] and r["peer"]["success_rate"] > 0] or pr
         ct = np.array([r["time_ms_median"] for r in pr])
         pt = np.array([r["peer"]["time_ms_median"] for r in pr])
         cl = np.array([r["path_length_rad"] for r in pr])
@@ -167,7 +224,8 @@ def summarize(recs):
         cc = np.array([r["person_clearance_m"] for r in pr])
         pc = np.array([r["peer"]["person_clearance_m"] for r in pr])
         out["peer"] = {
-            "success_rate": float(np.mean([r["peer"]["success_rate"] for r in pr])),
+            "success_rate": float(np.mean([r["peer"]["success_rate"] for r in recs if "peer" in r])),
+            "scenes": len([r for r in recs if "peer" in r]),
             "time_ms_median": float(np.median(pt)),
             "plan_only_ms_median": float(np.median([r["peer"]["plan_ms_median"] for r in pr])),
             "speedup_median": float(np.nanmedian(pt / ct)),            # peer time / CHOMP time
@@ -175,6 +233,10 @@ def summarize(recs):
             "path_length_ratio_median": float(np.nanmedian(cl / pl)),  # CHOMP / peer
             "person_clearance_ratio_median": float(np.nanmedian(cc / pc)),   # CHOMP / peer
         }
+    if any("category" in r for r in recs):
+        out["failures_by_category"] = category_breakdown(recs)
+        out["failure_codes"] = {c: sum(r.get("code") == c for r in recs if not r["success"])
+                                for c in sorted({r.get("code") for r in recs if not r["success"]})}
     return out
 
 
@@ -197,10 +259,16 @@ def print_table(recs, summ, out=None):
               f"{_fmt(100 * r['person_clearance_m']):>9}{_fmt(w.get('time_ms_median')):>9}"
               f"{_fmt(pe.get('time_ms_median')):>9}{_fmt(pe.get('path_length_rad'), '{:.2f}'):>9}"
               f"{_fmt(100 * pe['person_clearance_m'] if pe else None):>8}", file=out)
-    print(f"CHOMP: success {100 * summ['success_rate']:.0f}%, median plan {summ['time_ms_median']:.1f} ms "
+    print(f"CHOMP: success {100 * summ['success_rate']:.1f}% of {summ['scenarios']}"
+          + (f" ({summ['dropped']} dropped: no planner solved them)" if summ.get("dropped") else "")
+          + f", median plan {summ['time_ms_median']:.1f} ms (p95 {summ['time_ms_p95']:.1f} ms) "
           f"(CPU {summ['cpu_ms_median']:.1f} ms), "
           f"min clearance {100 * summ['min_clearance_m']:.1f} cm (person {100 * summ['person_clearance_m']:.1f} cm), "
           f"collision-free {summ['collision_free_all']}", file=out)
+    if "failures_by_category" in summ:
+        parts = [f"{k}={v}: {f}/{n}" for k, d in summ["failures_by_category"].items() for v, (f, n) in sorted(d.items())]
+        print("failures by category (failed/scenes): " + ", ".join(parts), file=out)
+        print(f"failure codes: {summ['failure_codes']}", file=out)
     if "replan_time_ms_median" in summ:
         print(f"warm replans (moving obstacle): median {summ['replan_time_ms_median']:.1f} ms "
               f"(CPU {summ['replan_cpu_ms_median']:.1f} ms), success "
@@ -217,20 +285,35 @@ def print_table(recs, summ, out=None):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="chomp-bench", description=__doc__.split("\n\n")[0])
-    ap.add_argument("scenarios", help="scenario YAML (see DESIGN.md)")
+    ap.add_argument("scenarios", nargs="?", help="scenario YAML (see DESIGN.md)")
+    ap.add_argument("--random", type=int, metavar="N", help="draw N random scenes instead of a scenario file")
+    ap.add_argument("--seed", type=int, default=0, help="random scenes' seed (default 0)")
+    ap.add_argument("--no-tabletop", action="store_true", help="random scenes on the table alone (no objects)")
+    ap.add_argument("--peer-every", type=int, default=1, metavar="K",
+                    help="random mode: the peer on every K-th scene (and on every CHOMP failure)")
+    ap.add_argument("--drop-time", type=float, default=10.0,
+                    help="random mode: the peer's time limit (s) deciding that a scene is unsolvable")
     ap.add_argument("--json", help="write the results here")
-    ap.add_argument("--repeats", type=int, default=5, help="timed repetitions per scenario (default 5)")
+    ap.add_argument("--repeats", type=int, help="timed repetitions per scenario (default 5; random scenes 1)")
     ap.add_argument("--params", help="YAML of chomp parameters (e.g. config/chomp_planning.yaml)")
     ap.add_argument("--no-peer", action="store_true", help="skip the OMPL peer")
     ap.add_argument("--only", help="comma-separated scenario names")
     args = ap.parse_args(argv)
+    if args.repeats is None:
+        args.repeats = 1 if args.random is not None else 5
     if args.repeats < 1:
         ap.error("--repeats must be >= 1")
-    try:
-        scs = load_scenarios(args.scenarios)
-    except ScenarioError as exc:
-        print(f"chomp-bench: {exc}", file=sys.stderr)
-        return 2
+    if (args.random is None) == (args.scenarios is None):
+        ap.error("give a scenario file or --random N (not both)")
+    if args.random is not None and (args.random < 1 or args.peer_every < 1 or not args.drop_time > 0):
+        ap.error("--random N and --peer-every K must be >= 1, --drop-time > 0")
+    scs = []
+    if args.scenarios:
+        try:
+            scs = load_scenarios(args.scenarios)
+        except ScenarioError as exc:
+            print(f"chomp-bench: {exc}", file=sys.stderr)
+            return 2
     if args.only:
         keep = set(args.only.split(","))
         scs = [s for s in scs if s.name in keep]
@@ -243,7 +326,14 @@ def main(argv=None):
         except (OSError, yaml.YAMLError, ValueError, TypeError) as exc:
             print(f"chomp-bench: {exc}", file=sys.stderr)
             return 2
-    planner = Planner(params)
+    if args.random is not None:
+        from .random_scenes import random_scenes, scene_planner
+        planner = scene_planner(tabletop=not args.no_tabletop, params=params)
+        t0 = time.time()
+        scs = random_scenes(planner, args.random, args.seed, tabletop=not args.no_tabletop)
+        print(f"drew {len(scs)} scenes in {time.time() - t0:.1f} s (load average {_loadavg()})")
+    else:
+        planner = Planner(params)
     peer = None
     if not args.no_peer:
         if peer_mod.available():
@@ -252,15 +342,37 @@ def main(argv=None):
             print(f"chomp-bench: peer skipped, ompl not importable ({peer_mod.OMPL_ERROR})", file=sys.stderr)
     planner.plan(scs[0].start, scs[0].goal)        # warm caches (invariant pairs, metric)
     t0 = time.time()
-    recs = [run_scenario(planner, sc, args.repeats, peer) for sc in scs]
+    recs = []
+    for i, sc in enumerate(scs):
+        use_peer = peer if (args.random is None or i % args.peer_every == 0) else None
+        rec = run_scenario(planner, sc, args.repeats, use_peer)
+        if args.random is not None:
+            rec["category"] = sc.category
+            rec["start"], rec["goal"] = [float(v) for v in sc.start], [float(v) for v in sc.goal]
+            rec["obstacles"] = sc.obstacles
+            decide_dropped(planner, sc, rec, peer, args.drop_time)
+            if not rec["success"]:
+                print(f"  {sc.name}: {'dropped' if rec['dropped'] else 'FAILED'} ({rec['code']}): "
+                      f"{rec['reason']}", file=sys.stderr)
+        recs.append(rec)
     summ = summarize(recs)
     summ["wall_time_s"] = time.time() - t0
+    summ["load_average"] = _loadavg()
     print_table(recs, summ)
+    print(f"wall time {summ['wall_time_s']:.0f} s, load average {summ['load_average']}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"summary": summ, "scenarios": recs, "parameters": vars(params)}, f, indent=2,
                       default=float)
     return 0 if summ["success_rate"] == 1.0 else 1
+
+
+def _loadavg():
+    try:
+        with open("/proc/loadavg") as f:
+            return " ".join(f.read().split()[:3])
+    except OSError:
+        return "?"
 
 
 if __name__ == "__main__":
