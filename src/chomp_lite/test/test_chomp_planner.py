@@ -74,7 +74,8 @@ def test_restarts_escape_where_the_straight_start_fails(planner, configs):
     # a search over spheres along the scenarios' legs); seeded restarts get around it
     q0, q1 = configs["bowl"], configs["milk"]
     spheres = [((0.528, -0.163, 0.439), 0.122)]
-    no_restart = Planner(ChompParameters(enable_failure_recovery=False), kinematics=planner.kin)
+    no_restart = Planner(ChompParameters(enable_failure_recovery=False, homotopy_inits=False,
+                                         sampled_fallback=0), kinematics=planner.kin)
     r0 = no_restart.plan(q0, q1, spheres)
     assert not r0.success and "attempt 1 (straight)" in r0.reason
     pl = Planner(ChompParameters(seed=1, planning_time_limit=3.0), kinematics=planner.kin)
@@ -101,7 +102,8 @@ def test_failed_plan_is_never_a_colliding_success(planner, configs):
     assert (r.code is PlanFailure.TIMEOUT) == ("time limit" in r.reason)
     # and a budget too small to clear the person: refused, not returned half-done
     sc_sph = [((0.528, -0.163, 0.439), 0.122)]
-    tiny = Planner(ChompParameters(max_iterations=1, enable_failure_recovery=False), kinematics=planner.kin)
+    tiny = Planner(ChompParameters(max_iterations=1, enable_failure_recovery=False, homotopy_inits=False,
+                                   sampled_fallback=0), kinematics=planner.kin)
     r = tiny.plan(q0, q1, sc_sph)
     assert not r.success and "short of the clearances" in r.reason
     assert r.code is PlanFailure.NO_VERIFIED_PATH and r.code.retry_may_help

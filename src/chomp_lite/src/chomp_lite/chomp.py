@@ -18,6 +18,8 @@ import time
 
 import numpy as np
 
+STALL_PROGRESS = 0.002     # m of slack an attempt must gain per stall window
+
 
 def smoothness_metric(n, ridge=0.0):
     """A (n x n) = K^T K of the first-order finite difference K, plus ridge * I."""
@@ -94,12 +96,16 @@ def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=Non
     ``obstacle_fn(full (K, dof)) -> (cost, grad (n, dof), slack)`` where slack is the smallest
     margin of the sphere model above its required clearance (>= 0 means clear).
     ``extra_after_clear`` overrides params.max_iterations_after_collision_free.
+    An attempt whose slack has not risen by ``STALL_PROGRESS`` for ``params.stall_iterations``
+    iterations is stopped (a local minimum: the time goes to the next initialisation).
     Returns (xi, iterations, clear, slack)."""
     xi = np.array(xi, float)
     extra = 0
     n_extra = params.max_iterations_after_collision_free if extra_after_clear is None else extra_after_clear
     it = 0
     slack = -np.inf
+    best, since = -np.inf, 0
+    stall = getattr(params, "stall_iterations", 0)
     for it in range(1, params.max_iterations + 1):
         full = np.vstack([q0, xi, q1])
         ocost, ograd, slack = obstacle_fn(full)
@@ -107,6 +113,12 @@ def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=Non
             if extra >= n_extra:
                 return xi, it - 1, True, slack
             extra += 1
+        elif slack > best + STALL_PROGRESS:
+            best, since = slack, 0
+        else:
+            since += 1
+            if stall and since >= stall:
+                return xi, it - 1, False, slack
         _, sgrad = metric.smoothness(xi, q0, q1)
         g = params.smoothness_cost_weight * sgrad + params.obstacle_cost_weight * ograd
         step = params.learning_rate * (metric.Ainv @ g)

@@ -44,6 +44,9 @@ class ChompParameters:
     velocity_scaling: float = 0.5             # fraction of the URDF velocity limits for timing
     acceleration_limit: float = 2.0           # rad/s^2, for the timing of the trajectory
     sphere_spacing: float = 1.0               # body-sphere spacing / cylinder radius (<= 2)
+    stall_iterations: int = 8                 # an attempt gaining < 2 mm slack for this many stops (0: never)
+    homotopy_inits: bool = True               # via paths over / around / retracted from the person
+    sampled_fallback: int = 3                 # sampled via paths tried after those (0: none)
 
     def validate(self):
         """Raise ValueError naming the first bad parameter."""
@@ -63,7 +66,8 @@ class ChompParameters:
             need(getattr(self, key) > 0, key, "must be > 0")
         for key in ("obstacle_cost_weight", "ridge_factor", "min_clearance", "static_clearance",
                     "self_clearance", "optimizer_margin", "restart_noise", "self_collision_weight",
-                    "max_iterations_after_collision_free", "max_recovery_attempts"):
+                    "max_iterations_after_collision_free", "max_recovery_attempts", "sampled_fallback",
+                    "stall_iterations"):
             need(getattr(self, key) >= 0, key, "must be >= 0")
         need(self.max_iterations >= 1, "max_iterations", "must be >= 1")
         need(2 <= self.num_waypoints <= 500, "num_waypoints", "must be in [2, 500]")

@@ -9,6 +9,7 @@ cause. A result is a success only after the dense FCL check of the whole traject
 sample such that no point of the arm moves more than ``verify_resolution`` m between samples) found every clearance met.
 """
 
+import itertools
 import time
 from dataclasses import dataclass, field
 
@@ -18,6 +19,7 @@ from . import tabletop
 from .chomp import Metric, initial_trajectory, optimize, warm_interior
 from .collision_world import RobotCollision, Scene
 from .failures import PlanFailure, in_collision, out_of_limits
+from .initializations import sampled_via_inits, via_inits
 from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, check_box, check_sphere
 from .kinematics import Kinematics
 from .obstacle_cost import ObstacleCost
@@ -133,6 +135,34 @@ class Planner:
                 min([p.static_clearance] + [0.999 * e.static_distance for e in ends]),
                 min([p.self_clearance] + [0.999 * e.self_distance for e in ends]))
 
+    # ------------------------------------------------------------------ initialisations
+    def _portfolio(self, q0, q1, base, warm_xi, scene, cost, metric):
+        """The initial paths in the order they are optimised (lazily: later ones are only
+        built when the earlier ones failed): the warm start, the straight line, the via paths
+        over / around / retracted from the person's obstacle (lowest sphere-model cost first),
+        the sampled via paths (fallback), then smooth random perturbations of the line."""
+        p = self.params
+        n, dof = base.shape
+        if warm_xi is not None:
+            yield "warm", warm_xi
+        yield "straight", base
+        if p.homotopy_inits:
+            vias = via_inits(self.kin, q0, q1, scene.obstacles.spheres, n)
+            scored = []
+            for label, xi in vias:
+                c, _, slack = cost(np.vstack([q0, xi, q1]))
+                scored.append((-min(slack, 0.0), c, label, xi))
+            for _, _, label, xi in sorted(scored, key=lambda t: (t[0], t[1])):
+                yield label, xi
+        if p.sampled_fallback:
+            yield from sampled_via_inits(q0, q1, n, cost, self._rng, self.kin.lower, self.kin.upper,
+                                         count=p.sampled_fallback)
+        if p.enable_failure_recovery:
+            for _ in range(p.max_recovery_attempts):
+                z = self._rng.standard_normal((n, dof))
+                xi = base + p.restart_noise * (metric.noise_factor @ z)
+                yield "restart", np.clip(xi, self.kin.lower, self.kin.upper)
+
     # ------------------------------------------------------------------ plan
     def plan(self, start, goal, spheres=(), boxes=(), warm_start=None, exclude_static=(),
              time_limit=None):
@@ -220,20 +250,14 @@ class Planner:
         limit = p.planning_time_limit if not time_limit else float(time_limit)
         deadline = t0 + limit
         base = initial_trajectory(q0, q1, n, p.trajectory_initialization_method)
-        inits = [("warm", warm_xi)] if warm_xi is not None else []
-        inits.append(("straight", base))
-        attempts = 1 + (p.max_recovery_attempts if p.enable_failure_recovery else 0)
         iterations, best, tried = 0, None, 0
-        for k in range(attempts + len(inits) - 1):
+        portfolio = self._portfolio(q0, q1, base, warm_xi, scene, cost, metric)
+        for k in itertools.count():
             if k > 0 and time.perf_counter() > deadline:
                 break
-            if k < len(inits):
-                label, xi = inits[k]
-            else:
-                label = "restart"
-                z = self._rng.standard_normal((n, dof))
-                xi = base + p.restart_noise * (metric.noise_factor @ z)
-                xi = np.clip(xi, self.kin.lower, self.kin.upper)
+            label, xi = next(portfolio, (None, None))
+            if label is None:
+                break
             xi, its, clear, slack = optimize(xi, q0, q1, cost, metric, p, self.kin.lower,
                                              self.kin.upper, deadline)
             iterations += its
