@@ -282,7 +282,7 @@ class Scene:
         r = self.robot
         sph = r.prim_sph[p]                                            # (M, k)
         Tb = T[n, r.prim_body[p]]                                       # (M, 4, 4)
-        x = np.einsum("mij,mkj->mki", Tb[:, :3, :3], r.spheres.local[sph]) + Tb[:, None, :3, 3]
+        x = r.spheres.local[sph] @ np.swapaxes(Tb[:, :3, :3], 1, 2) + Tb[:, None, :3, 3]
         d, _ = self.obstacles.pair_distance(x, o)
         d = np.where(r.prim_sph_mask[p], d - r.spheres.radius[sph], np.inf)
         return d.min(axis=1)

@@ -128,7 +128,7 @@ class Kinematics:
     def joint_frames(self, T):
         """World axes (..., dof, 3) and origins (..., dof, 3) of the arm joints, from body_transforms."""
         F = T[..., :-1, :, :] @ self.pre     # world <- joint frame (at the joint's q = 0)
-        axes = np.einsum("...kij,kj->...ki", F[..., :3, :3], self.axes)
+        axes = (F[..., :3, :3] @ self.axes[:, :, None])[..., 0]
         return axes, F[..., :3, 3]
 
     def link_pose(self, q, link):
@@ -141,7 +141,7 @@ class Kinematics:
     def points(self, T, bodies, local):
         """World positions (..., P, 3) of points ``local`` (P, 3) fixed on ``bodies`` (P,)."""
         Tb = T[..., bodies, :, :]
-        return np.einsum("...pij,pj->...pi", Tb[..., :3, :3], local) + Tb[..., :3, 3]
+        return (Tb[..., :3, :3] @ np.asarray(local, float)[:, :, None])[..., 0] + Tb[..., :3, 3]
 
     def point_jacobians(self, T, bodies, x):
         """d x / d q, shape (..., P, 3, dof), for world points x (..., P, 3) on ``bodies`` (P,)."""

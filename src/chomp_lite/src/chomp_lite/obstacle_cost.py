@@ -139,7 +139,7 @@ class ObstacleCost:
                 i, j = r.self_prim_pairs[k].T
                 Ji = self.kin.point_jacobians_at(Ti[ns], r.prim_body[i], c1)
                 Jj = self.kin.point_jacobians_at(Ti[ns], r.prim_body[j], c2)
-                g = np.einsum("mi,mij->mj", u, Ji) - np.einsum("mi,mij->mj", u, Jj)
+                g = (u[:, None, :] @ (Ji - Jj))[:, 0]
                 for j in range(self.kin.dof):
                     self_grad[:, j] += np.bincount(ns, g[:, j] * dt, n_int)
                 self_cost = float(self.self_weight * cs.sum() * dt)
@@ -160,6 +160,7 @@ class ObstacleCost:
         # a sphere standing still (start == goal region) gets the plain gradient
         force = np.where(moving[..., None], sp[..., None] * (proj_g - cu[..., None] * kappa), gu)
         J = self.kin.point_jacobians(Ti, self.robot.spheres.body[active_sph], X[1:-1, active_sph])
-        grad = np.einsum("nsi,nsij->nj", force, J) * dt + self_grad
+        ns_, na_ = force.shape[:2]
+        grad = (force.reshape(ns_, 1, 3 * na_) @ J.reshape(ns_, 3 * na_, -1))[:, 0] * dt + self_grad
         cost = float((cu * sp).sum() * dt) + self_cost
         return cost, grad, float(min(slack, self.eps))
