@@ -54,7 +54,7 @@ def test_bench_runs_and_writes_the_contract(tmp_path, capsys):
     out = tmp_path / "out.json"
     rc = bench.main([str(f), "--json", str(out), "--repeats", "1", "--no-peer"])
     printed = capsys.readouterr().out
-    assert rc == 0 and "CHOMP: success 100%" in printed
+    assert rc == 0 and "CHOMP: success 100.0% of 2" in printed
     doc = json.loads(out.read_text())
     for r in doc["scenarios"]:
         for key in ("success", "time_ms_median", "time_ms_p90", "iterations", "path_length_rad",

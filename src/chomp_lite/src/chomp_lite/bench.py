@@ -192,6 +192,11 @@ def category_breakdown(recs):
     return out
 
 
+def _nanmin(a):
+    a = np.asarray(a, float)
+    return float(np.nanmin(a)) if np.any(np.isfinite(a)) else float("nan")
+
+
 def summarize(recs):
     dropped = [r for r in recs if r.get("dropped")]
     recs = [r for r in recs if not r.get("dropped")]
@@ -205,15 +210,15 @@ def summarize(recs):
            "time_ms_p95": float(np.percentile(col("time_ms_median"), 95)),
            "dropped": len(dropped),
            "cpu_ms_median": float(np.median(col("cpu_ms_median"))),
-           "min_clearance_m": float(np.nanmin(col("min_clearance_m"))),
-           "person_clearance_m": float(np.nanmin(col("person_clearance_m"))),
+           "min_clearance_m": _nanmin(col("min_clearance_m")),
+           "person_clearance_m": _nanmin(col("person_clearance_m")),
            "collision_free_all": bool(all(r["collision_free"] for r in recs))}
     w = [r for r in recs if "replans" in r]
     if w:
         out["replan_time_ms_median"] = float(np.median(col("time_ms_median", "replans")))
         out["replan_cpu_ms_median"] = float(np.median(col("cpu_ms_median", "replans")))
         out["replan_success_rate"] = float(np.mean(col("success_rate", "replans")))
-        out["replan_min_clearance_m"] = float(np.nanmin(col("min_clearance_m", "replans")))
+        out["replan_min_clearance_m"] = _nanmin(col("min_clearance_m", "replans"))
     pr = [r for r in recs if "peer" in r]
     if pr:
         pr = [r for r in pr if r["success"] and r["peer"]["success_rate"] > 0] or pr

@@ -46,6 +46,8 @@ class PlanResult:
     warm_started: bool = False
     joint_names: tuple = ()
     code: PlanFailure = PlanFailure.NONE     # why it failed (NONE on success); see failures.py
+    initialization: str = ""                 # the initial path of the result: warm, straight,
+                                             # over/left/right/retract, sampled, restart
 
     @property
     def path_length(self):
@@ -220,12 +222,12 @@ class Planner:
         thresholds = (need_person, need_static, need_self)
         n = p.num_waypoints
 
-        def success(traj, v, iterations, attempts, warm):
+        def success(traj, v, iterations, attempts, warm, label):
             times, vel = time_parameterize(traj, p.velocity_scaling * self.kin.max_velocity,
                                            p.acceleration_limit)
             return PlanResult(True, "ok", traj, times, vel, v.min_distance, v.person_distance,
                               v.static_distance, v.self_distance, iterations, attempts,
-                              time.perf_counter() - t0, warm, names)
+                              time.perf_counter() - t0, warm, names, initialization=label)
 
         def passes(v):
             return (v.person_distance > need_person and v.static_distance > need_static
@@ -239,7 +241,7 @@ class Planner:
             traj = np.vstack([q0, warm_xi, q1])
             v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if passes(v):
-                return success(traj, v, 0, 1, True)
+                return success(traj, v, 0, 1, True, "warm")
 
         person = np.array([o.group != "static" for o in scene.obstacles.items], bool)
         offsets = np.where(person, need_person, need_static) + p.optimizer_margin
@@ -269,7 +271,7 @@ class Planner:
             traj = np.vstack([q0, xi, q1])
             v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if passes(v):
-                return success(traj, v, iterations, k + 1, label == "warm")
+                return success(traj, v, iterations, k + 1, label == "warm", label)
             best = (-1.0, f"attempt {k + 1} ({label}) failed the dense FCL check: {v.link} vs "
                           f"'{v.obstacle}' at {v.min_distance:.3f} m, self {v.self_distance:.3f} m")
         timed_out = time.perf_counter() > deadline
