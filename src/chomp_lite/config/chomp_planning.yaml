@@ -13,6 +13,9 @@ collision_clearance: 0.07             # m, hinge width of the obstacle cost
 trajectory_initialization_method: linear   # linear | quintic-spline
 enable_failure_recovery: true         # random restarts
 max_recovery_attempts: 6
+stall_iterations: 8                   # an attempt gaining < 2 mm of slack this long stops
+homotopy_inits: true                  # via paths over / around / retracted from the person
+sampled_fallback: 3                   # sampled via paths after those
 num_waypoints: 24
 min_clearance: 0.03                   # m, FCL distance to the person's spheres for success
 static_clearance: 0.01                # m, to the table, objects and boxes
