@@ -123,3 +123,17 @@ def test_bench_argument_errors(capsys):
         bench.main(["--no-peer"])                                  # neither a file nor --random
     with pytest.raises(SystemExit):
         bench.main(["--random", "0", "--no-peer"])
+
+
+def test_best_of_the_portfolio_is_never_longer_than_the_first(scenes):
+    sc = scenes[0]
+    spheres, boxes = sc.spheres_and_boxes(0)
+    first = scene_planner(False, ChompParameters(planning_time_limit=30.0))
+    r1 = first.plan(sc.start, sc.goal, spheres, boxes)
+    best = scene_planner(False, ChompParameters(planning_time_limit=30.0, portfolio_best_of=3),
+                         kinematics=first.kin)
+    r3 = best.plan(sc.start, sc.goal, spheres, boxes)
+    assert r1.success and r3.success
+    assert r3.attempts >= r1.attempts and r3.path_length <= r1.path_length + 1e-9
+    v = best.build_scene(spheres, boxes).verify_path(r3.trajectory, 0.005, (-np.inf,) * 3)
+    assert v.person_distance >= best.params.min_clearance

@@ -47,6 +47,8 @@ class ChompParameters:
     stall_iterations: int = 8                 # an attempt gaining < 2 mm slack for this many stops (0: never)
     homotopy_inits: bool = True               # via paths over / around / retracted from the person
     sampled_fallback: int = 3                 # sampled via paths tried after those (0: none)
+    portfolio_best_of: int = 1                # verified results to collect (within the time
+                                              # limit) before the shortest is returned
 
     def validate(self):
         """Raise ValueError naming the first bad parameter."""
@@ -70,6 +72,7 @@ class ChompParameters:
                     "stall_iterations"):
             need(getattr(self, key) >= 0, key, "must be >= 0")
         need(self.max_iterations >= 1, "max_iterations", "must be >= 1")
+        need(self.portfolio_best_of >= 1, "portfolio_best_of", "must be >= 1")
         need(2 <= self.num_waypoints <= 500, "num_waypoints", "must be in [2, 500]")
         need(self.velocity_scaling <= 1.0, "velocity_scaling", "must be <= 1")
         need(self.sphere_spacing <= 2.0, "sphere_spacing", "must be <= 2 (coarser spheres bloat the arm)")

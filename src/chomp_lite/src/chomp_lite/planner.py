@@ -253,6 +253,12 @@ class Planner:
         deadline = t0 + limit
         base = initial_trajectory(q0, q1, n, p.trajectory_initialization_method)
         iterations, best, tried = 0, None, 0
+        found = []       # verified results (path length, k, trajectory, verification, label)
+
+        def shortest():
+            length, k, traj, v, label = min(found, key=lambda f: (f[0], f[1]))
+            return success(traj, v, iterations, tried, label == "warm", label)
+
         portfolio = self._portfolio(q0, q1, base, warm_xi, scene, cost, metric)
         for k in itertools.count():
             if k > 0 and time.perf_counter() > deadline:
@@ -271,9 +277,14 @@ class Planner:
             traj = np.vstack([q0, xi, q1])
             v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if passes(v):
-                return success(traj, v, iterations, k + 1, label == "warm", label)
+                found.append((float(np.linalg.norm(np.diff(traj, axis=0), axis=1).sum()), k, traj, v, label))
+                if len(found) >= p.portfolio_best_of or label == "warm":
+                    return shortest()
+                continue
             best = (-1.0, f"attempt {k + 1} ({label}) failed the dense FCL check: {v.link} vs "
                           f"'{v.obstacle}' at {v.min_distance:.3f} m, self {v.self_distance:.3f} m")
+        if found:
+            return shortest()
         timed_out = time.perf_counter() > deadline
         return fail(PlanFailure.TIMEOUT if timed_out else PlanFailure.NO_VERIFIED_PATH,
                     "no verified trajectory" + (f" within the planning time limit {limit:.3f} s"
