@@ -212,7 +212,8 @@ def summarize(recs):
            "cpu_ms_median": float(np.median(col("cpu_ms_median"))),
            "min_clearance_m": _nanmin(col("min_clearance_m")),
            "person_clearance_m": _nanmin(col("person_clearance_m")),
-           "collision_free_all": bool(all(r["collision_free"] for r in recs))}
+           # every returned path collision-free in the re-check (a failed plan returns none)
+           "collision_free_all": bool(all(r["collision_free"] for r in recs if r["success"]))}
     w = [r for r in recs if "replans" in r]
     if w:
         out["replan_time_ms_median"] = float(np.median(col("time_ms_median", "replans")))
