@@ -26,6 +26,7 @@ from .obstacle_cost import ObstacleCost
 from .parameters import ChompParameters
 from .timing import time_parameterize
 
+VIA_IK_ITERATIONS = 20     # an unconverged via configuration is still a start
 LIMIT_TOLERANCE = 1e-6     # rad, a start this far outside a limit is clipped, not rejected
 
 
@@ -147,14 +148,17 @@ class Planner:
         n, dof = base.shape
         if warm_xi is not None:
             yield "warm", warm_xi
-        yield "straight", base
-        if p.homotopy_inits:
-            vias = via_inits(self.kin, q0, q1, scene.obstacles.spheres, n)
+        if not p.homotopy_inits:
+            yield "straight", base
+        else:
+            # the straight line and the via paths, the least deep in the obstacles first (the
+            # straight line first on a tie)
             scored = []
-            for label, xi in vias:
+            for i, (label, xi) in enumerate([("straight", base)] + via_inits(
+                    self.kin, q0, q1, scene.obstacles.spheres, n, ik_iterations=VIA_IK_ITERATIONS)):
                 c, _, slack = cost(np.vstack([q0, xi, q1]))
-                scored.append((-min(slack, 0.0), c, label, xi))
-            for _, _, label, xi in sorted(scored, key=lambda t: (t[0], t[1])):
+                scored.append((-min(slack, 0.0), c, i, label, xi))
+            for _, _, _, label, xi in sorted(scored, key=lambda t: t[:3]):
                 yield label, xi
         if p.sampled_fallback:
             yield from sampled_via_inits(q0, q1, n, cost, self._rng, self.kin.lower, self.kin.upper,
