@@ -42,6 +42,8 @@ def test_unknown_key_warns():
     ("enable_failure_recovery", "yes", "true or false"),
     ("min_clearance", float("nan"), "finite"),
     ("collision_clearance", 0.02, "exceed min_clearance"),
+    ("portfolio_order", "random", "one of"),
+    ("portfolio_best_of", 0, ">= 1"),
 ])
 def test_bad_values_name_the_key(key, value, match):
     with pytest.raises(ValueError, match=match):

@@ -14,6 +14,7 @@ import warnings
 from dataclasses import dataclass, fields
 
 INITIALIZATION_METHODS = ("linear", "quintic-spline")
+PORTFOLIO_ORDERS = ("depth", "straight-first")
 
 
 @dataclass
@@ -47,6 +48,8 @@ class ChompParameters:
     stall_iterations: int = 8                 # an attempt gaining < 2 mm slack for this many stops (0: never)
     homotopy_inits: bool = True               # via paths over / around / retracted from the person
     sampled_fallback: int = 3                 # sampled via paths tried after those (0: none)
+    portfolio_order: str = "depth"            # depth: line and vias by sphere-model depth;
+                                              # straight-first: the line, then the vias
     portfolio_best_of: int = 1                # verified results to collect (within the time
                                               # limit) before the shortest is returned
 
@@ -73,6 +76,7 @@ class ChompParameters:
             need(getattr(self, key) >= 0, key, "must be >= 0")
         need(self.max_iterations >= 1, "max_iterations", "must be >= 1")
         need(self.portfolio_best_of >= 1, "portfolio_best_of", "must be >= 1")
+        need(self.portfolio_order in PORTFOLIO_ORDERS, "portfolio_order", f"must be one of {PORTFOLIO_ORDERS}")
         need(2 <= self.num_waypoints <= 500, "num_waypoints", "must be in [2, 500]")
         need(self.velocity_scaling <= 1.0, "velocity_scaling", "must be <= 1")
         need(self.sphere_spacing <= 2.0, "sphere_spacing", "must be <= 2 (coarser spheres bloat the arm)")

@@ -153,8 +153,12 @@ class Planner:
         else:
             # the straight line and the via paths, the least deep in the obstacles first (the
             # straight line first on a tie)
+            # (portfolio_order "straight-first": the line alone first, the vias only if it fails)
+            first = p.portfolio_order == "straight-first"
+            if first:
+                yield "straight", base
             scored = []
-            for i, (label, xi) in enumerate([("straight", base)] + via_inits(
+            for i, (label, xi) in enumerate(([] if first else [("straight", base)]) + via_inits(
                     self.kin, q0, q1, scene.obstacles.spheres, n, ik_iterations=VIA_IK_ITERATIONS)):
                 c, _, slack = cost(np.vstack([q0, xi, q1]))
                 scored.append((-min(slack, 0.0), c, i, label, xi))
