@@ -111,7 +111,7 @@ def test_bench_random_mode_writes_the_contract(tmp_path, capsys):
     for key in ("success", "time_ms_median", "time_ms_p90", "iterations", "path_length_rad",
                 "min_clearance_m", "person_clearance_m", "static_clearance_m",
                 "straight_path_person_clearance_m", "collision_free", "reason", "dropped",
-                "category", "code"):
+                "category", "code", "initialization"):
         assert key in rec, key
     assert rec["straight_path_person_clearance_m"] < 0
     assert rec["category"]["tabletop"] is False and "failures_by_category" in doc["summary"]

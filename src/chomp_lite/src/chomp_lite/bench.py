@@ -7,7 +7,8 @@ Random mode draws N scenes with chomp_lite.random_scenes (and plans on the table
 table alone with --no-tabletop). The peer runs on every K-th scene (default every scene) and on
 every scene CHOMP failed, there with --drop-time s (default 10): a scene neither solves is
 ``dropped`` (kept in the JSON, out of the success rate). Each scene's entry also carries
-``category`` (tabletop, obstacles, hand_close) and ``code`` (PlanFailure name); the summary
+``category`` (tabletop, obstacles, hand_close), ``code`` (PlanFailure name) and
+``initialization`` (the initial path of the first result); the summary
 adds ``dropped``, ``time_ms_p95`` and ``failures_by_category``.
 
 For each scenario: a cold plan (``repeats`` times, timings median/p90); for scenarios with a
@@ -76,6 +77,7 @@ def run_scenario(planner, sc, repeats, peer=None):
     r = results[0]
     ok = all(x.success for x in results)
     rec["code"] = next((x.code.name for x in results if not x.success), "NONE")
+    rec["initialization"] = r.initialization             # the initial path the result came from
     check = scene.verify_path(r.trajectory, p.verify_resolution, (-np.inf,) * 3) if r.success else None
     med, p90 = _stats(times)
     rec.update({
