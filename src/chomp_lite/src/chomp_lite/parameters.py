@@ -48,7 +48,7 @@ class ChompParameters:
     stall_iterations: int = 8                 # an attempt gaining < 2 mm slack for this many stops (0: never)
     homotopy_inits: bool = True               # via paths over / around / retracted from the person
     sampled_fallback: int = 3                 # sampled via paths tried after those (0: none)
-    portfolio_order: str = "depth"            # depth: line and vias by sphere-model depth;
+    portfolio_order: str = "straight-first"   # depth: line and vias by sphere-model depth;
                                               # straight-first: the line, then the vias
     portfolio_best_of: int = 1                # verified results to collect (within the time
                                               # limit) before the shortest is returned
