@@ -14,6 +14,7 @@ import warnings
 from dataclasses import dataclass, fields
 
 INITIALIZATION_METHODS = ("linear", "quintic-spline")
+PORTFOLIO_ORDERS = ("depth", "straight-first")
 
 
 @dataclass
@@ -44,6 +45,13 @@ class ChompParameters:
     velocity_scaling: float = 0.5             # fraction of the URDF velocity limits for timing
     acceleration_limit: float = 2.0           # rad/s^2, for the timing of the trajectory
     sphere_spacing: float = 1.0               # body-sphere spacing / cylinder radius (<= 2)
+    stall_iterations: int = 8                 # an attempt gaining < 2 mm slack for this many stops (0: never)
+    homotopy_inits: bool = True               # via paths over / around / retracted from the person
+    sampled_fallback: int = 3                 # sampled via paths tried after those (0: none)
+    portfolio_order: str = "straight-first"   # depth: line and vias by sphere-model depth;
+                                              # straight-first: the line, then the vias
+    portfolio_best_of: int = 1                # verified results to collect (within the time
+                                              # limit) before the shortest is returned
 
     def validate(self):
         """Raise ValueError naming the first bad parameter."""
@@ -63,9 +71,12 @@ class ChompParameters:
             need(getattr(self, key) > 0, key, "must be > 0")
         for key in ("obstacle_cost_weight", "ridge_factor", "min_clearance", "static_clearance",
                     "self_clearance", "optimizer_margin", "restart_noise", "self_collision_weight",
-                    "max_iterations_after_collision_free", "max_recovery_attempts"):
+                    "max_iterations_after_collision_free", "max_recovery_attempts", "sampled_fallback",
+                    "stall_iterations"):
             need(getattr(self, key) >= 0, key, "must be >= 0")
         need(self.max_iterations >= 1, "max_iterations", "must be >= 1")
+        need(self.portfolio_best_of >= 1, "portfolio_best_of", "must be >= 1")
+        need(self.portfolio_order in PORTFOLIO_ORDERS, "portfolio_order", f"must be one of {PORTFOLIO_ORDERS}")
         need(2 <= self.num_waypoints <= 500, "num_waypoints", "must be in [2, 500]")
         need(self.velocity_scaling <= 1.0, "velocity_scaling", "must be <= 1")
         need(self.sphere_spacing <= 2.0, "sphere_spacing", "must be <= 2 (coarser spheres bloat the arm)")

@@ -9,6 +9,7 @@ cause. A result is a success only after the dense FCL check of the whole traject
 sample such that no point of the arm moves more than ``verify_resolution`` m between samples) found every clearance met.
 """
 
+import itertools
 import time
 from dataclasses import dataclass, field
 
@@ -18,12 +19,14 @@ from . import tabletop
 from .chomp import Metric, initial_trajectory, optimize, warm_interior
 from .collision_world import RobotCollision, Scene
 from .failures import PlanFailure, in_collision, out_of_limits
+from .initializations import sampled_via_inits, via_inits
 from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, check_box, check_sphere
 from .kinematics import Kinematics
 from .obstacle_cost import ObstacleCost
 from .parameters import ChompParameters
 from .timing import time_parameterize
 
+VIA_IK_ITERATIONS = 20     # an unconverged via configuration is still a start
 LIMIT_TOLERANCE = 1e-6     # rad, a start this far outside a limit is clipped, not rejected
 
 
@@ -44,6 +47,8 @@ class PlanResult:
     warm_started: bool = False
     joint_names: tuple = ()
     code: PlanFailure = PlanFailure.NONE     # why it failed (NONE on success); see failures.py
+    initialization: str = ""                 # the initial path of the result: warm, straight,
+                                             # over/left/right/retract, sampled, restart
 
     @property
     def path_length(self):
@@ -133,6 +138,41 @@ class Planner:
                 min([p.static_clearance] + [0.999 * e.static_distance for e in ends]),
                 min([p.self_clearance] + [0.999 * e.self_distance for e in ends]))
 
+    # ------------------------------------------------------------------ initialisations
+    def _portfolio(self, q0, q1, base, warm_xi, scene, cost, metric):
+        """The initial paths in the order they are optimised (lazily: later ones are only
+        built when the earlier ones failed): the warm start, the straight line, the via paths
+        over / around / retracted from the person's obstacle (lowest sphere-model cost first),
+        the sampled via paths (fallback), then smooth random perturbations of the line."""
+        p = self.params
+        n, dof = base.shape
+        if warm_xi is not None:
+            yield "warm", warm_xi
+        if not p.homotopy_inits:
+            yield "straight", base
+        else:
+            # the straight line and the via paths, the least deep in the obstacles first (the
+            # straight line first on a tie)
+            # (portfolio_order "straight-first": the line alone first, the vias only if it fails)
+            first = p.portfolio_order == "straight-first"
+            if first:
+                yield "straight", base
+            scored = []
+            for i, (label, xi) in enumerate(([] if first else [("straight", base)]) + via_inits(
+                    self.kin, q0, q1, scene.obstacles.spheres, n, ik_iterations=VIA_IK_ITERATIONS)):
+                c, _, slack = cost(np.vstack([q0, xi, q1]))
+                scored.append((-min(slack, 0.0), c, i, label, xi))
+            for _, _, _, label, xi in sorted(scored, key=lambda t: t[:3]):
+                yield label, xi
+        if p.sampled_fallback:
+            yield from sampled_via_inits(q0, q1, n, cost, self._rng, self.kin.lower, self.kin.upper,
+                                         count=p.sampled_fallback)
+        if p.enable_failure_recovery:
+            for _ in range(p.max_recovery_attempts):
+                z = self._rng.standard_normal((n, dof))
+                xi = base + p.restart_noise * (metric.noise_factor @ z)
+                yield "restart", np.clip(xi, self.kin.lower, self.kin.upper)
+
     # ------------------------------------------------------------------ plan
     def plan(self, start, goal, spheres=(), boxes=(), warm_start=None, exclude_static=(),
              time_limit=None):
@@ -190,12 +230,12 @@ class Planner:
         thresholds = (need_person, need_static, need_self)
         n = p.num_waypoints
 
-        def success(traj, v, iterations, attempts, warm):
+        def success(traj, v, iterations, attempts, warm, label):
             times, vel = time_parameterize(traj, p.velocity_scaling * self.kin.max_velocity,
                                            p.acceleration_limit)
             return PlanResult(True, "ok", traj, times, vel, v.min_distance, v.person_distance,
                               v.static_distance, v.self_distance, iterations, attempts,
-                              time.perf_counter() - t0, warm, names)
+                              time.perf_counter() - t0, warm, names, initialization=label)
 
         def passes(v):
             return (v.person_distance > need_person and v.static_distance > need_static
@@ -209,7 +249,7 @@ class Planner:
             traj = np.vstack([q0, warm_xi, q1])
             v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if passes(v):
-                return success(traj, v, 0, 1, True)
+                return success(traj, v, 0, 1, True, "warm")
 
         person = np.array([o.group != "static" for o in scene.obstacles.items], bool)
         offsets = np.where(person, need_person, need_static) + p.optimizer_margin
@@ -220,20 +260,20 @@ class Planner:
         limit = p.planning_time_limit if not time_limit else float(time_limit)
         deadline = t0 + limit
         base = initial_trajectory(q0, q1, n, p.trajectory_initialization_method)
-        inits = [("warm", warm_xi)] if warm_xi is not None else []
-        inits.append(("straight", base))
-        attempts = 1 + (p.max_recovery_attempts if p.enable_failure_recovery else 0)
         iterations, best, tried = 0, None, 0
-        for k in range(attempts + len(inits) - 1):
+        found = []       # verified results (path length, k, trajectory, verification, label)
+
+        def shortest():
+            length, k, traj, v, label = min(found, key=lambda f: (f[0], f[1]))
+            return success(traj, v, iterations, tried, label == "warm", label)
+
+        portfolio = self._portfolio(q0, q1, base, warm_xi, scene, cost, metric)
+        for k in itertools.count():
             if k > 0 and time.perf_counter() > deadline:
                 break
-            if k < len(inits):
-                label, xi = inits[k]
-            else:
-                label = "restart"
-                z = self._rng.standard_normal((n, dof))
-                xi = base + p.restart_noise * (metric.noise_factor @ z)
-                xi = np.clip(xi, self.kin.lower, self.kin.upper)
+            label, xi = next(portfolio, (None, None))
+            if label is None:
+                break
             xi, its, clear, slack = optimize(xi, q0, q1, cost, metric, p, self.kin.lower,
                                              self.kin.upper, deadline)
             iterations += its
@@ -245,9 +285,14 @@ class Planner:
             traj = np.vstack([q0, xi, q1])
             v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if passes(v):
-                return success(traj, v, iterations, k + 1, label == "warm")
+                found.append((float(np.linalg.norm(np.diff(traj, axis=0), axis=1).sum()), k, traj, v, label))
+                if len(found) >= p.portfolio_best_of or label == "warm":
+                    return shortest()
+                continue
             best = (-1.0, f"attempt {k + 1} ({label}) failed the dense FCL check: {v.link} vs "
                           f"'{v.obstacle}' at {v.min_distance:.3f} m, self {v.self_distance:.3f} m")
+        if found:
+            return shortest()
         timed_out = time.perf_counter() > deadline
         return fail(PlanFailure.TIMEOUT if timed_out else PlanFailure.NO_VERIFIED_PATH,
                     "no verified trajectory" + (f" within the planning time limit {limit:.3f} s"
