@@ -554,3 +554,37 @@ def test_the_readme_shows_the_table():
 
 def test_every_state_has_a_row():
     assert {t.source for t in TRANSITIONS} | {t.target for t in TRANSITIONS} == set(State)
+
+
+# ---------------------------------------------------------------- the library port's patience
+class SlowPlanner:
+    """A chomp_lite.Planner stand-in: times out below `needs` s of time limit."""
+
+    def __init__(self, needs):
+        self.needs, self.limits = needs, []
+
+    def plan(self, start, goal, spheres=(), boxes=(), warm_start=None, exclude_static=(),
+             time_limit=None):
+        from types import SimpleNamespace
+        self.limits.append(time_limit)
+        ok = time_limit >= self.needs
+        return SimpleNamespace(
+            success=ok, reason="ok" if ok else "no verified trajectory within the time limit",
+            code=PlanFailure.NONE if ok else PlanFailure.TIMEOUT, planning_time=time_limit,
+            times=np.array([0.0, 1.0]), trajectory=np.vstack([start, goal]),
+            velocities=np.zeros((2, 6)), min_clearance=0.1)
+
+
+def test_a_timed_out_plan_with_nobody_around_gets_more_time_on_retry():
+    from hrc_demo.planning import PATIENCE_MAX, LibraryPlanner
+    slow = SlowPlanner(needs=5.0)
+    port = LibraryPlanner(slow, time_limit=1.5)
+    results = [port.plan(HOME, PRE, []).success for _ in range(5)]
+    # doubled after each timeout up to the cap, back to the set limit after a success
+    assert results == [False, False, True, False, False]
+    assert slow.limits == [1.5, 3.0, 1.5 * PATIENCE_MAX, 1.5, 3.0]
+    slow2 = SlowPlanner(needs=5.0)
+    port2 = LibraryPlanner(slow2, time_limit=1.5)
+    for _ in range(3):                                   # a person in the workspace: no patience
+        assert not port2.plan(HOME, PRE, SPHERES).success
+    assert slow2.limits[:1] == [1.5] and set(slow2.limits) == {1.5}

@@ -169,6 +169,14 @@ class _Checker:
         return True
 
 
+# A plan that timed out with nobody in the workspace (no spheres) is retried with twice the
+# time limit, up to PATIENCE_MAX times it: the robot holds still meanwhile and there is nothing
+# to react to, while on a loaded machine a 1.5 s wall-clock limit left the banana's transport
+# 0.4 s of CPU and it failed on every retry (it needs ~1.5 s of CPU). With a person present the
+# limit stays as set: the executive must stay free to react.
+PATIENCE_MAX = 4.0
+
+
 class LibraryPlanner(_Checker):
     """chomp_lite.Planner in this process (the benchmark, or a node without the service)."""
 
@@ -176,10 +184,28 @@ class LibraryPlanner(_Checker):
         super().__init__(planner or Planner())
         self.time_limit = time_limit
         self.escape_start = escape
+        self._patience = {}         # goal -> factor on time_limit (see PATIENCE_MAX)
+
+    def _limit(self, goal, spheres):
+        """(time limit for this plan, the goal's key when patience applies)."""
+        if spheres or not self.time_limit:
+            return self.time_limit, None
+        key = tuple(np.round(np.asarray(goal, float), 3))
+        return self.time_limit * self._patience.get(key, 1.0), key
+
+    def _learn(self, key, r):
+        if key is None:
+            return
+        if r.success:
+            self._patience.pop(key, None)
+        elif r.code is PlanFailure.TIMEOUT:
+            self._patience[key] = min(PATIENCE_MAX, 2.0 * self._patience.get(key, 1.0))
 
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+        limit, key = self._limit(goal, spheres)
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
-                              warm_start=warm_start, time_limit=self.time_limit)
+                              warm_start=warm_start, time_limit=limit)
+        self._learn(key, r)
         reason, escape = "ok", False
         if not r.success and self.escape_start and spheres and \
                 r.code is PlanFailure.START_IN_COLLISION_PERSON:
