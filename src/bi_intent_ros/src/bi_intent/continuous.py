@@ -208,12 +208,6 @@ def block_scores(arr, goals, aff_idx, speed_ref, modalities, weights, speed_scal
     return S
 
 
-def _softmax_rows(S):
-    S = S - S.max(axis=-1, keepdims=True)
-    E = np.exp(S)
-    return E / E.sum(axis=-1, keepdims=True)
-
-
 def fit_logit(X, y, l2=L2):
     """Conditional logit: w maximising sum log softmax(X w)[y] - l2/2 |w|^2 (L-BFGS)."""
     from scipy.optimize import minimize
@@ -609,22 +603,9 @@ EARLY_WEIGHT = 20.0   # objective: accuracy (%) - EARLY_WEIGHT * median early fr
 def score_filtered(posts, ys):
     """(objective, accuracy %, mean log P(true), median early fraction) over labelled frames;
     the objective trades accuracy against how early the prediction settles on the truth."""
-    hit = tot = 0
-    lp = 0.0
-    early = []
-    for P, y in zip(posts, ys):
-        m = y >= 0
-        pred = P.argmax(axis=1)
-        ok = (pred == y) | ~m
-        hit += int((pred[m] == y[m]).sum())
-        tot += int(m.sum())
-        lp += float(np.log(np.maximum(P[m, y[m]], 1e-12)).sum())
-        bad = np.nonzero(~ok)[0]
-        early.append((bad[-1] + 1) / len(y) if len(bad) else 0.0)
-    if not tot:
-        return (-math.inf, 0.0, -math.inf, 1.0)
-    acc, e = 100.0 * hit / tot, float(np.median(early))
-    return (acc - EARLY_WEIGHT * e, acc, lp / tot, e)
+    from .frontend import score_posteriors
+    acc, lp, early = score_posteriors(posts, ys)
+    return (acc - EARLY_WEIGHT * early if lp > -math.inf else -math.inf), acc, lp, early
 
 
 def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, base_params, progress=None,

@@ -205,18 +205,24 @@ def filter_codes(bound, coded):
     return [hist[b, :len(c)] for b, (c, _) in enumerate(coded)]
 
 
-def score_posteriors(posts, coded):
-    """(accuracy %, mean log P(true)) over the labelled frames."""
+def score_posteriors(posts, labels):
+    """(accuracy %, mean log P(true), median early fraction) of per-trajectory posteriors (F, n)
+    against label arrays (F,) (object index, -1 = none), over the labelled frames; a
+    trajectory's early fraction is where its prediction stays right (metrics.early_fraction)."""
     hit = tot = 0
     lp = 0.0
-    for P, (_, y) in zip(posts, coded):
+    early = []
+    for P, y in zip(posts, labels):
         m = y >= 0
-        if not m.any():
-            continue
-        hit += int((P[m].argmax(axis=1) == y[m]).sum())
+        pred = P.argmax(axis=1)
+        hit += int((pred[m] == y[m]).sum())
         tot += int(m.sum())
         lp += float(np.log(np.maximum(P[m, y[m]], 1e-12)).sum())
-    return (100.0 * hit / tot, lp / tot) if tot else (0.0, -math.inf)
+        bad = np.nonzero(m & (pred != y))[0]
+        early.append((bad[-1] + 1) / len(y) if len(bad) else 0.0)
+    if not tot:
+        return 0.0, -math.inf, 1.0
+    return 100.0 * hit / tot, lp / tot, float(np.median(early))
 
 
 def cv_score(fit_fn, coded, folds, k):
@@ -230,7 +236,7 @@ def cv_score(fit_fn, coded, folds, k):
         bound = fit_fn(tr)
         posts += filter_codes(bound, te)
         held += te
-    return score_posteriors(posts, held)
+    return score_posteriors(posts, [y for _, y in held])[:2]
 
 
 def learn_hand_thresholds(ds, step_deg=5.0, features=None):

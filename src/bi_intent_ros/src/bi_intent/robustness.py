@@ -95,16 +95,8 @@ def _bn_accuracy(ds, train_cache, test_cache, params, modalities):
                           params["min_speed"]) for i in test_cache.ids]
     names = [o.name for o in ds.scene.objects]
     bound = DiscreteBN.fit_codes("bayesian_intention", modalities, names, tr).bind(ds.scene.objects)
-    posts = filter_codes(bound, te)
-    acc, _ = score_posteriors(posts, te)
-    early = [_early(P, y) for P, (_, y) in zip(posts, te)]
-    return acc, float(np.median(early))
-
-
-def _early(P, y):
-    pred = P.argmax(axis=1)
-    bad = np.nonzero((pred != y) & (y >= 0))[0]
-    return (bad[-1] + 1) / len(y) if len(bad) else 0.0
+    acc, _, early = score_posteriors(filter_codes(bound, te), [y for _, y in te])
+    return acc, early
 
 
 def oracle(ds, train_cache, test_cache, modalities, params):
