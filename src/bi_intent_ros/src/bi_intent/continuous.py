@@ -13,6 +13,8 @@ piecewise-linear ("hat") bases of
   - the approach rate (velocity toward g_i over the distance, 1/s), once the hand moves;
   - the displacement over the last `long_window_s`: its cosine to g_i and the fraction of the
     distance to g_i it covered (the reach so far);
+  - the velocity and displacement cosines again in the horizontal plane (a reach lifts the hand
+    on its way, so its direction over the table is the steadier evidence);
   - the head angle theta_i; the hand state with the affordance of object i.
 Nothing is indexed by object identity: any number of objects, objects never seen in training.
 The score s_i = w . x_i is a conditional logit (softmax over the objects) fitted by L-BFGS on the
@@ -50,7 +52,7 @@ MOVED_SCALE_M = 0.1          # the hand counts as having left its start at 10 cm
 REL_ANGLE_KNOTS = np.radians((0.0, 3.0, 7.0, 15.0, 30.0, 60.0, 180.0))   # beyond the closest object's
 BLOCKS = (("dist", 6), ("dist_moved", 6), ("rel", 6), ("cos_speed", 6), ("rel_beta", 7), ("rel_beta_fast", 7),
           ("rate", 7), ("cos_long", 5), ("progress", 7), ("head", 7), ("rel_theta", 7),
-          ("hand", 3 * len(AFFORDANCES) * 2))
+          ("hand", 3 * len(AFFORDANCES) * 2), ("cos_xy", 6), ("rel_beta_xy", 7), ("cos_long_xy", 5))
 BLOCK_MODALITY = {"head": "head", "hand": "hand"}               # the rest need the wrist
 N_FEATURES = sum(k for _, k in BLOCKS)
 LAMBDAS = (0.3, 1.0, 3.0, 10.0)
@@ -128,7 +130,8 @@ HAND_KNOTS = tuple(float(k) for k in range(3 * len(AFFORDANCES) * 2))   # one-ho
 KNOTS = {"dist": DIST_KNOTS, "dist_moved": DIST_KNOTS, "rel": REL_KNOTS, "cos_speed": SPEED_KNOTS,
          "rel_beta": REL_ANGLE_KNOTS, "rel_beta_fast": REL_ANGLE_KNOTS, "rate": RATE_KNOTS,
          "cos_long": DISP_KNOTS, "progress": PROGRESS_KNOTS, "head": HEAD_KNOTS,
-         "rel_theta": REL_ANGLE_KNOTS, "hand": HAND_KNOTS}
+         "rel_theta": REL_ANGLE_KNOTS, "hand": HAND_KNOTS, "cos_xy": SPEED_KNOTS, "rel_beta_xy": REL_ANGLE_KNOTS,
+         "cos_long_xy": DISP_KNOTS}
 COLUMNS = {}
 _c = 0
 for _name, _k in BLOCKS:
@@ -174,6 +177,22 @@ def block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale=1.0):
     al = np.einsum("fnk,fk->fn", u, D)
     out["cos_long"] = (np.broadcast_to(dn[:, None], (F, n)), okd * al / np.maximum(dn, 1e-9)[:, None])
     out["progress"] = (al / np.maximum(dd, 0.03) / speed_scale, okd * np.clip(dn / 0.03, 0.0, 1.0)[:, None])
+    # the same in the horizontal plane: a reach lifts the hand on its way, so the direction of
+    # motion over the table is the steadier evidence
+    dxy = delta[..., :2]
+    dxy_n = np.maximum(np.linalg.norm(np.nan_to_num(dxy), axis=2), 1e-3)
+    uxy = np.nan_to_num(dxy) / dxy_n[..., None]
+    vxy = v[:, :2]
+    spxy = np.linalg.norm(vxy, axis=1)
+    cxy = np.einsum("fnk,fk->fn", uxy, vxy) / np.maximum(spxy, 1e-9)[:, None]
+    out["cos_xy"] = (np.broadcast_to((spxy / speed_ref)[:, None], (F, n)), cxy * okv)
+    bxy = np.arccos(np.clip(cxy, -1.0, 1.0))
+    out["rel_beta_xy"] = (bxy - bxy.min(axis=1, keepdims=True),
+                          okv * np.clip(spxy / speed_ref - 1.0, 0.0, 1.0)[:, None])
+    Dxy = D[:, :2]
+    dnxy = np.linalg.norm(Dxy, axis=1)
+    out["cos_long_xy"] = (np.broadcast_to(dnxy[:, None], (F, n)),
+                          okd * np.einsum("fnk,fk->fn", uxy, Dxy) / np.maximum(dnxy, 1e-9)[:, None])
     if "head" in modalities:
         th = np.zeros((F, n))
         okh = np.zeros((F, 1))
@@ -407,7 +426,7 @@ class BoundContinuous:
             gr = m.grasp
             c0, c1 = float(gr.c[0]), float(gr.c[1])
             org = f.origin
-            dd, us = [], []
+            dd, us, uxy = [], [], []
             for i in range(n):
                 ox, oy, oz = self._pos[i]
                 af = self._aff[i]
@@ -423,6 +442,8 @@ class BoundContinuous:
                 d = max(math.sqrt(ex * ex + ey * ey + ez * ez), 1e-3)
                 dd.append(d)
                 us.append((ex / d, ey / d, ez / d))
+                dh = max(math.sqrt(ex * ex + ey * ey), 1e-3)
+                uxy.append((ex / dh, ey / dh))
             dmin = min(dd)
             mv = min(max(f.moved / MOVED_SCALE_M, 0.0), 1.0)
             v = f.velocity
@@ -437,10 +458,19 @@ class BoundContinuous:
                 cos = [a / max(sp, 1e-9) for a in along]
                 beta = [math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)) for c in cos]
                 bmin = min(beta)
+                sh = math.sqrt(v[0] * v[0] + v[1] * v[1])
+                rh = sh / m.speed_ref
+                gh = min(max(rh - 1.0, 0.0), 1.0)
+                csh = _interp(rh, *B["cos_xy"])
+                cosh = [(u[0] * v[0] + u[1] * v[1]) / max(sh, 1e-9) for u in uxy]
+                beh = [math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)) for c in cosh]
+                bhmin = min(beh)
             if D is not None:
                 dn = math.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
                 cl = _interp(dn, *B["cos_long"])
                 gd = min(max(dn / 0.03, 0.0), 1.0)
+                dnh = math.sqrt(D[0] * D[0] + D[1] * D[1])
+                clh = _interp(dnh, *B["cos_long_xy"])
             for i in range(n):
                 d = dd[i]
                 ld = math.log(d)
@@ -449,11 +479,13 @@ class BoundContinuous:
                     s += cos[i] * cs + g1 * _interp(beta[i] - bmin, *B["rel_beta"])
                     s += g4 * _interp(beta[i] - bmin, *B["rel_beta_fast"])
                     s += g1 * _interp(along[i] / max(d, 0.03) / self.speed_scale, *B["rate"])
+                    s += cosh[i] * csh + gh * _interp(beh[i] - bhmin, *B["rel_beta_xy"])
                 if D is not None:
                     u = us[i]
                     al = u[0] * D[0] + u[1] * D[1] + u[2] * D[2]
                     s += cl * al / max(dn, 1e-9)
                     s += gd * _interp(al / max(d, 0.03) / self.speed_scale, *B["progress"])
+                    s += clh * (uxy[i][0] * D[0] + uxy[i][1] * D[1]) / max(dnh, 1e-9)
                 out[i] = s
         if "head" in self.modalities and f.head_ok:
             th = f.theta
