@@ -5,13 +5,16 @@
   <arg name="planner_node" default="true" doc="start chomp_lite's planner_node (else the executive plans in-process with the same library)"/>
   <arg name="planner_service" default="/plan_trajectory" doc="PlanTrajectory service the executive calls"/>
   <arg name="sim_rate" default="240" doc="simulator steps per second"/>
+  <arg name="sim" default="true" doc="start the pybullet simulator (false: a real driver in its place)"/>
+  <arg name="link_timeout" default="0" doc="s without /camera_host/heartbeat before the executive holds the arm (0: not watched)"/>
+  <arg name="command_topic" default="/arm_controller/command" doc="joint_trajectory_controller command topic of the executive"/>
 
   <param name="robot_description" textfile="$(find ur5_description)/urdf/ur5.urdf"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
     <param name="publish_frequency" value="100"/>
   </node>
 
-  <node pkg="hrc_sim" type="sim_node" name="sim" output="screen">
+  <node if="$(arg sim)" pkg="hrc_sim" type="sim_node" name="sim" output="screen">
     <param name="rate" value="$(arg sim_rate)"/>
     <remap from="keypoints" to="/person/keypoints"/>
   </node>
@@ -28,5 +31,6 @@
        latched state and the simulator's gripper (see src/hrc_demo/README.md, robustness) -->
   <node pkg="hrc_demo" type="executive" name="executive" output="screen" respawn="true" respawn_delay="1">
     <param name="planner_service" value="$(arg planner_service)"/>
+    <param name="link_timeout" value="$(arg link_timeout)"/>
   </node>
 </launch>

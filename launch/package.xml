@@ -14,4 +14,6 @@
   <exec_depend>hrc_sim</exec_depend>
   <exec_depend>hrc_demo</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>bi_intent_ros</exec_depend>
+  <exec_depend>bi_keypoints</exec_depend>
 </package>

@@ -14,17 +14,15 @@
   <arg name="planner_node" default="true" doc="use chomp_lite's planner_node service (false: the executive plans in-process)"/>
   <arg name="case_timeout" default="60" doc="s, a case that takes longer is ended and noted in the report"/>
 
-  <node pkg="bi_intent_ros" type="scene_tf_publisher" name="scene_tf_publisher">
-    <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
-  </node>
+  <!-- the two hosts' halves on this one host (scripts/run-demo-two-hosts.sh runs them in two
+       network namespaces); the episode node plays the person on the camera side -->
+  <include file="$(find bi_bringup)/camera_host.launch">
+    <arg name="source" value="none"/>
+    <arg name="dataset" value="$(arg dataset)"/>
+    <arg name="model" value="$(arg model)"/>
+  </include>
 
-  <node pkg="bi_intent_ros" type="intent_node" name="intent_node" output="screen" respawn="true" respawn_delay="1">
-    <rosparam file="$(find bi_intent_ros)/config/intent.yaml" command="load"/>
-    <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
-    <param name="model" value="$(arg model)"/>
-  </node>
-
-  <include file="$(find bi_bringup)/hrc_stack.launch">
+  <include file="$(find bi_bringup)/robot_host.launch">
     <arg name="planner_node" value="$(arg planner_node)"/>
   </include>
 
