@@ -1,6 +1,6 @@
 # The two commands of the README: `make demo` (the main job) and `make test` (the whole suite).
 # Both depend on `make setup`, which is idempotent and takes seconds when nothing is missing.
-.PHONY: setup demo test test-unit test-ros bench figures clean
+.PHONY: setup demo demo-two-hosts test test-unit test-ros bench figures clean
 SHELL := /bin/bash
 
 setup:
@@ -8,6 +8,10 @@ setup:
 
 demo: setup
 	@bin/ws-env bash scripts/run-demo.sh
+
+# the demo with the camera and the robot as two hosts (two network namespaces, needs root)
+demo-two-hosts: setup
+	@bin/ws-env bash scripts/run-demo-two-hosts.sh $(TWO_HOSTS_ARGS)
 
 test: setup
 	@bin/ws-env bash scripts/run-tests.sh

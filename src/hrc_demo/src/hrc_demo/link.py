@@ -44,13 +44,15 @@ class LinkWatch:
         self.last_rx = float(rx)
 
     def update(self, now):
-        """The state at local time `now`; returns (state, changed)."""
+        """The state at local time `now`; returns (state, changed), changed only for a loss
+        (up -> down) and a return (down -> up), not for the first heartbeat."""
         if self.last_rx is None:
             return self.state, False
         new = self.UP if now - self.last_rx <= self.timeout else self.DOWN
-        changed = new != self.state
-        if changed and new == self.DOWN:
+        changed = new != self.state and self.state != self.UNKNOWN
+        if new == self.DOWN and self.state != self.DOWN:
             self.losses += 1
+            changed = True
         self.state = new
         return new, changed
 
