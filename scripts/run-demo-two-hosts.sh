@@ -11,7 +11,7 @@
 #   scripts/run-demo-two-hosts.sh [--scenario paper|banana|milk] [--out DIR] [--case-timeout S]
 #                                 [--clock-offset S] [--drop-link AT:FOR]
 #   --clock-offset S   the camera host's stamps (keypoints, heartbeat) shifted by S seconds
-#   --drop-link AT:FOR the link taken down AT s after the robot host's first task state, for
+#   --drop-link AT:FOR the link taken down AT s after the camera host's first heartbeat, for
 #                      FOR s, then up again (the executive holds the arm, then resumes)
 #
 # Needs root (ip netns, ip link). Namespaces and links are named after this script's PID and
@@ -97,9 +97,9 @@ in_host "$NS_C" "$IP_C" roslaunch --wait bi_bringup camera_host.launch source:=n
 if [ -n "$DROP" ]; then
   (
     at="${DROP%%:*}"; for_s="${DROP##*:}"
-    in_host "$NS_R" "$IP_R" python -c 'import rospy, sys; from bi_msgs.msg import TaskState
+    in_host "$NS_R" "$IP_R" python -c 'import rospy; from std_msgs.msg import Header
 rospy.init_node("link_drop_wait", anonymous=True)
-rospy.wait_for_message("/task/state", TaskState, timeout=120)' >/dev/null 2>&1
+rospy.wait_for_message("/camera_host/heartbeat", Header, timeout=120)' >/dev/null 2>&1
     sleep "$at"; ip -n "$NS_R" link set "$VETH_R" down
     echo "{\"down_at\": $(date +%s.%N), \"for_s\": $for_s}" >"$OUT/link_drop.json"
     say "link down for $for_s s"; sleep "$for_s"

@@ -11,6 +11,7 @@ obstacle_node:
   wrist_hold_time: 0.5           # s, last wrist kept when unobserved, then no obstacle
   posterior_timeout: 0.5         # s, older posterior = none (fallback on every keypoints frame)
   tf_timeout: 0.1                # s, wait for camera -> base at the keypoints stamp
+  clock_tolerance: 0.1           # s, keypoints stamps this far from our clock: clock offset (logged)
 task_node:
   base_frame: base_link
   wrist_keypoint: wrist

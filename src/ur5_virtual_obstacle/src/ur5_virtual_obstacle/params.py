@@ -12,6 +12,9 @@ class ObstacleNodeParams:
     wrist_keypoint: str = param("wrist")
     posterior_timeout: float = param(0.5, min=0.0)    # s, a posterior older than this is stale
     tf_timeout: float = param(0.1, min=0.0)           # s
+    # s: keypoints stamped further than this from this host's clock are a clock offset
+    # (logged; the wrist's expiry then counts on the camera's clock: bi_conversions.clock)
+    clock_tolerance: float = param(0.1, min=0.001)
 
 
 @dataclass
