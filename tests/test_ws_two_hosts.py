@@ -21,6 +21,7 @@ SKIP = os.environ.get("BI_SKIP_TWO_HOSTS", "") == "1"
 @pytest.mark.skipif(SKIP, reason="BI_SKIP_TWO_HOSTS=1: the two-host test was switched off")
 def test_demo_across_two_network_namespaces(tmp_path):
     out = tmp_path / "two_hosts"
+    before = set(subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout.split())
     proc = subprocess.run(
         [str(ROOT / "bin/ws-env"), "bash", str(ROOT / "scripts/run-demo-two-hosts.sh"),
          "--scenario", "banana", "--case-timeout", "45", "--out", str(out),
@@ -38,6 +39,5 @@ def test_demo_across_two_network_namespaces(tmp_path):
     assert hold["link_lost"] >= 1 and hold["link_back"] >= 1, hold
     assert hold["max_joint_speed_while_lost"] < 0.05, hold
     # nothing left behind
-    left = subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout
-    assert f"bi2h_robot_" not in left or "bi2h_robot_" not in "".join(
-        line for line in left.splitlines() if line.split()[0].endswith(str(proc.args)))
+    after = set(subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout.split())
+    assert not {n for n in after - before if n.startswith("bi2h_")}, after - before
