@@ -7,6 +7,7 @@
   <arg name="sim_rate" default="240" doc="simulator steps per second"/>
   <arg name="sim" default="true" doc="start the pybullet simulator (false: a real driver in its place)"/>
   <arg name="link_timeout" default="0" doc="s without /camera_host/heartbeat before the executive holds the arm (0: not watched)"/>
+  <arg name="robot_interface" default="trajectory_controller" doc="the executive's arm interface: trajectory_controller (joint_trajectory_controller's command topic, what ur_robot_driver takes) or sim (the simulator's sim/command)"/>
   <arg name="command_topic" default="/arm_controller/command" doc="joint_trajectory_controller command topic of the executive"/>
 
   <param name="robot_description" textfile="$(find ur5_description)/urdf/ur5.urdf"/>
@@ -17,6 +18,7 @@
   <node if="$(arg sim)" pkg="hrc_sim" type="sim_node" name="sim" output="screen">
     <param name="rate" value="$(arg sim_rate)"/>
     <remap from="keypoints" to="/person/keypoints"/>
+    <remap from="arm_controller/command" to="$(arg command_topic)"/>
   </node>
 
   <include file="$(find ur5_virtual_obstacle)/launch/virtual_obstacle.launch"/>
@@ -32,5 +34,7 @@
   <node pkg="hrc_demo" type="executive" name="executive" output="screen" respawn="true" respawn_delay="1">
     <param name="planner_service" value="$(arg planner_service)"/>
     <param name="link_timeout" value="$(arg link_timeout)"/>
+    <param name="robot_interface" value="$(arg robot_interface)"/>
+    <remap from="arm_controller/command" to="$(arg command_topic)"/>
   </node>
 </launch>
