@@ -56,3 +56,12 @@ def test_back_within_tolerance_is_said_once():
 def test_bad_settings_name_the_source(kwargs):
     with pytest.raises(ValueError, match="camera"):
         StampClock("camera", **kwargs)
+
+
+def test_an_offset_that_moves_is_reported_again():
+    c = StampClock("camera", tolerance=0.1, window=5)
+    feed(c, -2.0, [0.001] * 5)
+    assert c.skewed and c.offset < 0
+    notes = feed(c, 2.0, [0.001] * 3, t0=300.0)      # now 2 s ahead: known at once
+    assert len(notes) == 1 and "ahead of" in notes[0]
+    assert feed(c, 2.0, [0.002] * 10, t0=400.0) == []   # the same offset: not repeated

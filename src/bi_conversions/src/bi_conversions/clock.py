@@ -14,7 +14,9 @@ loopback is well under a millisecond. So `offset = -min(now - stamp)` over the w
   message arrive before it was stamped);
 - a minimum age above `tolerance` over a full window is either a clock behind or a source whose
   every message is late by that much: both are reported, the caller cannot tell them apart and
-  should treat the source as stale.
+  should treat the source as stale;
+- reported again when the offset moves by more than the tolerance, and once when it is back
+  within the tolerance.
 
 `remote_now(now)` is this host's time on the remote clock (the offset applied while it is beyond
 the tolerance, `now` otherwise): expiries of remote stamps compare against it.
@@ -36,19 +38,23 @@ class StampClock:
         self.ages = deque(maxlen=int(window))
         self.offset = 0.0            # remote clock minus local clock, s (estimate)
         self.skewed = False
+        self.reported = None         # the offset last reported
 
     def observe(self, stamp, now):
         """One message stamped `stamp` (remote clock, s) received at `now` (local clock, s).
-        Returns a log line when the verdict changes (offset found, or back within tolerance),
-        else None."""
+        Returns a log line when the verdict changes (offset found, moved by more than the
+        tolerance, or back within it), else None."""
         self.ages.append(float(now) - float(stamp))
         self.offset = -min(self.ages)
         ahead = self.offset > self.tolerance                   # certain after one message
         behind = (-self.offset > self.tolerance and len(self.ages) == self.ages.maxlen)
         skewed = ahead or behind if not self.skewed else abs(self.offset) > self.tolerance
-        if skewed == self.skewed:
+        moved = (skewed and self.skewed and abs(self.offset - self.reported) > self.tolerance
+                 and (ahead or behind))
+        if skewed == self.skewed and not moved:
             return None
         self.skewed = skewed
+        self.reported = self.offset if skewed else None
         if skewed:
             side = "ahead of" if self.offset > 0 else "behind"
             return (f"clock offset: {self.source} stamps are {abs(self.offset):.3f} s {side} "
