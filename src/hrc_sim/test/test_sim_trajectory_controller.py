@@ -69,3 +69,22 @@ def test_replacement_mid_motion_continues_from_where_the_arm_is():
     assert q_after == pytest.approx(q_mid, abs=1e-4)        # no jump at the replacement
     assert f.setpoint(1.5)[0] == pytest.approx(np.full(6, -1.0))
     assert f.done(1.5) and not f.done(1.4)
+
+
+def test_a_later_start_keeps_the_earlier_waiting_one_until_then():
+    """Two trajectories waiting (starts 12 s and 14 s): the first runs from 12 s, the second
+    replaces it from 14 s; a third starting at 13 s supersedes the 14 s one, not the 12 s one."""
+    c = TrajectoryController()
+    c.command(path([1.0], 1.0), stamp=12.0, now=10.0, tag="a")
+    c.command(path([1.0], 2.0), stamp=14.0, now=10.0, tag="b")
+    assert c.due(12.0).tag == "a"
+    assert c.due(13.9) is None and c.due(14.0).tag == "b"
+    c = TrajectoryController()
+    c.command(path([1.0], 1.0), stamp=12.0, now=10.0, tag="a")
+    c.command(path([1.0], 2.0), stamp=14.0, now=10.0, tag="b")
+    c.command(path([1.0], 3.0), stamp=13.0, now=10.0, tag="c")
+    assert c.due(12.0).tag == "a" and c.due(13.0).tag == "c" and c.due(20.0) is None
+    # both start times passed before anyone looked: the later one is followed
+    c.command(path([5.0], 1.0), stamp=21.0, now=20.0, tag="d")
+    c.command(path([5.0], 2.0), stamp=22.0, now=20.0, tag="e")
+    assert c.due(23.0).tag == "e"

@@ -7,7 +7,8 @@ what the driver will do:
 
 - the trajectory starts at header.stamp; a zero stamp means now;
 - a new trajectory replaces the current one from its start time: before it (a start in the
-  future) the current one goes on (or the arm holds), from it the new one is followed;
+  future) the current one goes on (or the arm holds), and so does a trajectory still waiting
+  for an earlier start; one waiting for a later start than the new one's is superseded;
 - points whose time (start + time_from_start) is already past when the trajectory becomes
   active are dropped; when every point is past the message is rejected and the current
   trajectory goes on;
@@ -40,7 +41,7 @@ class Activation:
 
 class TrajectoryController:
     def __init__(self):
-        self.pending = None          # (start, path, stamp) waiting for its start time
+        self.pending = []            # [(start, path, tag)] waiting, by start time
 
     def command(self, path: Optional[JointPath], stamp: float, now: float, tag=None):
         """A JointTrajectory message (`path` None: it had no points) stamped `stamp` (0: now)
@@ -48,28 +49,33 @@ class TrajectoryController:
         the arm is), START (follow the activation's path at once), PENDING (kept until its
         start time: `due`) or REJECTED (every point in the past; note says so)."""
         if path is None:
-            self.pending = None
+            self.pending = []
             return HOLD, None, ""
         start = float(now) if stamp == 0 else float(stamp)
         if start > now:
-            self.pending = (start, path, tag)
+            self.pending = [w for w in self.pending if w[0] < start] + [(start, path, tag)]
             return PENDING, None, ""
         act = self._activate(start, path, tag, now)
         if act is None:
             return REJECTED, None, (f"every point is in the past (start {start:.3f} + last "
                                     f"time_from_start {path.duration:.3f} s < now {now:.3f}): "
                                     "ignored, the current trajectory goes on")
-        self.pending = None          # replaced from now: a later-starting one is superseded too
+        self.pending = []            # replaced from now: a later-starting one is superseded too
         return START, act, ""
 
+    def clear(self):
+        """Nothing waiting any more (the arm was reset)."""
+        self.pending = []
+
     def due(self, now: float) -> Optional[Activation]:
-        """The pending trajectory once its start time has come (None before, or if all of its
-        points passed while it waited)."""
-        if self.pending is None or self.pending[0] > now:
+        """The waiting trajectory whose start time has come, the latest of them if several
+        have (each replaces the one before from its start); None before, or if all of its
+        points passed while it waited."""
+        ready = [w for w in self.pending if w[0] <= now]
+        if not ready:
             return None
-        start, path, tag = self.pending
-        self.pending = None
-        return self._activate(start, path, tag, now)
+        self.pending = self.pending[len(ready):]
+        return self._activate(*ready[-1], now)
 
     @staticmethod
     def _activate(start, path, tag, now):
