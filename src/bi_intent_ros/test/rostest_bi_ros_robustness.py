@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest: intent_node's robustness on a real graph. Tests run in name order, each leaving the
 node in a working state: transform not yet available, NaN / invalid keypoints, stale and out of
-order stamps, objects removed and added (markers cleared), an empty object list, a corrupt model
+order stamps, a keypoints clock offset (logged), objects removed and added (markers cleared), an empty object list, a corrupt model
 file (a second node refuses to start), and the node still alive at the end."""
 import math
 import os
@@ -26,6 +26,7 @@ from bi_ros_testnode_util import run_test_node, stats_client, wait_for  # noqa: 
 
 from bi_intent import model_io  # noqa: E402
 from bi_intent.dataset import load_dataset  # noqa: E402
+from bi_conversions.clock import DEFAULT_WINDOW as CLOCK_WINDOW  # noqa: E402
 from bi_intent.filter import IntentFilter  # noqa: E402
 from bi_intent.ros import conversions  # noqa: E402
 
@@ -142,6 +143,34 @@ class Robustness(unittest.TestCase):
         after = self.stats()
         self.assertEqual(after.get("out of order", 0) - before.get("out of order", 0), 1, after)
         self.assertEqual(after.get("too old", 0) - before.get("too old", 0), 1, after)
+
+    def test_3b_a_keypoints_clock_offset_is_named_in_the_log(self):
+        """A keypoints source whose clock is 2 s behind (dropped by the max_age gate, the offset
+        named as the cause once a window of frames showed it), then 0.5 s ahead (taken: no gate
+        sees it, but the log says so at once), then in step again (said once)."""
+        def said(*words):
+            return [m.msg for m in self.logs[n_logs:] if all(w in m.msg for w in words)]
+        n_logs = len(self.logs)
+        before = self.stats().get("too old", 0)
+        behind = [self.send(self.frame_msg(rospy.Time.now() - rospy.Duration(2.0)))
+                  for _ in range(CLOCK_WINDOW)]
+        self.assertEqual(self.stats().get("too old", 0) - before, CLOCK_WINDOW)
+        for m in behind:
+            self.assert_no_posterior_for(m.header.stamp)
+        wait_for(lambda: said("clock offset: person/keypoints", "behind", "max_age"), 5,
+                 "the clock offset (behind) on /rosout")
+        ahead = self.send(self.frame_msg(rospy.Time.now() + rospy.Duration(0.5)))
+        self.posterior_for(ahead.header.stamp)
+        wait_for(lambda: said("clock offset: person/keypoints", "ahead of"), 5,
+                 "the clock offset (ahead) on /rosout")
+        # frames in step are out of order until this clock passes the ahead stamp
+        wait_for(lambda: rospy.Time.now() > ahead.header.stamp, 5, "the ahead stamp to pass")
+        for _ in range(CLOCK_WINDOW):
+            probe = self.send(self.frame_msg())
+        self.posterior_for(probe.header.stamp)
+        wait_for(lambda: said("person/keypoints stamps are back within"), 5,
+                 "the end of the clock offset on /rosout")
+        self.assertEqual(len(said("clock offset")), 3, said("clock offset"))
 
     def test_4_objects_removed_and_added_resize_the_posterior_and_markers(self):
         kept = ["milk", "cereal"]
