@@ -41,10 +41,11 @@ MASTER="http://$IP_R:11311"
 mkdir -p "$OUT"
 rm -f "$OUT"/report.json "$OUT"/report.md "$OUT"/probe_*.json
 
-CREATED=()
+CREATED=(); DROP_PID=""
 cleanup() {
   local ns pids
   trap - EXIT INT TERM
+  [ -n "$DROP_PID" ] && kill "$DROP_PID" 2>/dev/null     # the link-drop timer, if running
   for ns in "${CREATED[@]}"; do
     pids="$(ip netns pids "$ns" 2>/dev/null)"
     [ -n "$pids" ] && kill -INT $pids 2>/dev/null
@@ -105,12 +106,16 @@ rospy.wait_for_message("/camera_host/heartbeat", Header, timeout=120)' >/dev/nul
     say "link down for $for_s s"; sleep "$for_s"
     ip -n "$NS_R" link set "$VETH_R" up; say "link up"
   ) &
+  DROP_PID=$!
 fi
 
 say "episode (scenario $SCENARIO) on the camera host, logs in $OUT"
 in_host "$NS_C" "$IP_C" rosrun hrc_demo episode_node __name:=episode _scenario:="$SCENARIO" \
   _out_dir:="$OUT" _case_timeout:="$CASE_TIMEOUT" _clock_offset:="$CLOCK_OFFSET" \
-  _dataset:="$ROOT/src/bi_intent_ros/data/mrl1_default" >"$OUT/episode.log" 2>&1
+  _dataset:="$ROOT/src/bi_intent_ros/data/mrl1_default" >"$OUT/episode.log" 2>&1 &
+# waited for with `wait`, not in the foreground: a signal to this script runs its trap (and the
+# cleanup) at once instead of after the episode
+wait $!
 rc=$?
 sleep 1.5                                   # the probes write every second
 [ -f "$OUT/report.json" ] || { tail -n 20 "$OUT/episode.log"; fail "no report written (rc $rc, logs in $OUT)"; }
