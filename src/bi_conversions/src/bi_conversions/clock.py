@@ -13,8 +13,7 @@ loopback is well under a millisecond. So `offset = -min(now - stamp)` over the w
 - a stamp from the future by more than `tolerance` is a clock offset at once (no delay makes a
   message arrive before it was stamped);
 - a minimum age above `tolerance` over a full window is either a clock behind or a source whose
-  every message is late by that much: both are reported, the caller cannot tell them apart and
-  should treat the source as stale;
+  every message is late by that much: both are reported (the caller cannot tell them apart);
 - reported again when the offset moves by more than the tolerance, and once when it is back
   within the tolerance.
 
