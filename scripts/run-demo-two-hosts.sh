@@ -9,17 +9,19 @@
 # host (across the link), measured in the same run.
 #
 #   scripts/run-demo-two-hosts.sh [--scenario paper|banana|milk] [--out DIR] [--case-timeout S]
-#                                 [--clock-offset S] [--drop-link AT:FOR]
+#                                 [--clock-offset S] [--drop-link AT:FOR [--drop-after KIND:N]]
 #   --clock-offset S   the camera host's stamps (keypoints, heartbeat) shifted by S seconds
 #   --drop-link AT:FOR the link taken down AT s after the camera host's first heartbeat, for
 #                      FOR s, then up again (the executive holds the arm, then resumes)
+#   --drop-after KIND:N  AT counts from the executive's N-th KIND event (executive/events,
+#                      e.g. grasped:2) instead of the first heartbeat
 #
 # Needs root (ip netns, ip link). Namespaces and links are named after this script's PID and
 # removed on exit, on failure and on interrupt (trap). Run through bin/ws-env.
 set -uo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 OUT="$ROOT/out/demo_two_hosts"
-SCENARIO=paper; CASE_TIMEOUT=60; CLOCK_OFFSET=0; DROP=""
+SCENARIO=paper; CASE_TIMEOUT=60; CLOCK_OFFSET=0; DROP=""; DROP_AFTER=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) SCENARIO="$2"; shift 2 ;;
@@ -27,6 +29,7 @@ while [ $# -gt 0 ]; do
     --case-timeout) CASE_TIMEOUT="$2"; shift 2 ;;
     --clock-offset) CLOCK_OFFSET="$2"; shift 2 ;;
     --drop-link) DROP="$2"; shift 2 ;;
+    --drop-after) DROP_AFTER="$2"; shift 2 ;;
     *) echo "[two-hosts] unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -98,9 +101,25 @@ in_host "$NS_C" "$IP_C" roslaunch --wait bi_bringup camera_host.launch source:=n
 if [ -n "$DROP" ]; then
   (
     at="${DROP%%:*}"; for_s="${DROP##*:}"
-    in_host "$NS_R" "$IP_R" python -c 'import rospy; from std_msgs.msg import Header
+    # on the robot host: the camera host's first heartbeat, or the executive's N-th KIND event
+    in_host "$NS_R" "$IP_R" python - "$DROP_AFTER" >/dev/null 2>&1 <<'PY'
+import json, sys, threading
+import rospy
+from std_msgs.msg import Header, String
 rospy.init_node("link_drop_wait", anonymous=True)
-rospy.wait_for_message("/camera_host/heartbeat", Header, timeout=120)' >/dev/null 2>&1
+if not sys.argv[1]:
+    rospy.wait_for_message("/camera_host/heartbeat", Header, timeout=120)
+    raise SystemExit
+kind, n = sys.argv[1].split(":")
+seen, done = [], threading.Event()
+def on_event(msg):
+    if json.loads(msg.data).get("kind") == kind:
+        seen.append(1)
+        if len(seen) >= int(n):
+            done.set()
+rospy.Subscriber("/executive/events", String, on_event, queue_size=50)
+done.wait(180)
+PY
     sleep "$at"; ip -n "$NS_R" link set "$VETH_R" down
     echo "{\"down_at\": $(date +%s.%N), \"for_s\": $for_s}" >"$OUT/link_drop.json"
     say "link down for $for_s s"; sleep "$for_s"
