@@ -14,7 +14,7 @@
 #   --drop-link AT:FOR the link taken down AT s after the camera host's first heartbeat, for
 #                      FOR s, then up again (the executive holds the arm, then resumes)
 #   --drop-after KIND:N  AT counts from the executive's N-th KIND event (executive/events,
-#                      e.g. grasped:2) instead of the first heartbeat
+#                      e.g. grasped:1) after the first posterior, not from the first heartbeat
 #
 # Needs root (ip netns, ip link). Namespaces and links are named after this script's PID and
 # removed on exit, on failure and on interrupt (trap). Run through bin/ws-env.
@@ -102,6 +102,8 @@ if [ -n "$DROP" ]; then
   (
     at="${DROP%%:*}"; for_s="${DROP##*:}"
     # on the robot host: the camera host's first heartbeat, or the executive's N-th KIND event
+    # once the person is in view (the first posterior: the case has begun; before the episode's
+    # reset the robot may have started the task already)
     in_host "$NS_R" "$IP_R" python - "$DROP_AFTER" >/dev/null 2>&1 <<'PY'
 import json, sys, threading
 import rospy
@@ -110,6 +112,8 @@ rospy.init_node("link_drop_wait", anonymous=True)
 if not sys.argv[1]:
     rospy.wait_for_message("/camera_host/heartbeat", Header, timeout=120)
     raise SystemExit
+from bi_msgs.msg import IntentPosterior
+rospy.wait_for_message("/intent/posterior", IntentPosterior, timeout=180)   # the case's person
 kind, n = sys.argv[1].split(":")
 seen, done = [], threading.Event()
 def on_event(msg):

@@ -1,10 +1,8 @@
 """The demo across two hosts (scripts/run-demo-two-hosts.sh): two network namespaces joined by a
 veth pair, the robot host's master and nodes in one, the camera host's in the other.
 
-- one short case (the person reaches for the banana), the link dropped for 2 s mid-case (0.3 s
-  after the second grasp, the arm lifting the cereal; see the README for a drop right after a
-  release, which once ended with the wrong object grasped: an open bug): the
-  posteriors crossed the link (the robot host's probe received them), the case completed with
+- one short case (the person reaches for the banana), the link dropped for 2 s mid-case (0.3 s after
+  the case's first grasp, the arm lifting the cereal): the posteriors crossed the link (the robot host's probe received them), the case completed with
   no robot-person contact, the executive said the link was lost and back and the arm held
   still meanwhile;
 - the script stopped (SIGTERM) mid-episode: its trap removes both namespaces and ends every
@@ -56,7 +54,7 @@ def test_demo_across_two_network_namespaces(tmp_path):
     before = namespaces()
     proc = subprocess.run(SCRIPT + ["--scenario", "banana", "--case-timeout", "45",
                                     "--out", str(out), "--drop-link", "0.3:2",
-                                    "--drop-after", "grasped:2"],
+                                    "--drop-after", "grasped:1"],
                           capture_output=True, text=True, timeout=240)
     print(proc.stdout[-3000:], proc.stderr[-3000:])
     assert proc.returncode == 0, f"two-host demo failed: {proc.stderr[-800:] or proc.stdout[-800:]}"

@@ -79,6 +79,24 @@ def test_grasp_attaches_only_at_the_object_and_release_drops_in_the_bowl(sim, ik
     assert sim.moved_by_robot == ["cereal"]
 
 
+
+def test_a_reset_while_holding_lets_the_object_go(sim, ik):
+    """The episode may reset the simulator while the arm holds an object (the two-host demo's
+    robot host starts the task before the episode): the object must stay at its layout pose
+    and not come along with the arm, nor be what the next grasp elsewhere returns."""
+    sim.reset(HOME)
+    g = sim.grasp_point("cereal")
+    q_grasp = ik.solve(g, seed=ik.solve(g + [0, 0, 0.12], seed=HOME))
+    move(sim, q_grasp, 1.5)
+    assert sim.grasp("cereal") == "cereal"
+    sim.reset(HOME)
+    assert sim.gripper_object == ""
+    start = np.array(sim.object_position("cereal"))
+    q_milk = ik.solve(sim.grasp_point("milk") + [0, 0, 0.12], seed=HOME)
+    move(sim, q_milk, 1.5)
+    assert np.linalg.norm(np.array(sim.object_position("cereal")) - start) < 0.02
+    assert sim.grasp() == ""                 # above the milk: nothing in reach, no cereal
+
 def body_points(wrist, toward=(0.0, 0.0, 0.0)):
     """Keypoints of a person at the far end of the table, wrist where given."""
     nose = np.array([1.05, -0.05, 0.45])

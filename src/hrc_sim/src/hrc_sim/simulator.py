@@ -196,6 +196,10 @@ class Simulator:
             pb.resetJointState(self.robot, j, q[i], 0.0, physicsClientId=c)
         for j in self._fingers:
             pb.resetJointState(self.robot, j, FINGER_OPEN, 0.0, physicsClientId=c)
+        if getattr(self, "_grasp_cid", None) is not None:     # (none before the first reset)
+            # a reset while holding: without this the object stayed welded to the tcp (the
+            # gripper said empty, the next grasp anywhere returned it)
+            pb.removeConstraint(self._grasp_cid, physicsClientId=c)
         self._grasp_cid = None
         self.gripper_object = ""
         self.person_object = ""
