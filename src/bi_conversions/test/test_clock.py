@@ -65,3 +65,21 @@ def test_an_offset_that_moves_is_reported_again():
     notes = feed(c, 2.0, [0.001] * 3, t0=300.0)      # now 2 s ahead: known at once
     assert len(notes) == 1 and "ahead of" in notes[0]
     assert feed(c, 2.0, [0.002] * 10, t0=400.0) == []   # the same offset: not repeated
+
+
+@pytest.mark.parametrize("offset", [-2.0, 0.0, 2.0])
+def test_safe_now_is_never_ahead_of_the_remote_clock_from_the_first_message(offset):
+    """An expiry against safe_now comes late, never early: before the window is full (a clock
+    behind not confirmed yet) too, and with jittery delays."""
+    c = StampClock("camera", tolerance=0.1, window=10)
+    assert c.safe_now(50.0) == 50.0
+    delays = [0.004, 0.08, 0.002, 0.09, 0.03]
+    for k, d in enumerate(delays):
+        t_local = 100.0 + k / 30
+        c.observe(t_local + offset, t_local + d)
+        remote_then = t_local + d + offset          # the remote clock at the arrival
+        assert c.safe_now(t_local + d) <= remote_then + 1e-9
+        # and no later than the smallest delay seen so far behind it
+        assert c.safe_now(t_local + d) >= remote_then - min(delays[:k + 1]) - 1e-9
+    if offset < 0:
+        assert not c.skewed                        # behind: not confirmed yet, still safe

@@ -18,7 +18,12 @@ loopback is well under a millisecond. So `offset = -min(now - stamp)` over the w
   within the tolerance.
 
 `remote_now(now)` is this host's time on the remote clock (the offset applied while it is beyond
-the tolerance, `now` otherwise): expiries of remote stamps compare against it.
+the tolerance, `now` otherwise). `safe_now(now)` is for a safety-relevant expiry (a hand's
+obstacle kept until its stamp is old): `now` minus the smallest age in the window, from the
+first message on and whatever the verdict, i.e. the remote clock less the smallest delay seen.
+It is never ahead of the remote clock, so an expiry against it comes late (by that smallest
+delay, about a millisecond with synchronised clocks), never early, also while a clock behind is
+not yet confirmed by a full window.
 """
 from collections import deque
 
@@ -67,6 +72,11 @@ class StampClock:
     def remote_now(self, now):
         """`now` (local, s) on the remote clock: for ages and expiries of the remote stamps."""
         return float(now) + self.offset if self.skewed else float(now)
+
+    def safe_now(self, now):
+        """`now` (local, s) on the remote clock less the smallest delay seen: never ahead of the
+        remote clock (`now` itself before any message)."""
+        return float(now) - min(self.ages) if self.ages else float(now)
 
     def age(self, stamp, now):
         """Age (s) of a remote stamp at local time `now`, the offset corrected when skewed."""
