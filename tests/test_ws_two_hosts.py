@@ -5,6 +5,8 @@ veth pair, the robot host's master and nodes in one, the camera host's in the ot
   the case's first grasp, the arm lifting the cereal): the posteriors crossed the link (the robot host's probe received them), the case completed with
   no robot-person contact, the executive said the link was lost and back and the arm held
   still meanwhile;
+- the camera host's clock 2 s ahead (--clock-offset 2): named in the log on both hosts, the
+  case completes;
 - the script stopped (SIGTERM) mid-episode: its trap removes both namespaces and ends every
   process it started.
 
@@ -98,3 +100,27 @@ def test_an_interrupted_run_leaves_nothing_behind(tmp_path):
     while processes_naming(str(out)) and time.monotonic() < deadline:
         time.sleep(0.2)
     assert processes_naming(str(out)) == [], "processes of the run still alive"
+
+
+def test_a_camera_clock_2_s_ahead_is_named_on_both_hosts_and_the_case_completes(tmp_path):
+    """The camera host's stamps (keypoints, heartbeat) shifted by +2 s: intent_node (camera
+    host), obstacle_node and the executive (robot host) each log the offset, and the case still
+    completes with no contact, the posteriors crossing the link."""
+    out = tmp_path / "clock"
+    proc = subprocess.run(SCRIPT + ["--scenario", "banana", "--case-timeout", "45",
+                                    "--out", str(out), "--clock-offset", "2"],
+                          capture_output=True, text=True, timeout=240)
+    print(proc.stdout[-2000:], proc.stderr[-2000:])
+    assert proc.returncode == 0, f"two-host demo failed: {proc.stderr[-800:] or proc.stdout[-800:]}"
+    robot_log = (out / "robot_host.log").read_text()
+    camera_log = (out / "camera_host.log").read_text()
+    for log, who, source in ((camera_log, "intent_node", "person/keypoints"),
+                             (robot_log, "obstacle_node", "/person/keypoints"),
+                             (robot_log, "executive", "/camera_host/heartbeat")):
+        said = [line for line in log.splitlines()
+                if f"{who}: clock offset: {source} stamps are" in line and "s ahead of" in line]
+        assert said, f"{who} did not name the clock offset of {source}"
+    report = json.loads((out / "report.json").read_text())
+    assert report["link_latency_ms"]["robot"]["n"] > 30
+    assert report["robot_person_collisions"] == 0
+    assert report["task_completed"] is True, report.get("notes")
