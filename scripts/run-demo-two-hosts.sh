@@ -164,9 +164,7 @@ for name in ("probe_robot.json",):
     if hold is not None:
         report["link_hold"] = hold
 (out / "report.json").write_text(json.dumps(report, indent=1))
-keys = ["task_completed", "objects_moved_by_robot", "objects_moved_by_person",
-        "robot_person_collisions", "min_clearance_m", "replans", "planning_time_median_ms",
-        "intent_accuracy_pct", "reaction_time_median_ms", "reaction_time_p99_ms", "wall_time_s"]
+from hrc_demo.report import REPORT_KEYS as keys
 print("[two-hosts] report summary:")
 for k in keys:
     print(f"  {k}: {report.get(k)}")
