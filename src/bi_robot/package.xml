@@ -7,7 +7,5 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>bi_geometry</exec_depend>
-  <exec_depend>chomp_lite</exec_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

@@ -1,4 +1,4 @@
-"""The task's joint configurations from the tabletop layout, by top-down IK (bi_robot.ik).
+"""The task's joint configurations from the tabletop layout, by top-down IK (hrc_sim.ik).
 
 Per object: the pre-grasp (tcp APPROACH_HEIGHT above its top, chomp_lite.tabletop's
 pregrasp_pose), the grasp (the simulator's grasp point: GRASP_DEPTH below the top) and the drop
@@ -11,7 +11,7 @@ solution is seeded from the previous one along the same vertical, so the arm kee
 import numpy as np
 
 from chomp_lite import tabletop as tt
-from bi_robot.ik import TopDownIK
+from hrc_sim.ik import TopDownIK
 
 from hrc_demo.executive import Poses
 
@@ -40,10 +40,9 @@ def task_poses(objects=tt.OBJECT_NAMES, ik=None):
         hang = size[2] - depth                     # object below the tcp when held
         dx, dy = DROP_OFFSETS.get(name, (0.0, 0.0))
         base_z = bowl_top if (dx, dy) == (0.0, 0.0) else tt.TABLE_TOP_Z
-        # the held object keeps its yaw in the world from the grasp to the drop (set down as it
-        # stood, its footprint in the drop zone as planned)
-        q_drop = ik.solve([bowl[0] + dx, bowl[1] + dy, base_z + hang + DROP_MARGIN],
-                          orientation_xyzw=ik.fk(q_grasp)[1], seed=home)
+        q_drop = ik.solve([bowl[0] + dx, bowl[1] + dy, base_z + hang + DROP_MARGIN], seed=home)
+        # yaw is free above the bowl: keep the wrist_3 angle of the grasp (no turn in transit)
+        q_drop[5] = q_grasp[5]
         grasp[name] = (q_pre, q_grasp)
         drop[name] = q_drop
         carry[name] = carried_object_boxes(name, size, hang)
