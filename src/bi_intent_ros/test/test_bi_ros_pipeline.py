@@ -82,6 +82,58 @@ def test_stale_and_out_of_order_stamps_are_dropped_and_counted():
     assert pipe.last_stamp == 100.3
 
 
+def test_a_stamp_an_hour_ahead_is_dropped_and_does_not_blind_the_node():
+    pipe = pipeline(max_age=1.0, max_future=0.5)
+    pts, T = base_frame(0)
+    assert pipe.step(100.0, 100.0, pts, T).posterior is not None
+    assert pipe.step(3700.0, 100.03, pts, T).reason == P.FUTURE        # one hour ahead
+    assert pipe.step(100.6, 100.06, pts, T).reason == P.FUTURE         # just past the window
+    for k in range(1, 5):                                               # the next frames go on
+        now = 100.0 + k / 30
+        assert pipe.step(now, now, pts, T).posterior is not None, k
+    assert pipe.counts[P.FUTURE] == 2
+    assert pipe.last_stamp == pytest.approx(100.0 + 4 / 30)
+
+
+def test_a_stamp_inside_the_future_window_blinds_at_most_until_now_catches_up():
+    pipe = pipeline(max_age=1.0, max_future=0.5)
+    pts, T = base_frame(0)
+    assert pipe.step(100.4, 100.0, pts, T).posterior is not None        # 0.4 s ahead: taken
+    assert pipe.step(100.1, 100.1, pts, T).reason == P.OUT_OF_ORDER
+    assert pipe.step(100.45, 100.45, pts, T).posterior is not None      # now passed it
+
+
+def test_reset_and_a_new_person_start_a_new_stamp_order():
+    pipe = pipeline(max_age=1.0, max_future=0.5)
+    pts, T = base_frame(0)
+    assert pipe.step(100.4, 100.0, pts, T, person_id="a").posterior is not None
+    assert pipe.step(100.1, 100.1, pts, T, person_id="a").reason == P.OUT_OF_ORDER
+    pipe.reset()                                                        # ~reset
+    assert pipe.step(100.12, 100.12, pts, T, person_id="a").posterior is not None
+    assert pipe.step(100.5, 100.13, pts, T, person_id="a").posterior is not None
+    assert pipe.step(100.15, 100.15, pts, T, person_id="b").posterior is not None  # new person
+    assert pipe.counts["reset"] == 2
+
+
+def test_ros_time_going_back_is_recovered_by_itself():
+    """A sim clock that restarts (a replay looping its /clock): the last stamp now lies far
+    ahead of ROS time; it is forgotten rather than dropping every later frame."""
+    pipe = pipeline(max_age=1.0, max_future=0.5)
+    pts, T = base_frame(0)
+    assert pipe.step(500.0, 500.0, pts, T).posterior is not None
+    assert pipe.step(10.0, 10.0, pts, T).posterior is not None
+    assert pipe.counts[P.CLOCK_BACK] == 1
+    assert pipe.step(10.0, 10.01, pts, T).reason == P.OUT_OF_ORDER     # duplicates still dropped
+
+
+def test_a_non_finite_stamp_is_dropped():
+    pipe = pipeline(max_age=0, max_future=0)                            # window off
+    pts, T = base_frame(0)
+    assert pipe.step(float("nan"), 1.0, pts, T).reason == P.BAD_STAMP
+    assert pipe.step(float("inf"), 1.0, pts, T).reason == P.BAD_STAMP
+    assert pipe.step(1.0, 1.0, pts, T).posterior is not None
+
+
 def test_nan_keypoints_skip_only_their_modality():
     pipe = pipeline()
     pts, T = base_frame(3)

@@ -120,17 +120,34 @@ def scene_objects_to_msg(objects, frame_id, stamp):
 # --- posterior ---------------------------------------------------------------------------
 
 def _floats(values):
-    return [float(v) for v in (values if values is not None else ())]
+    if values is None:
+        return []
+    if isinstance(values, np.ndarray):
+        return values.astype(float).tolist()
+    return [float(v) for v in values]
 
 
-def posterior_to_msg(posterior, stamp, frame_id):
-    """Library Posterior -> bi_msgs/IntentPosterior (stamp = the keypoints' stamp)."""
+def posterior_to_msg(posterior, stamp, frame_id, reuse=None):
+    """Library Posterior -> bi_msgs/IntentPosterior (stamp = the keypoints' stamp).
+
+    `reuse`: a dict the caller keeps between frames; the hypothesis messages are then built once
+    per object set and only their probabilities set each frame (at 1000 objects that halves the
+    cost). Only for a message that is serialised before the next call (rospy's synchronous
+    publish)."""
     msg = IntentPosterior()
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.model = posterior.model
-    msg.hypotheses = [IntentHypothesis(object_name=n, probability=float(p))
-                      for n, p in zip(posterior.names, posterior.probabilities)]
+    probs = np.asarray(posterior.probabilities, float).tolist()
+    if reuse is None:
+        msg.hypotheses = [IntentHypothesis(n, p) for n, p in zip(posterior.names, probs)]
+    else:
+        if reuse.get("names") != posterior.names:
+            reuse["names"] = list(posterior.names)
+            reuse["hypotheses"] = [IntentHypothesis(n, 0.0) for n in posterior.names]
+        msg.hypotheses = reuse["hypotheses"]
+        for h, p in zip(msg.hypotheses, probs):
+            h.probability = p
     msg.predicted_target = posterior.predicted
     msg.predicted_probability = float(posterior.predicted_probability)
     msg.entropy = float(posterior.entropy_bits)

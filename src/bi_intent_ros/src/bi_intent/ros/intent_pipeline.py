@@ -6,12 +6,19 @@ Semantics (documented in README_ROS.md):
 - no objects: nothing is published (reason "no objects");
 - no camera->base transform: nothing is published (reason "no transform"); the first message
   after the transform arrives is processed normally;
-- a stamp older than `max_age` seconds against ROS now is dropped ("too old"), else one not
-  newer than the last processed stamp is dropped ("out of order"); both are counted;
-- a new PersonKeypoints.person_id resets the filter first (reset_on_person_change), which is how
-  a replay starts each trajectory from the prior exactly like `bi-intent evaluate`;
+- the stamp window: a stamp older than `max_age` seconds against ROS now is dropped ("too
+  old"), one more than `max_future` seconds ahead of it is dropped ("from the future") and never
+  becomes the last stamp, so one bad stamp blinds the node for at most `max_future`; else one
+  not newer than the last processed stamp is dropped ("out of order"). All are counted. When
+  ROS time itself goes back (a sim clock restarted) so that the last stamp lies more than
+  `max_future` ahead of now, the last stamp is forgotten ("clock jumped back");
+- a new PersonKeypoints.person_id resets the filter first (reset_on_person_change) and starts
+  a new stamp order (its stamps are not compared with the last person's), which is how a
+  replay starts each trajectory from the prior exactly like `bi-intent evaluate`; `reset()`
+  (the node's `~reset`) forgets the last stamp too;
 - objects added or removed: IntentFilter.set_objects keeps the kept objects' relative mass.
 """
+import math
 from collections import Counter
 from dataclasses import dataclass
 from typing import Optional
@@ -32,6 +39,9 @@ NO_OBJECTS = "no objects"
 NO_TRANSFORM = "no transform"
 OUT_OF_ORDER = "out of order"
 TOO_OLD = "too old"
+FUTURE = "from the future"
+CLOCK_BACK = "clock jumped back"
+BAD_STAMP = "bad stamp"
 FILTER_ERROR = "filter error"
 
 
@@ -45,7 +55,7 @@ def same_objects(a, b):
 
 class IntentPipeline:
     def __init__(self, model, objects, filter_factory, camera=None, camera_frame="", max_age=1.0,
-                 reset_on_person_change=True, filter_params=None):
+                 reset_on_person_change=True, filter_params=None, max_future=0.5):
         """filter_factory(model, objects, camera, **filter_params) -> IntentFilter. `camera` (the
         intrinsics) belongs to `camera_frame`: the filter gets base_T_camera for its solvePnP
         head pose only for keypoints in that frame (others, e.g. REP-155 points already in the
@@ -54,6 +64,7 @@ class IntentPipeline:
         self.camera = camera
         self.camera_frame = camera_frame
         self.max_age = float(max_age)
+        self.max_future = float(max_future)
         self.reset_on_person_change = reset_on_person_change
         self._factory = filter_factory
         self._filter_params = dict(filter_params or {})
@@ -78,21 +89,41 @@ class IntentPipeline:
         return self.objects
 
     def reset(self):
-        """Back to the prior; the stamp gate is kept (stamps must still increase)."""
+        """Back to the prior, and a new stamp order: the next stamp inside the window is taken
+        whatever the last one was."""
         if self.filter is not None:
             self.filter.reset()
+        self.last_stamp = None
         self.counts["reset"] += 1
 
-    def gate(self, stamp, now):
+    def gate(self, stamp, now, person_id=None):
         """"" if a message stamped `stamp` (s) at ROS time `now` (s) may be processed, else the
-        reason it is dropped (counted)."""
+        reason it is dropped (counted). `person_id` (when given) of a new person skips the order
+        check: the new person's stamps start their own order."""
+        if not math.isfinite(stamp):
+            self.counts[BAD_STAMP] += 1
+            return BAD_STAMP
         if self.max_age > 0 and now - stamp > self.max_age:
             self.counts[TOO_OLD] += 1
             return TOO_OLD
+        if self.max_future > 0 and stamp - now > self.max_future:
+            self.counts[FUTURE] += 1
+            return FUTURE
+        if (self.max_future > 0 and self.last_stamp is not None
+                and self.last_stamp - now > self.max_future):
+            self.counts[CLOCK_BACK] += 1
+            self.last_stamp = None
+        if self.new_person(person_id):
+            return ""
         if self.last_stamp is not None and stamp <= self.last_stamp:
             self.counts[OUT_OF_ORDER] += 1
             return OUT_OF_ORDER
         return ""
+
+    def new_person(self, person_id):
+        """True when `person_id` starts a new track (reset_on_person_change)."""
+        return (self.reset_on_person_change and person_id is not None
+                and self.person_id is not None and person_id != self.person_id)
 
     def step(self, stamp, now, points_camera, base_T_camera, person_id="", frame_id=""):
         """One keypoints message: stamp/now in seconds, points in frame_id ({name: xyz or None}),
@@ -101,13 +132,13 @@ class IntentPipeline:
         if not self.objects:
             self.counts[NO_OBJECTS] += 1
             return StepResult(None, NO_OBJECTS)
-        reason = self.gate(stamp, now)
+        reason = self.gate(stamp, now, person_id)
         if reason:
             return StepResult(None, reason)
         if base_T_camera is None:
             self.counts[NO_TRANSFORM] += 1
             return StepResult(None, NO_TRANSFORM)
-        if self.reset_on_person_change and self.person_id is not None and person_id != self.person_id:
+        if self.new_person(person_id):
             self.reset()
         self.person_id = person_id
         self.last_stamp = stamp

@@ -7,6 +7,12 @@ new array replaces the previous one in rviz. When the object set changes, or the
 its display, the array starts with a DELETEALL marker (empty ns, valid frame_id: rviz 1 clears
 the whole display with it). An arrow whose modality was unobserved this frame is DELETEd, so no
 stale arrow lingers.
+
+A large scene (more than `MarkerStyle.detail_max_objects` objects) is drawn compactly: all
+objects as one CUBE_LIST (id 0 of `objects`, a colour per object, the median object size) and
+texts for the `top_texts` most probable objects only. Two thousand single markers cost the node
+tens of milliseconds per frame to build and serialise (measured by bench_node_cost.py), more
+than a camera frame, and a thousand labels are unreadable anyway.
 """
 from dataclasses import dataclass
 
@@ -29,6 +35,8 @@ class MarkerStyle:
     velocity_length: float = 0.3        # m, the arrow shows the direction only
     text_height: float = 0.05           # m
     default_object_size: float = 0.08   # m, used where an object's size is zero or missing
+    detail_max_objects: int = 50        # above this, one CUBE_LIST and the top texts only
+    top_texts: int = 5                  # texts drawn in the compact form
 
 
 def _set_xyz(v, xyz):
@@ -89,6 +97,8 @@ class MarkerBuilder:
             out.append(self.delete_all(stamp))
             self._last_names = names
         s = self.style
+        if len(objects) > s.detail_max_objects:
+            return out + self._compact(objects, stamp, probabilities, predicted)
         for i, o in enumerate(objects):
             p = None if probabilities is None else float(probabilities[i])
             size = np.asarray(o.size if o.size is not None else np.zeros(3), dtype=float)
@@ -104,6 +114,37 @@ class MarkerBuilder:
             # rviz reads only scale.z of a text; x, y non-zero keep its zero-scale check quiet
             _set_xyz(text.scale, (s.text_height,) * 3)
             text.text = o.name if p is None else f"{o.name} {p:.2f}"
+            out.append(text)
+        return out
+
+    def _sizes(self, objects):
+        size = np.array([o.size if o.size is not None else np.zeros(3) for o in objects], float)
+        return np.where((size > 0) & np.isfinite(size), size, self.style.default_object_size)
+
+    def _compact(self, objects, stamp, probabilities, predicted):
+        """The large-scene form: one CUBE_LIST for every object, texts for the most probable."""
+        s = self.style
+        cubes = self._marker(NS_OBJECTS, 0, Marker.CUBE_LIST, stamp)
+        if getattr(self, "_compact_for", None) is not objects:   # a new object list
+            self._compact_for = objects
+            sizes = self._sizes(objects)
+            self._compact_tops = [np.asarray(o.position, float) + (0, 0, sz[2] / 2 + 1.5 * s.text_height)
+                                  for o, sz in zip(objects, sizes)]
+            cubes.points = [Point(*(float(v) for v in o.position)) for o in objects]
+            _set_xyz(cubes.scale, np.median(sizes, axis=0))
+        p = np.zeros(len(objects)) if probabilities is None else np.asarray(probabilities, float)
+        p = np.where(np.isfinite(p), np.clip(p, 0.0, 1.0), 0.0)
+        names = [o.name for o in objects]
+        cubes.colors = [ColorRGBA(0.6 * (1 - x), 0.6 + 0.4 * x, 0.6 * (1 - x), 0.5) for x in p.tolist()]
+        if predicted in names:
+            cubes.colors[names.index(predicted)].a = 0.95
+        out = [cubes]
+        top = np.argsort(-p, kind="stable")[:s.top_texts] if probabilities is not None else []
+        for rank, i in enumerate(top):
+            text = self._marker(NS_PROBABILITY, rank, Marker.TEXT_VIEW_FACING, stamp)
+            _set_xyz(text.pose.position, self._compact_tops[i])
+            _set_xyz(text.scale, (s.text_height,) * 3)
+            text.text = f"{names[i]} {p[i]:.2f}"
             out.append(text)
         return out
 
@@ -140,3 +181,24 @@ class MarkerBuilder:
             else:
                 markers.append(self.arrow(modality, ev.origin, ev.vector, stamp))
         return MarkerArray(markers=markers)
+
+
+class MarkerThrottle:
+    """Whether a frame's marker array is due: at most `rate` arrays per second of stamps
+    (0 = every frame). rviz redraws at its own pace, and an array of 2n + 3 markers costs the
+    node milliseconds at hundreds of objects, so the posterior goes out every frame and the
+    markers at this rate. A stamp going back (a new replay, a restarted clock) is due at once."""
+
+    def __init__(self, rate):
+        self.period = 1.0 / rate if rate > 0 else 0.0
+        self.last = None
+
+    def due(self, stamp):
+        if self.period <= 0 or self.last is None or stamp < self.last \
+                or stamp - self.last >= self.period * 0.999:
+            self.last = stamp
+            return True
+        return False
+
+    def reset(self):
+        self.last = None
