@@ -24,6 +24,7 @@
     <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
     <!-- under sim time the age gate counts replay seconds: keep it at ~1 s of wall time -->
     <param if="$(arg sim_time)" name="max_age" value="$(eval 1.0 * float(arg('rate')))"/>
+    <param if="$(arg sim_time)" name="max_future" value="$(eval 0.5 * float(arg('rate')))"/>
   </node>
 
   <node pkg="bi_intent_ros" type="intent_node" name="intent_node" output="screen" required="true">
@@ -32,6 +33,7 @@
     <param name="scene_yaml" value="$(arg dataset)/scene.yaml"/>
     <!-- under sim time the age gate counts replay seconds: keep it at ~1 s of wall time -->
     <param if="$(arg sim_time)" name="max_age" value="$(eval 1.0 * float(arg('rate')))"/>
+    <param if="$(arg sim_time)" name="max_future" value="$(eval 0.5 * float(arg('rate')))"/>
   </node>
 
   <node if="$(arg replay)" pkg="bi_intent_ros" type="replay_node" name="replay_node" output="screen">

@@ -120,6 +120,11 @@ class IntentPipeline:
             return OUT_OF_ORDER
         return ""
 
+    def count_dropped(self, reason):
+        """A message dropped before the pipeline saw it (the node's transform queue)."""
+        self.counts["received"] += 1
+        self.counts[reason] += 1
+
     def new_person(self, person_id):
         """True when `person_id` starts a new track (reset_on_person_change)."""
         return (self.reset_on_person_change and person_id is not None

@@ -17,8 +17,12 @@ class IntentNodeParams:
     model: str = ""                  # model file; "" = the shipped model_io.default_model_path()
     scene_yaml: str = ""             # mrl-1 scene.yaml to take objects (and camera) from at start
     base_frame: str = ""             # frame of the features; "" = the scene's base_frame or base_link
-    tf_timeout: float = 0.05         # s, how long one lookup waits for camera->base at the stamp
+    tf_timeout: float = 0.05         # s a message may wait (parked, never blocking) for camera->base at its stamp
+    tf_pending: int = 30             # messages parked per source frame while their transform is late
     max_age: float = 1.0             # s, drop keypoints older than this w.r.t. ROS now (0 = off)
+    max_future: float = 0.5          # s, drop keypoints stamped further ahead of ROS now (0 = off)
+    marker_rate: float = 0.0         # Hz of stamps, marker arrays at most this often (0 = every frame)
+    diagnostics_period: float = 1.0  # s of wall time between DiagnosticArrays (0 = off)
     queue_size: int = 1000           # keypoints subscriber queue (large: never drop silently)
     reset_on_person_change: bool = True  # a new PersonKeypoints.person_id starts a new track
     publish_markers: bool = True
@@ -31,7 +35,8 @@ class IntentNodeParams:
     def check(self):
         """[(field, problem)] for values out of range."""
         w = []
-        for name in ("tf_timeout", "max_age", "warn_period"):
+        for name in ("tf_timeout", "max_age", "max_future", "warn_period", "marker_rate",
+                     "diagnostics_period"):
             if not getattr(self, name) >= 0:
                 w.append((name, f"~{name} = {getattr(self, name)} must be >= 0"))
         for name in ("head_ray_length", "palm_normal_length", "velocity_length"):
@@ -39,6 +44,8 @@ class IntentNodeParams:
                 w.append((name, f"~{name} = {getattr(self, name)} must be > 0"))
         if self.queue_size < 1:
             w.append(("queue_size", f"~queue_size = {self.queue_size} must be >= 1"))
+        if self.tf_pending < 1:
+            w.append(("tf_pending", f"~tf_pending = {self.tf_pending} must be >= 1"))
         return w
 
 
