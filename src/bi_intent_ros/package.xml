@@ -16,6 +16,7 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>  <!-- intent_node: per-source drops on /diagnostics -->
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

@@ -8,7 +8,9 @@ Per message, as intent_node does it: the keypoints message decoded from its byte
 pipeline step (stamp window, camera->base, IntentFilter.update with its evidence), the
 posterior message built and serialised, and the marker array built and serialised (what
 rospy does on publish). Markers are timed both ways the node can run: every frame, and
-throttled to `~marker_rate` (the default 10 Hz, i.e. one array every third frame at 30 Hz).
+throttled to `~marker_rate` = 10 Hz (one array every third frame at 30 Hz), and as the node
+did before large scenes were drawn compactly ("before": a marker and a text per object, the
+hypothesis messages built anew each frame), in the same run.
 The model is `switching_intention` trained on the default dataset (the shipped DiscreteBN is
 tied to its three objects); objects beyond 3 are drawn on the table. Figures are medians and
 p99 in ms over `--frames` frames of the default test split, with the load average beside them.
@@ -28,7 +30,7 @@ from bi_intent.filter import IntentFilter
 from bi_intent.pipeline import train
 from bi_intent.ros import conversions
 from bi_intent.ros.intent_pipeline import IntentPipeline
-from bi_intent.ros.markers import MarkerBuilder, MarkerThrottle
+from bi_intent.ros.markers import MarkerBuilder, MarkerStyle, MarkerThrottle
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "mrl1_default"
 
@@ -58,12 +60,14 @@ def pct(xs, q):
     return xs[min(len(xs) - 1, int(round(q / 100 * (len(xs) - 1))))]
 
 
-def run(model, scene, objects, frames, marker_rate):
+def run(model, scene, objects, frames, marker_rate, before=False):
+    """before=True: the node as it was (a marker per object and text at any size, the
+    hypothesis messages built anew each frame), the peer measured in the same run."""
     pipe = IntentPipeline(model, objects, IntentFilter, camera=scene.camera,
                           camera_frame=scene.frame, max_age=0, max_future=0)
-    markers = MarkerBuilder(scene.base_frame)
+    markers = MarkerBuilder(scene.base_frame, MarkerStyle(detail_max_objects=10 ** 9) if before else None)
     throttle = MarkerThrottle(marker_rate)
-    reuse = {}
+    reuse = None if before else {}
     parts = {"decode": [], "step": [], "posterior": [], "markers": [], "total": []}
     for k, (stamp, data) in enumerate(frames):
         t0 = time.perf_counter()
@@ -109,8 +113,8 @@ def main(argv=None):
           f"{'marker array':>13s} {'total':>13s}  load")
     for n in [int(x) for x in a.sizes.split(",")]:
         objects = table_objects(n, scene, rng)
-        for label, rate in (("every", 0.0), ("10 Hz", 10.0)):
-            parts = run(model, scene, objects, frames, rate)
+        for label, rate, before in (("before", 0.0, True), ("every", 0.0, False), ("10 Hz", 10.0, False)):
+            parts = run(model, scene, objects, frames, rate, before)
             cells = " ".join(f"{statistics.median(v):6.2f}/{pct(v, 99):6.2f}" for v in parts.values())
             print(f"{n:7d} {label:>10s} {cells}  {loadavg()}")
 

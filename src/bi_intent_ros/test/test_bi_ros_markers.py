@@ -109,3 +109,29 @@ def test_objects_without_a_posterior_are_grey_names_and_zero_sizes_get_a_default
 def test_an_empty_frame_id_is_refused():
     with pytest.raises(ValueError, match="frame_id"):
         MarkerBuilder("")
+
+
+def test_a_large_scene_is_drawn_as_one_cube_list_and_the_top_texts():
+    from bi_intent.dataset import SceneObject
+    from bi_intent.ros.markers import MarkerBuilder
+    objs = [SceneObject(f"o{i}", np.array([0.5, 0.001 * i, 0.0]), "both", np.array([0.1, 0.1, 0.2]))
+            for i in range(200)]
+    p = np.full(200, 0.5 / 199)
+    p[17] = 0.5
+    arr = MarkerBuilder("base_link").objects(objs, 0, p, "o17")
+    cubes = [m for m in arr if m.ns == "objects"]
+    assert len(cubes) == 1 and cubes[0].type == Marker.CUBE_LIST
+    assert len(cubes[0].points) == len(cubes[0].colors) == 200
+    assert cubes[0].colors[17].a > cubes[0].colors[0].a          # the predicted one is opaque
+    texts = [m.text for m in arr if m.ns == "probability"]
+    assert len(texts) == 5 and texts[0] == "o17 0.50"
+    assert arr[0].action == Marker.DELETEALL                       # a new object set clears first
+
+
+def test_marker_throttle_lets_one_array_through_per_period():
+    from bi_intent.ros.markers import MarkerThrottle
+    th = MarkerThrottle(10.0)
+    due = [th.due(1.0 + k / 30) for k in range(9)]
+    assert due == [True, False, False, True, False, False, True, False, False]
+    assert th.due(0.5)                                             # stamps went back: at once
+    assert all(MarkerThrottle(0).due(1.0) for _ in range(3))
