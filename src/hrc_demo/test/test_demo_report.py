@@ -137,3 +137,46 @@ def test_posterior_figure_one_time_axis_per_case_and_marks():
         assert not any(box.overlaps(ax.get_window_extent(rend)) for ax in fig.axes)
     finally:
         plt.close(fig)
+
+
+def two_cases_with_a_posterior_in_flight_at_the_switch():
+    """Case 1 ends; its last posterior (stamped 19.9) and the replan it causes arrive after case
+    2 began at 20.0 (the report of issue 17: an 11.6 s 'reaction' in case 2)."""
+    r = EpisodeRecord("paper", 0)
+    names = ["milk", "banana", "cereal"]
+    r.start_case("1_banana", "banana", names, 10.0)
+    r.posterior(19.8, names, [0.1, 0.8, 0.1], "banana", "banana")
+    r.end_case(19.95, True)
+    r.start_case("2_milk", "milk", names, 20.0)
+    r.posterior(19.9, names, [0.8, 0.1, 0.1], "milk", "banana")     # case 1's, late
+    r.status(31.5, True, 0.3, 0, [], [], [], 31.5, 31.5)
+    r.replan(31.5, 19.9, 31.5, 0.01, trigger="task")                 # caused by case 1's posterior
+    for t in (20.5, 20.6):
+        r.posterior(t, names, [0.4, 0.3, 0.3], "milk", "")         # case 2: no reach yet
+    r.end_case(40.0, True)
+    return r
+
+
+def test_a_case_takes_nothing_from_the_previous_case():
+    s = two_cases_with_a_posterior_in_flight_at_the_switch().summary()
+    c1, c2 = s["cases"]
+    assert c1["intent_accuracy_pct"] == 100.0 and c1["intent_frames"] == 1
+    assert c2["replans"] == 0 and c2["reaction_times_ms"] == []
+    assert c2["replans_caused_by_previous_case"] == 1
+    assert c2["posteriors_from_previous_case"] == 1
+    assert s["reaction_time_median_ms"] is None and s["replans"] == 0
+    assert s["replans_caused_by_previous_case"] == 1
+    assert s["intent_accuracy_pct"] == 100.0                          # case 1's frame only
+
+
+def test_a_case_without_intent_frames_has_null_accuracy_and_a_reason():
+    s = two_cases_with_a_posterior_in_flight_at_the_switch().summary()
+    c2 = s["cases"][1]
+    assert c2["intent_accuracy_pct"] is None and c2["intent_frames"] == 0
+    assert "ground truth" in c2["intent_accuracy_reason"]
+    r = EpisodeRecord("milk", 0)
+    r.start_case("2_milk", "milk", ["milk"], 0.0)
+    r.end_case(1.0, True)
+    s = r.summary()
+    assert s["intent_accuracy_pct"] is None and "no case" in s["intent_accuracy_reason"]
+    assert "no posterior" in s["cases"][0]["intent_accuracy_reason"]

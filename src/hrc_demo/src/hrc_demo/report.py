@@ -8,7 +8,13 @@ ROS episode node and tests feed it the same way. Definitions:
   capsules) went from 0 to > 0; contact_samples counts the status samples with contact.
 - min_clearance_m: smallest simulator clearance seen while the person was present.
 - intent_accuracy_pct: per posterior message, predicted target == the ground truth of that
-  frame, over frames whose ground truth is not empty.
+  frame, over frames whose ground truth is not empty; `null` with `intent_accuracy_reason`
+  when there is no such frame.
+- every figure of a case comes from that case alone: a posterior whose keypoints are stamped
+  before the case started, or a replan whose cause is, belongs to an earlier case (a message
+  still in flight at the switch) and is left out of the case's accuracy, replans and reaction
+  times; they are counted in `posteriors_from_previous_case` and
+  `replans_caused_by_previous_case`.
 - replans: the executive's new motions caused by the person: a new obstacle cut the motion in
   progress (the stamp of its keypoints message is the cause), or the task sequence dropped the
   subtask being executed (task adaptation: the cause is the keypoints stamp of the last
@@ -85,6 +91,8 @@ class CaseRecord:
     finished: bool = False
     snapshots: list = field(default_factory=list)
     events: list = field(default_factory=list)          # the executive's, compact strings
+    posteriors_before_start: int = 0                    # stamped before t_start: not this case's
+    replans_before_start: list = field(default_factory=list)  # (t, cause, traj) caused before t_start
 
 
 class EpisodeRecord:
@@ -110,6 +118,9 @@ class EpisodeRecord:
     def posterior(self, stamp, names, probs, predicted, truth):
         c = self.case
         if c is None:
+            return
+        if stamp < c.t_start:          # in flight when the case began: an earlier case's
+            c.posteriors_before_start += 1
             return
         if c.names and list(names) != c.names:
             c.names = list(names)      # object set changed: restart the series' columns
@@ -142,7 +153,10 @@ class EpisodeRecord:
     def replan(self, t, cause_stamp, traj_stamp, planning_time, trigger="obstacle", stages=None):
         """stages: {REACTION_STAGES name: ROS time} of what the recorder knows of the chain
         (the simulator's start is added from the statuses)."""
-        if self.case is not None:
+        if self.case is not None and cause_stamp is not None and cause_stamp < self.case.t_start:
+            self.case.replans_before_start.append((t, cause_stamp, traj_stamp))
+            self.case.planning_times.append(planning_time)
+        elif self.case is not None:
             self.case.replans.append((t, cause_stamp, traj_stamp))
             self.case.replan_triggers.append(trigger)
             self.case.replan_stages.append(dict(stages or {}))
@@ -208,7 +222,10 @@ class EpisodeRecord:
             "planning_time_median_ms": (1000 * float(np.median(c.planning_times))
                                         if c.planning_times else None),
             "intent_accuracy_pct": accuracy,
+            **({} if acc_frames else {"intent_accuracy_reason": no_intent_reason(c)}),
             "intent_frames": len(acc_frames),
+            "posteriors_from_previous_case": c.posteriors_before_start,
+            "replans_caused_by_previous_case": len(c.replans_before_start),
             "reaction_times_ms": [round(r, 2) for r in reactions],
             "reaction_times_prediction_change_ms": [round(r, 2) for r in reactions_change],
             "reaction_stages_ms": stages,
@@ -237,6 +254,9 @@ class EpisodeRecord:
             "planning_time_median_ms": 1000 * float(np.median(plans)) if plans else None,
             "intent_accuracy_pct": (100.0 * sum(p == t for p, t in frames) / len(frames)
                                     if frames else None),
+            **({} if frames else {"intent_accuracy_reason": "no case has a posterior frame with "
+                                                            "a ground truth"}),
+            "replans_caused_by_previous_case": sum(s["replans_caused_by_previous_case"] for s in cases),
             "reaction_time_median_ms": _pct(react, 50),
             "reaction_time_p99_ms": _pct(react, 99),
             "reaction_time_samples": len(react),
@@ -250,6 +270,14 @@ class EpisodeRecord:
             "notes": self.notes,
         }
         return out
+
+
+def no_intent_reason(c):
+    """Why a case has no accuracy to give."""
+    if not c.predicted:
+        return "no posterior of this case's keypoints was received"
+    return (f"none of the case's {len(c.predicted)} posteriors has a ground truth target (the "
+            f"person did not reach during the case)")
 
 
 def stage_breakdown(stage_lists):
