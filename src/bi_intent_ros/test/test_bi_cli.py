@@ -131,3 +131,16 @@ def test_learned_thresholds_go_into_the_model(data, tmp_path):
     m = load_model(out)
     assert m.feature_params["gamma_h"] == pytest.approx(fp["gamma_h"])
     assert m.feature_params["gamma_v"] == pytest.approx(fp["gamma_v"])
+
+
+def test_a_dataset_without_wrist_columns_warns_naming_the_keypoint_and_modalities(data, tmp_path, capsys):
+    from bi_intent.dataset import KEYPOINT_NAMES, coverage_warnings, write_dataset
+    ds = load_dataset(data)
+    assert coverage_warnings(ds) == []
+    no_wrist = write_dataset(tmp_path / "nw", ds.scene, ds.trajectories, splits=ds.splits,
+                             keypoints=[n for n in KEYPOINT_NAMES if n != "wrist"])
+    assert cli.main(["train", str(no_wrist), "--out", str(tmp_path / "m.yaml")]) == 0
+    err = capsys.readouterr().err
+    line = next(x for x in err.splitlines() if "warning" in x)
+    assert "wrist" in line and "hand velocity" in line and str(no_wrist) in line
+    assert "index_mcp" not in line.split("never observed")[0]     # only the missing keypoint

@@ -101,14 +101,22 @@ def _train_args(p):
     p.add_argument("--force", action="store_true", help="overwrite an existing model file")
 
 
+def _load_warned(path, command):
+    """load_dataset, and its coverage warnings on stderr (one line each, naming the dataset)."""
+    from .dataset import coverage_warnings, load_dataset
+    ds = load_dataset(path)
+    for w in coverage_warnings(ds):
+        print(f"bi-intent {command}: warning: {w}", file=sys.stderr)
+    return ds
+
+
 def _train_run(a):
-    from .dataset import load_dataset
     from .model_io import save_model
     from .models import parse_modalities
     from .pipeline import train
     _refuse_existing(a.out, a.force, "model file")
     say = Progress()
-    ds = load_dataset(a.data)
+    ds = _load_warned(a.data, "train")
     say(f"loaded {len(ds.trajectories)} trajectories, training {a.method} on {len(ds.splits['train'])}")
     fp = _thresholds(ds, a, say)
     try:
@@ -151,16 +159,15 @@ def _eval_args(p):
 
 
 def _eval_run(a):
-    from .dataset import load_dataset
     from .models import parse_modalities
     from .pipeline import evaluate
     _refuse_existing(a.json, a.force, "results file")
     if a.plots:
         _refuse_existing(a.plots, a.force, "plots directory")
     say = Progress(a.quiet)
-    ds = load_dataset(a.data)
+    ds = _load_warned(a.data, "evaluate")
     say(f"loaded {a.data}: {len(ds.trajectories)} trajectories")
-    train_ds = load_dataset(a.train_on) if a.train_on else None
+    train_ds = _load_warned(a.train_on, "evaluate") if a.train_on else None
     fp = _thresholds(train_ds or ds, a, say)
     try:
         methods = [m.strip() for m in a.methods.split(",") if m.strip()] if a.methods else None

@@ -20,6 +20,9 @@ FACE_POINTS = ("nose", "chin", "left_eye", "right_eye", "left_mouth", "right_mou
 HAND_POINTS = ("wrist", "index_mcp", "pinky_mcp")
 KEYPOINT_NAMES = FACE_POINTS + HAND_POINTS
 AFFORDANCES = ("flexion", "neutral", "both")
+# the keypoints each modality reads (features.py): where one is never observed, neither is it
+MODALITY_KEYPOINTS = {"head": FACE_POINTS, "hand orientation": HAND_POINTS,
+                      "hand velocity": ("wrist",)}
 CAMERA_KEYS = ("width", "height", "fx", "fy", "cx", "cy")
 DEFAULT_OBJECT_SIZE = (0.1, 0.1, 0.1)
 
@@ -351,6 +354,25 @@ def load_dataset(root):
     else:
         splits, people = default_splits(trajs), {}
     return Dataset(root=root, scene=scene, trajectories=trajs, splits=splits, people=people)
+
+
+def never_observed(ds):
+    """Keypoint names with no finite value in any trajectory of the dataset."""
+    return [n for n in KEYPOINT_NAMES
+            if not any(np.isfinite(tr.points[n]).all(axis=1).any() for tr in ds.trajectories.values())]
+
+
+def coverage_warnings(ds):
+    """One line per problem a dataset loads with but should not pass silently: keypoints that
+    no trajectory ever observes (their columns dropped or empty in every CSV), and the
+    modalities that are then unobserved at every frame."""
+    missing = never_observed(ds)
+    if not missing:
+        return []
+    blind = [m for m, pts in MODALITY_KEYPOINTS.items() if any(p in missing for p in pts)]
+    return [f"{ds.root}: keypoint(s) {', '.join(missing)} never observed in any of the "
+            f"{len(ds.trajectories)} trajectories (columns missing or empty in every CSV): "
+            f"{', '.join(blind)} unobserved at every frame, so what uses them scores by guessing"]
 
 
 def _parse_people(value, spath, trajs):
