@@ -97,3 +97,17 @@ def test_replanner_repairs_only_when_invalidated(planner):
     v = planner.build_scene(spheres).verify_path(traj, 0.01, (-np.inf,) * 3)
     assert v.person_distance >= planner.params.min_clearance
     assert rp.update(200.7) is None                         # the repair is now current and valid
+
+
+def test_bench_refuses_to_overwrite_without_force_and_names_unknown_scenarios(tmp_path, capsys):
+    out = tmp_path / "keep.json"
+    out.write_text("keep me")
+    with pytest.raises(SystemExit) as e:
+        bench.main([str(SCENARIOS), "--json", str(out), "--no-peer"])
+    assert e.value.code == 2 and out.read_text() == "keep me"
+    assert "--force" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        bench.main([str(SCENARIOS), "--only", "nosuch", "--no-peer"])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and len(err.strip().splitlines()) == 1
+    assert "nosuch" in err and "milk_to_cereal_person_banana" in err

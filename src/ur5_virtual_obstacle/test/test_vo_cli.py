@@ -42,3 +42,9 @@ def test_bin_script_runs():
                          timeout=60, check=True)
     res = json.loads(out.stdout)
     assert 1 <= len(res["spheres"]) == res["sphere_count"] <= MAX_SPHERES_DEFAULT
+
+
+def test_negative_numbers_in_exponent_form_are_values(capsys):
+    assert main(["--wrist", "-1e-1", "0", "0", "--target", "0.5", "-2E-1", "0", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(out["center"], [0.2, -0.1, 0.0], atol=1e-12)

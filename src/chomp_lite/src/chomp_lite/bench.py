@@ -21,6 +21,7 @@ again with the same dense FCL verification, and that check is what ``collision_f
 """
 
 import argparse
+from pathlib import Path
 import json
 import sys
 import time
@@ -306,7 +307,10 @@ def main(argv=None):
     ap.add_argument("--params", help="YAML of chomp parameters (e.g. config/chomp_planning.yaml)")
     ap.add_argument("--no-peer", action="store_true", help="skip the OMPL peer")
     ap.add_argument("--only", help="comma-separated scenario names")
+    ap.add_argument("--force", action="store_true", help="overwrite an existing --json file")
     args = ap.parse_args(argv)
+    if args.json and Path(args.json).exists() and not args.force:
+        ap.exit(2, f"chomp-bench: results file {args.json} already exists; pass --force to overwrite it\n")
     if args.repeats is None:
         args.repeats = 1 if args.random is not None else 5
     if args.repeats < 1:
@@ -323,7 +327,13 @@ def main(argv=None):
             print(f"chomp-bench: {exc}", file=sys.stderr)
             return 2
     if args.only:
-        keep = set(args.only.split(","))
+        keep = [k for k in args.only.split(",") if k]
+        unknown = [k for k in keep if k not in {s.name for s in scs}]
+        if args.random is not None:
+            ap.exit(2, "chomp-bench: --only picks scenarios of a file, not --random scenes\n")
+        if unknown or not keep:
+            ap.exit(2, f"chomp-bench: --only: unknown scenario(s) {', '.join(unknown) or '(none given)'}; "
+                       f"known: {', '.join(s.name for s in scs)}\n")
         scs = [s for s in scs if s.name in keep]
     params = ChompParameters()
     if args.params:

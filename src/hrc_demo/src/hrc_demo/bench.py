@@ -57,7 +57,10 @@ def main(argv=None):
                     help="intent model file from bi-intent train (default: the model demo.launch "
                          "deploys, models/switching_intention.yaml; the paper's network is "
                          "models/default.yaml)")
+    ap.add_argument("--force", action="store_true", help="overwrite an existing --json file")
     args = ap.parse_args(argv)
+    if pathlib.Path(args.json).exists() and not args.force:
+        ap.exit(2, f"hrc-bench: results file {args.json} already exists; pass --force to overwrite it\n")
     from bi_intent.dataset import load_dataset
     from bi_intent.model_io import load_model
     from hrc_sim.layout import demo_layout

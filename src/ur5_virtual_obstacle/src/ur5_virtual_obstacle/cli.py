@@ -58,8 +58,25 @@ def build(args):
     return out
 
 
+def negative_numbers_spelt_out(argv):
+    """argv with every negative number in exponent form (-1e-1) written positionally (-0.1):
+    argparse takes only plain negative numbers as values, the others as unknown options."""
+    out = []
+    for tok in argv:
+        if tok.startswith("-") and tok[1:2] in "0123456789." and tok[1:2]:
+            try:
+                value = float(tok)
+            except ValueError:
+                value = None
+            if value is not None and np.isfinite(value):
+                tok = np.format_float_positional(value, trim="-")
+        out.append(tok)
+    return out
+
+
 def main(argv=None):
-    args = _parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = _parser().parse_args(negative_numbers_spelt_out(argv))
     try:
         out = build(args)
     except ValueError as exc:
