@@ -144,3 +144,17 @@ def test_a_dataset_without_wrist_columns_warns_naming_the_keypoint_and_modalitie
     line = next(x for x in err.splitlines() if "warning" in x)
     assert "wrist" in line and "hand velocity" in line and str(no_wrist) in line
     assert "index_mcp" not in line.split("never observed")[0]     # only the missing keypoint
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["train", "{data}", "--out", "{tmp}/m.yaml", "--modalities", "head,tail"], ["--modalities", "tail"]),
+    (["train", "{data}", "--out", "{tmp}/m.yaml", "--method", "bogus"], ["bogus", "bayesian_intention"]),
+    (["evaluate", "{data}", "--json", "{tmp}/r.json", "--modalities", "head,tail", "--quiet"], ["tail"]),
+    (["generate", "{tmp}/g", "--set", "fps=nan"], ["fps", "nan"]),
+])
+def test_bad_arguments_are_one_line_errors(data, tmp_path, argv, words):
+    argv = [a.replace("{data}", str(data)).replace("{tmp}", str(tmp_path)) for a in argv]
+    with pytest.raises(SystemExit) as e:
+        cli.main(argv)
+    msg = str(e.value)
+    assert len(msg.splitlines()) == 1 and all(w in msg for w in words), msg
