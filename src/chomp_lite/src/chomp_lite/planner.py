@@ -20,7 +20,8 @@ from .chomp import Metric, initial_trajectory, optimize, warm_interior
 from .collision_world import RobotCollision, Scene
 from .failures import PlanFailure, in_collision, out_of_limits
 from .initializations import sampled_via_inits, via_inits
-from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, check_box, check_sphere
+from .sphere_budget import within_budget
+from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, check_box
 from .kinematics import Kinematics
 from .obstacle_cost import ObstacleCost
 from .parameters import ChompParameters
@@ -103,15 +104,11 @@ class Planner:
         """Scene of the static world (minus excluded names) plus person spheres and extra boxes.
 
         spheres: SphereObstacle or (center, radius); boxes: BoxObstacle or (center, size[, R]).
+        More than `max_obstacle_spheres` spheres are merged into enclosing ones.
         Raises ValueError naming the bad item."""
-        sph = []
-        for i, s in enumerate(spheres):
-            if isinstance(s, SphereObstacle):
-                c, r = check_sphere(s.center, s.radius, s.name)
-                sph.append(SphereObstacle(c, r, s.name, s.group))
-            else:
-                c, r = check_sphere(s[0], s[1], f"spheres[{i}]")
-                sph.append(SphereObstacle(c, r, f"spheres[{i}]", "person"))
+        # validated in bulk, merged conservatively above the budget (sphere_budget.py): the
+        # planner's time grows with the number of obstacles, its limit does not
+        sph = within_budget(spheres, self.params.max_obstacle_spheres)
         bx = []
         known = {b.name for b in self.static_boxes}
         for n in exclude_static:
