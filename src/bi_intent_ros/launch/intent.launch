@@ -2,7 +2,7 @@
   <!-- Bayesian Intention on a ROS graph: the scene's static camera->base transform, a dataset
        replay (or live keypoints on /person/keypoints), the intent node and rviz.
        roslaunch bi_intent_ros intent.launch [dataset:=DIR] [split:=test] [rate:=1] [rviz:=false]
-       roslaunch bi_intent_ros intent.launch record:=true bag:=/tmp/s.bag   (then bi-intent score-bag
+       roslaunch bi_intent_ros intent.launch record:=true bag:=$PWD/out/s.bag   (then bi-intent score-bag
        or export-bag) -->
   <arg name="dataset" default="$(find bi_intent_ros)/data/mrl1_default" doc="mrl-1 dataset folder (its scene.yaml gives the transform and objects)"/>
   <arg name="split" default="test" doc="split to replay: train, test or all"/>
@@ -15,7 +15,8 @@
   <arg name="rviz" default="true" doc="start rviz with rviz/intent.rviz"/>
   <arg name="headless" default="false" doc="true: no GUI at all (overrides rviz)"/>
   <arg name="record" default="false" doc="rosbag record the posterior, ground truth, keypoints, scene objects and /tf_static"/>
-  <arg name="bag" default="/tmp/bi_intent_session.bag" doc="bag file written when record is true"/>
+  <arg name="bag" default="$(find bi_bringup)/../out/bi_intent_session.bag" doc="bag file written when record is true (its folder is created; an existing bag is refused unless force)"/>
+  <arg name="force" default="false" doc="true: record over an existing bag"/>
   <arg name="config" default="$(find bi_intent_ros)/config/intent.yaml" doc="intent_node parameters"/>
 
   <param name="/use_sim_time" value="$(arg sim_time)"/>
@@ -47,8 +48,8 @@
     <param if="$(arg record)" name="start_delay" value="1.0"/>
   </node>
 
-  <node if="$(arg record)" pkg="rosbag" type="record" name="intent_recorder"
-        args="-O $(arg bag) /intent/posterior /intent/ground_truth /person/keypoints /replay/trajectory /scene/objects /tf_static"/>
+  <node if="$(arg record)" pkg="bi_intent_ros" type="session_recorder" name="intent_recorder" output="screen"
+        args="--force $(arg force) $(arg bag) /intent/posterior /intent/ground_truth /person/keypoints /replay/trajectory /scene/objects /tf_static"/>
 
   <node if="$(eval arg('rviz') and not arg('headless'))" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find bi_intent_ros)/../../rviz/intent.rviz"/>

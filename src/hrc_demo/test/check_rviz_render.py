@@ -9,6 +9,7 @@ import time
 import unittest
 
 import numpy as np
+import rospkg
 import rospy
 import rostest
 import tf2_ros
@@ -64,6 +65,9 @@ class RvizRender(unittest.TestCase):
             display = rospy.get_param("/headless_display", "")
             time.sleep(0.2)
         self.assertTrue(display, "headless_rviz never set /headless_display")
+        # rviz's output goes beside the nodes' logs, not into the system temp folder
+        logs = list(pathlib.Path(rospkg.get_log_dir()).glob(f"headless_rviz_{display[1:]}_*.log"))
+        self.assertTrue(logs, f"no headless_rviz_{display[1:]}_*.log in {rospkg.get_log_dir()}")
         shot = pathlib.Path(tempfile.mkdtemp()) / "render.png"
         found = None
         while time.monotonic() < deadline:

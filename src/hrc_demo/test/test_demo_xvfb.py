@@ -2,6 +2,7 @@
 import os
 import shutil
 import subprocess
+import tempfile
 import threading
 
 import pytest
@@ -101,3 +102,18 @@ def test_black_screen_is_saved_as_rgb(tmp_path):
         assert screenshot(x.display, tmp_path / "s.png")
     img = read_rgb(tmp_path / "s.png")
     assert img.shape == (48, 64, 3) and img.max() == 0
+
+
+@needs_xvfb
+def test_nothing_is_written_to_the_temp_folder(tmp_path, monkeypatch):
+    def refuse(*a, **k):
+        raise AssertionError("Xvfb wrote a temporary file")
+    for name in ("TemporaryFile", "NamedTemporaryFile", "mkstemp", "mkdtemp"):
+        monkeypatch.setattr(tempfile, name, refuse)
+    fake = tmp_path / "fake-xvfb"
+    fake.write_text("#!/bin/sh\necho 'no screen here' >&2\nexit 4\n")
+    fake.chmod(0o755)
+    with pytest.raises(XvfbError, match=r"exited with 4.*no screen here"):
+        Xvfb(executable=str(fake)).start()
+    with Xvfb("320x240") as x:
+        assert x.display.startswith(":")

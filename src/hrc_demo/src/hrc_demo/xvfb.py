@@ -10,8 +10,9 @@ No ROS here: the headless_rviz node, the figure scripts and the tests use the sa
 """
 import os
 import select
+import collections
 import subprocess
-import tempfile
+import threading
 import time
 
 
@@ -30,6 +31,7 @@ class Xvfb:
         self.proc = None
         self.display = None
         self._log = None
+        self._reader = None
 
     def command(self, fd):
         return [self.executable, "-displayfd", str(fd), "-screen", "0", f"{self.size}x{self.depth}",
@@ -38,15 +40,19 @@ class Xvfb:
     def start(self):
         """Start the server; returns its display (":N") once it accepts connections."""
         read_fd, write_fd = os.pipe()
-        self._log = tempfile.TemporaryFile()
+        # its last lines kept in memory for the error message: nothing written to disk
+        self._log = collections.deque(maxlen=20)
         try:
             self.proc = subprocess.Popen(self.command(write_fd), pass_fds=(write_fd,),
-                                         stdout=subprocess.DEVNULL, stderr=self._log)
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         except OSError as e:
             os.close(read_fd)
             os.close(write_fd)
             raise XvfbError(f"cannot run {self.executable!r}: {e} (Debian package xvfb)") from e
         os.close(write_fd)  # Xvfb holds the only write end: its exit ends the pipe
+        self._reader = threading.Thread(target=self._keep_output, args=(self.proc.stderr, self._log),
+                                        daemon=True)
+        self._reader.start()
         try:
             number = self._read_number(read_fd)
         finally:
@@ -80,14 +86,20 @@ class Xvfb:
             self.proc.wait(timeout=1)   # the pipe closes a moment before the exit is reaped
         except subprocess.TimeoutExpired:
             pass
-        tail = ""
-        if self._log is not None:
-            self._log.seek(0)
-            tail = self._log.read().decode(errors="replace").strip().splitlines()[-5:]
-            tail = " | ".join(tail)
+        if self._reader is not None:
+            self._reader.join(timeout=1)
+        tail = " | ".join(list(self._log or ())[-5:])
         if self.proc.poll() is None:
             return f"Xvfb gave no display number within {self.timeout:.0f} s; its output: {tail or '(none)'}"
         return f"Xvfb exited with {self.proc.returncode} before it was ready; its output: {tail or '(none)'}"
+
+    @staticmethod
+    def _keep_output(stream, lines):
+        for raw in iter(stream.readline, b""):
+            text = raw.decode(errors="replace").strip()
+            if text:
+                lines.append(text)
+        stream.close()
 
     def env(self, base=None):
         """An environment for a GL program on this display (software GL: no GPU under Xvfb)."""
@@ -107,9 +119,7 @@ class Xvfb:
             except subprocess.TimeoutExpired:
                 self.proc.kill()
                 self.proc.wait()
-        if self._log is not None:
-            self._log.close()
-            self._log = None
+        self._log = None
 
     def __enter__(self):
         self.start()
