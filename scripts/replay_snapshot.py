@@ -32,7 +32,10 @@ def main(argv=None):
     ap.add_argument("--rviz-start", type=float, default=8.0,
                     help="seconds rviz gets to load before a moment counts (default 8)")
     ap.add_argument("--timeout", type=float, default=120.0, help="give up after this many s (default 120)")
+    ap.add_argument("--force", action="store_true", help="overwrite an existing picture")
     a = ap.parse_args(argv)
+    if os.path.exists(a.out) and not a.force:
+        ap.exit(2, f"replay_snapshot: {a.out} already exists; pass --force to overwrite it\n")
     port = free_port()
     os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
     log = open(f"{a.out}.launch.log", "w")

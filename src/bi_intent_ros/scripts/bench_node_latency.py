@@ -217,8 +217,11 @@ def main(argv=None):
                     help="comma list of input rates (Hz) for the sustained-rate sweep")
     ap.add_argument("--step", type=float, default=4.0, help="s per sweep rate (default 4)")
     ap.add_argument("--json", default=None, help="write the figures here")
+    ap.add_argument("--force", action="store_true", help="overwrite an existing --json")
     ap.add_argument("--echo-node", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
+    if a.json and Path(a.json).exists() and not a.force:
+        ap.exit(2, f"bench_node_latency: results file {a.json} already exists; pass --force to overwrite it\n")
     if a.echo_node:
         return echo_node()
 

@@ -11,6 +11,7 @@ and each kept scenario gets a moving variant (the wrist advancing 2 cm toward th
 replan, 5 replans).
 """
 
+import os
 import sys
 
 import numpy as np
@@ -77,8 +78,14 @@ def build(planner):
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
+    force = "--force" in argv
+    argv = [a for a in argv if a != "--force"]
     if len(argv) != 1:
-        print("usage: python -m chomp_lite.make_scenarios OUT.yaml", file=sys.stderr)
+        print("usage: python -m chomp_lite.make_scenarios OUT.yaml [--force]", file=sys.stderr)
+        return 2
+    if os.path.exists(argv[0]) and not force:
+        print(f"make_scenarios: scenarios file {argv[0]} already exists; pass --force to overwrite it",
+              file=sys.stderr)
         return 2
     scs = build(Planner())
     header = ("# chomp-bench scenarios on the paper's tabletop (chomp_lite/tabletop.py), written by\n"
