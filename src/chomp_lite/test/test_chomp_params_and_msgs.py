@@ -45,6 +45,7 @@ def test_unknown_key_warns():
     ("portfolio_order", "random", "one of"),
     ("portfolio_best_of", 0, ">= 1"),
     ("max_obstacle_spheres", 0, ">= 1"),
+    ("max_extra_boxes", 0, ">= 1"),
 ])
 def test_bad_values_name_the_key(key, value, match):
     with pytest.raises(ValueError, match=match):

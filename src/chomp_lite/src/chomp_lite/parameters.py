@@ -53,7 +53,9 @@ class ChompParameters:
     portfolio_best_of: int = 1                # verified results to collect (within the time
                                               # limit) before the shortest is returned
     max_obstacle_spheres: int = 200           # more obstacle spheres are merged into enclosing
-                                              # ones (sphere_budget.py), so the time limit holds
+                                              # ones (obstacle_budget.py), so the time limit holds
+    max_extra_boxes: int = 50                 # the same for the boxes of a request (the static
+                                              # world's boxes are never merged)
 
     def validate(self):
         """Raise ValueError naming the first bad parameter."""
@@ -79,6 +81,7 @@ class ChompParameters:
         need(self.max_iterations >= 1, "max_iterations", "must be >= 1")
         need(self.portfolio_best_of >= 1, "portfolio_best_of", "must be >= 1")
         need(self.max_obstacle_spheres >= 1, "max_obstacle_spheres", "must be >= 1")
+        need(self.max_extra_boxes >= 1, "max_extra_boxes", "must be >= 1")
         need(self.portfolio_order in PORTFOLIO_ORDERS, "portfolio_order", f"must be one of {PORTFOLIO_ORDERS}")
         need(2 <= self.num_waypoints <= 500, "num_waypoints", "must be in [2, 500]")
         need(self.velocity_scaling <= 1.0, "velocity_scaling", "must be <= 1")

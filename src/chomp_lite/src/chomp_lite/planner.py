@@ -20,9 +20,9 @@ from .chomp import Metric, initial_trajectory, optimize, warm_interior
 from .collision_world import RobotCollision, Scene
 from .failures import PlanFailure, in_collision, out_of_limits
 from .initializations import sampled_via_inits, via_inits
-from .sphere_budget import within_budget
-from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, check_box
+from .geometry import BoxObstacle, ObstacleSet
 from .kinematics import Kinematics
+from .obstacle_budget import box_obstacles, boxes_within_budget, within_budget
 from .obstacle_cost import ObstacleCost
 from .parameters import ChompParameters
 from .timing import time_parameterize
@@ -104,9 +104,10 @@ class Planner:
         """Scene of the static world (minus excluded names) plus person spheres and extra boxes.
 
         spheres: SphereObstacle or (center, radius); boxes: BoxObstacle or (center, size[, R]).
-        More than `max_obstacle_spheres` spheres are merged into enclosing ones.
+        More than `max_obstacle_spheres` spheres or `max_extra_boxes` boxes are merged into
+        enclosing ones (obstacle_budget.py).
         Raises ValueError naming the bad item."""
-        # validated in bulk, merged conservatively above the budget (sphere_budget.py): the
+        # validated in bulk, merged conservatively above the budget (obstacle_budget.py): the
         # planner's time grows with the number of obstacles, its limit does not
         sph = within_budget(spheres, self.params.max_obstacle_spheres)
         bx = []
@@ -117,14 +118,9 @@ class Planner:
         for b in self.static_boxes:
             if b.name not in exclude_static:
                 bx.append(b)
-        for i, b in enumerate(boxes):
-            if isinstance(b, BoxObstacle):
-                c, s, R = check_box(b.center, b.size, b.rotation, b.name)
-                bx.append(BoxObstacle(c, s, R, b.name, b.group))
-            else:
-                R = b[2] if len(b) > 2 else np.eye(3)
-                c, s, R = check_box(b[0], b[1], R, f"boxes[{i}]")
-                bx.append(BoxObstacle(c, s, R, f"boxes[{i}]", "static"))
+        # the static world as it is; the boxes given, validated in bulk and merged above
+        # their budget
+        bx += boxes_within_budget(box_obstacles(boxes), self.params.max_extra_boxes)
         return Scene(self.robot, ObstacleSet(sph, bx))
 
     def requirements(self, *ends):

@@ -1,16 +1,16 @@
-"""The obstacle-sphere budget: whatever the number of spheres given, the planner works with at
-most `max_obstacle_spheres` that enclose them all, so a path clear of those is clear of the
-originals and the planning time limit no longer grows with the input."""
+"""The obstacle budget: whatever the number of spheres or boxes given, the planner works with at
+most `max_obstacle_spheres` / `max_extra_boxes` that enclose them all, so a path clear of those
+is clear of the originals and the planning time limit no longer grows with the input."""
 import os
 
 import numpy as np
 import pytest
 
-from chomp_lite.geometry import SphereObstacle
+from chomp_lite.geometry import BoxObstacle, SphereObstacle
 from chomp_lite.parameters import ChompParameters
 from chomp_lite.planner import Planner
 from chomp_lite.scenarios import load_scenarios
-from chomp_lite.sphere_budget import merge_spheres, within_budget
+from chomp_lite.obstacle_budget import boxes_within_budget, merge_spheres, within_budget
 
 SCENARIOS = os.path.join(os.path.dirname(__file__), "..", "config", "scenarios.yaml")
 
@@ -74,3 +74,48 @@ def test_ten_thousand_person_spheres_plan_within_the_budget_and_clear_the_origin
     assert len(unmerged.obstacles.items) > 10000
     v = unmerged.verify_path(r.trajectory, 0.005, (-np.inf,) * 3)
     assert v.person_distance >= planner.params.min_clearance
+
+
+def box_corners(b):
+    signs = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)])
+    return b.center + (signs * b.size) @ np.asarray(b.rotation).T
+
+
+def test_merged_boxes_enclose_every_corner_of_their_members():
+    rng = np.random.default_rng(2)
+    boxes = []
+    for i in range(500):
+        a = rng.uniform(0, np.pi)
+        R = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+        boxes.append(BoxObstacle(rng.uniform(-1, 1, 3), rng.uniform(0.01, 0.05, 3), R, f"boxes[{i}]"))
+    merged = boxes_within_budget(boxes, 20)
+    assert len(merged) <= 20
+    for b in boxes:      # every box inside one of the merged, axis-aligned ones
+        pts = box_corners(b)
+        assert any(np.all(np.abs(pts - m.center) <= m.size / 2 + 1e-12) for m in merged), b.name
+    assert boxes_within_budget(boxes[:20], 20) == boxes[:20]
+
+
+def test_two_thousand_request_boxes_are_merged_and_the_static_world_is_kept():
+    planner = Planner(ChompParameters(max_extra_boxes=50))
+    rng = np.random.default_rng(3)
+    boxes = [((rng.uniform(-1.5, -1.0), rng.uniform(-1, 1), rng.uniform(0, 1)), (0.02, 0.02, 0.02))
+             for _ in range(2000)]
+    scene = planner.build_scene((), boxes)
+    names = [o.name for o in scene.obstacles.items]
+    static = [b.name for b in planner.static_boxes]
+    assert all(n in names for n in static)
+    assert len(names) - len(static) <= 50
+
+
+def test_a_bad_box_among_thousands_is_named_like_check_box():
+    from chomp_lite.obstacle_budget import box_obstacles
+    good = [((0.1 * i, 0.0, 0.5), (0.02, 0.02, 0.02)) for i in range(3000)]
+    assert len(box_obstacles(good)) == 3000
+    for bad, match in (((0.0, np.nan, 0.5), (0.02, 0.02, 0.02)), r"boxes\[1234\]: center"), \
+                      (((0.0, 0.0, 0.5), (0.02, -1.0, 0.02)), r"boxes\[1234\]: size"), \
+                      (((0.0, 0.0, 0.5), (0.02, 0.02, 0.02), 2 * np.eye(3)), r"boxes\[1234\]: orientation"):
+        items = list(good)
+        items[1234] = bad
+        with pytest.raises(ValueError, match=match):
+            box_obstacles(items)
