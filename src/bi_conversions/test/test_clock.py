@@ -83,3 +83,13 @@ def test_safe_now_is_never_ahead_of_the_remote_clock_from_the_first_message(offs
         assert c.safe_now(t_local + d) >= remote_then - min(delays[:k + 1]) - 1e-9
     if offset < 0:
         assert not c.skewed                        # behind: not confirmed yet, still safe
+
+
+def test_typical_offset_is_the_median_one_far_stamp_does_not_move_it():
+    c = StampClock("s")
+    assert c.typical_offset() == 0.0
+    for k in range(9):
+        c.observe(10.0 + k + 2.0, 10.0 + k + 0.001)       # 2 s ahead, 1 ms delay
+    c.observe(4000.0, 19.0)                              # one stamp an hour ahead
+    assert abs(c.typical_offset() - 1.999) < 1e-9
+    assert c.offset > 3000                               # the minimum age is moved by it

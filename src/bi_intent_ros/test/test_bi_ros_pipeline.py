@@ -95,6 +95,25 @@ def test_a_stamp_an_hour_ahead_is_dropped_and_does_not_blind_the_node():
     assert pipe.last_stamp == pytest.approx(100.0 + 4 / 30)
 
 
+def test_a_source_clock_ahead_is_processed_while_one_far_stamp_still_is_not():
+    """A camera host 2 s ahead (every stamp; the node passes its clock's typical offset) is
+    processed; the same source's one stamp an hour ahead is still from the future."""
+    from bi_conversions.clock import StampClock
+    pipe = pipeline(max_age=1.0, max_future=0.5)
+    clock = StampClock("person/keypoints")
+    pts, T = base_frame(0)
+    reasons = []
+    for k in range(20):
+        now = 100.0 + 0.033 * k
+        stamp = 3700.0 if k == 10 else now + 2.0
+        clock.observe(stamp, now)
+        reasons.append(pipe.step(stamp, now, pts, T, source_ahead=clock.typical_offset()).reason)
+    assert reasons[10] == P.FUTURE
+    assert [r for k, r in enumerate(reasons) if k != 10] == [""] * 19
+    # without the offset the same stamps are all from the future: the old behaviour
+    assert pipeline(max_age=1.0, max_future=0.5).step(102.0, 100.0, pts, T).reason == P.FUTURE
+
+
 def test_a_stamp_inside_the_future_window_blinds_at_most_until_now_catches_up():
     pipe = pipeline(max_age=1.0, max_future=0.5)
     pts, T = base_frame(0)

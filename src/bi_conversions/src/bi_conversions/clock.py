@@ -69,6 +69,15 @@ class StampClock:
         return (f"clock offset: {self.source} stamps are back within {self.tolerance:g} s of "
                 f"this host's clock")
 
+    def typical_offset(self):
+        """Remote clock minus local clock by the median age over the window (0 before any
+        message): what one stamp far off does not move, unlike `offset` (the minimum)."""
+        if not self.ages:
+            return 0.0
+        ages = sorted(self.ages)
+        n = len(ages)
+        return -(ages[n // 2] if n % 2 else 0.5 * (ages[n // 2 - 1] + ages[n // 2]))
+
     def remote_now(self, now):
         """`now` (local, s) on the remote clock: for ages and expiries of the remote stamps."""
         return float(now) + self.offset if self.skewed else float(now)

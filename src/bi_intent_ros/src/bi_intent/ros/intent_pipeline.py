@@ -11,7 +11,10 @@ Semantics (documented in README_ROS.md):
   becomes the last stamp, so one bad stamp blinds the node for at most `max_future`; else one
   not newer than the last processed stamp is dropped ("out of order"). All are counted. When
   ROS time itself goes back (a sim clock restarted) so that the last stamp lies more than
-  `max_future` ahead of now, the last stamp is forgotten ("clock jumped back");
+  `max_future` ahead of now, the last stamp is forgotten ("clock jumped back"). "Ahead" is
+  counted from now plus `source_ahead`, the source's clock offset when it runs ahead (the
+  node's StampClock.typical_offset: the median over recent messages, so a camera host whose
+  clock is 2 s ahead is processed while one stamp an hour ahead is still dropped);
 - a new PersonKeypoints.person_id resets the filter first (reset_on_person_change) and starts
   a new stamp order (its stamps are not compared with the last person's), which is how a
   replay starts each trajectory from the prior exactly like `bi-intent evaluate`; `reset()`
@@ -96,21 +99,24 @@ class IntentPipeline:
         self.last_stamp = None
         self.counts["reset"] += 1
 
-    def gate(self, stamp, now, person_id=None):
+    def gate(self, stamp, now, person_id=None, source_ahead=0.0):
         """"" if a message stamped `stamp` (s) at ROS time `now` (s) may be processed, else the
         reason it is dropped (counted). `person_id` (when given) of a new person skips the order
-        check: the new person's stamps start their own order."""
+        check: the new person's stamps start their own order. `source_ahead` (s): how far the
+        source's clock typically runs ahead of ours (only > 0 counts), added to `now` for the
+        future window."""
         if not math.isfinite(stamp):
             self.counts[BAD_STAMP] += 1
             return BAD_STAMP
         if self.max_age > 0 and now - stamp > self.max_age:
             self.counts[TOO_OLD] += 1
             return TOO_OLD
-        if self.max_future > 0 and stamp - now > self.max_future:
+        ahead_ref = now + max(0.0, float(source_ahead))
+        if self.max_future > 0 and stamp - ahead_ref > self.max_future:
             self.counts[FUTURE] += 1
             return FUTURE
         if (self.max_future > 0 and self.last_stamp is not None
-                and self.last_stamp - now > self.max_future):
+                and self.last_stamp - ahead_ref > self.max_future):
             self.counts[CLOCK_BACK] += 1
             self.last_stamp = None
         if self.new_person(person_id):
@@ -130,14 +136,16 @@ class IntentPipeline:
         return (self.reset_on_person_change and person_id is not None
                 and self.person_id is not None and person_id != self.person_id)
 
-    def step(self, stamp, now, points_camera, base_T_camera, person_id="", frame_id=""):
+    def step(self, stamp, now, points_camera, base_T_camera, person_id="", frame_id="",
+             source_ahead=0.0):
         """One keypoints message: stamp/now in seconds, points in frame_id ({name: xyz or None}),
-        base_T_camera the 4x4 base <- frame_id, or None when it is not available yet."""
+        base_T_camera the 4x4 base <- frame_id, or None when it is not available yet;
+        source_ahead as in `gate`."""
         self.counts["received"] += 1
         if not self.objects:
             self.counts[NO_OBJECTS] += 1
             return StepResult(None, NO_OBJECTS)
-        reason = self.gate(stamp, now, person_id)
+        reason = self.gate(stamp, now, person_id, source_ahead)
         if reason:
             return StepResult(None, reason)
         if base_T_camera is None:
