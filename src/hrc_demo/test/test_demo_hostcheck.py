@@ -24,3 +24,12 @@ def test_unreachable_master_names_the_uri():
     err = check_master(uri, wait=0.3)
     assert f"ROS_MASTER_URI={uri}" in err and "cannot reach" in err
     assert "not an http" in check_master("localhost:11311", wait=0.1)
+
+
+def test_loopback_ros_ip_with_a_remote_master_is_named():
+    from hrc_demo.hostcheck import check_loopback
+    err = check_loopback("127.0.0.1", "http://10.0.0.2:11311")
+    assert "ROS_IP=127.0.0.1" in err and "http://10.0.0.2:11311" in err
+    assert check_loopback("127.0.0.1", "http://localhost:11311") == ""
+    assert check_loopback("127.0.0.1", "http://127.0.0.1:40000") == ""
+    assert check_loopback("10.0.0.1", "http://10.0.0.2:11311") == ""

@@ -29,6 +29,17 @@ def check_ros_ip(ros_ip, addresses):
     return ""
 
 
+def check_loopback(ros_ip, master_uri):
+    """"" unless this host's nodes would listen on loopback only (ROS_IP 127.x, the workspace's
+    default from launch/env-hooks/50.bi_loopback.sh) while the master is on another host."""
+    host = urllib.parse.urlparse(master_uri or "").hostname or ""
+    if ros_ip.startswith("127.") and host and host != "localhost" and not host.startswith("127."):
+        return (f"ROS_IP={ros_ip} (loopback, the workspace's default when ROS_IP is not set) but "
+                f"ROS_MASTER_URI={master_uri} is another host: export ROS_IP=<this host's address "
+                "on the robot network>")
+    return ""
+
+
 def check_master(uri, wait=10.0, caller="/ros_host_check"):
     """"" when the master at `uri` answers within `wait` s, else the error naming the URI."""
     parsed = urllib.parse.urlparse(uri or "")
@@ -61,7 +72,8 @@ def main(argv=None):
     ap.add_argument("--wait", type=float, default=10.0, help="s to wait for the master")
     ap.add_argument("--no-master", action="store_true", help="check ROS_IP only")
     a = ap.parse_args(argv)
-    errors = [check_ros_ip(os.environ.get("ROS_IP", ""), host_addresses())]
+    errors = [check_ros_ip(os.environ.get("ROS_IP", ""), host_addresses()),
+              check_loopback(os.environ.get("ROS_IP", ""), os.environ.get("ROS_MASTER_URI", ""))]
     if not a.no_master:
         errors.append(check_master(os.environ.get("ROS_MASTER_URI", ""), a.wait))
     errors = [e for e in errors if e]
