@@ -17,6 +17,7 @@ from trajectory_msgs.msg import JointTrajectory
 from bi_msgs.msg import SimStatus, TaskState
 
 DELAY = 0.3
+from executive_probe import publish_task, wait_for_executive
 
 
 class CommandDelayed(unittest.TestCase):
@@ -55,15 +56,10 @@ class CommandDelayed(unittest.TestCase):
             self.fail(f"timed out after {timeout} s waiting for {what} (events {self.events})")
 
     def publish(self, **kw):
-        task = TaskState(sequence=["milk"], pending=[], **kw)
-        task.header.stamp = rospy.Time.now()
-        self.pub_task.publish(task)
+        publish_task(self.pub_task, **kw)
 
     def test_a_delayed_command_topic_loses_nothing(self):
-        end = time.monotonic() + 30
-        while self.pub_task.get_num_connections() == 0 and time.monotonic() < end:
-            time.sleep(0.1)
-        self.assertGreater(self.pub_task.get_num_connections(), 0, "executive not on /task/state")
+        wait_for_executive(self, self.pub_task)
         self.publish(current="milk", finished=False, event="test: fetch the milk")
         self.wait(lambda: "grasped" in self.events, 90, "the milk grasped")
         self.publish(current="", done=["milk"], finished=True, event="test: sequence finished")

@@ -20,6 +20,7 @@ from bi_msgs.msg import TaskState
 
 TIMEOUT = 0.5      # the executive's ~joint_timeout in joint_states_stop.test
 MOVING = ("plan", "replan", "started")
+from executive_probe import publish_task, wait_for_executive
 
 
 class JointStatesStop(unittest.TestCase):
@@ -58,14 +59,8 @@ class JointStatesStop(unittest.TestCase):
         self.fail(f"no {kinds} event within {timeout} s (events: {seen})")
 
     def test_the_robot_holds_while_blind_and_carries_on(self):
-        end = time.monotonic() + 30
-        while self.pub_task.get_num_connections() == 0 and time.monotonic() < end:
-            time.sleep(0.1)
-        self.assertGreater(self.pub_task.get_num_connections(), 0, "executive not on /task/state")
-        task = TaskState(sequence=["milk"], pending=[], current="milk", finished=False,
-                         event="test: fetch the milk")
-        task.header.stamp = rospy.Time.now()
-        self.pub_task.publish(task)
+        wait_for_executive(self, self.pub_task)
+        publish_task(self.pub_task, current="milk", finished=False, event="test: fetch the milk")
         t_started, _ = self.wait_event(("started",), 0.0, 60)
 
         self.relay = False

@@ -16,6 +16,7 @@ from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
 
 from bi_msgs.msg import TaskState
+from executive_probe import publish_task, wait_for_executive
 
 
 class PlannerKilled(unittest.TestCase):
@@ -49,22 +50,14 @@ class PlannerKilled(unittest.TestCase):
                       f"(events {[e['kind'] for _, e in self.events]}, warnings {self.warnings[-3:]})")
 
     def test_a_planner_dying_mid_request_is_survived(self):
-        end = time.monotonic() + 30
-        while self.pub_task.get_num_connections() == 0 and time.monotonic() < end:
-            time.sleep(0.1)
-        self.assertGreater(self.pub_task.get_num_connections(), 0, "executive not on /task/state")
-        task = TaskState(sequence=["milk"], pending=[], current="milk", finished=False,
-                         event="test: fetch the milk")
-        task.header.stamp = rospy.Time.now()
-        self.pub_task.publish(task)
+        wait_for_executive(self, self.pub_task)
+        publish_task(self.pub_task, current="milk", finished=False, event="test: fetch the milk")
         # the legs about the object plan in-process (the request cannot leave it out) and so
         # does the reaction to a new task state; the way home, started by a tick once the milk
         # is released (the sequence finished while it was carried), calls the service
         self.wait(lambda: [e for t, e in self.events if e["kind"] == "grasped"], 90, "the milk grasped")
-        done = TaskState(sequence=["milk"], pending=[], done=["milk"], current="", finished=True,
-                         event="test: sequence finished")
-        done.header.stamp = rospy.Time.now()
-        self.pub_task.publish(done)
+        publish_task(self.pub_task, done=["milk"], current="", finished=True,
+                     event="test: sequence finished")
         self.wait(lambda: rospy.get_param("/dying_planner/requested", False), 30,
                   "a request to the dying planner")
         t_kill = time.monotonic()
