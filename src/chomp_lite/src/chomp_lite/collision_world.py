@@ -65,6 +65,19 @@ def _capsule(kind, params):
     return np.zeros(3), np.zeros(3), params[0]
 
 
+def primitive_capsules(kin, prims=None):
+    """The arm's collision primitives as capsules that contain them, in their bodies' frames:
+    (body (P,), end a (P, 3), end b (P, 3), radius (P,), link names [P]). World positions of
+    the ends at q: ``kin.points(kin.body_transforms(q), body, a)``."""
+    prims = robot_primitives(kin) if prims is None else prims
+    T = np.array([p[4] for p in prims])
+    caps = [_capsule(p[2], p[3]) for p in prims]
+    a = np.array([Ti[:3, :3] @ c[0] + Ti[:3, 3] for Ti, c in zip(T, caps)])
+    b = np.array([Ti[:3, :3] @ c[1] + Ti[:3, 3] for Ti, c in zip(T, caps)])
+    return (np.array([p[1] for p in prims]), a, b, np.array([c[2] for c in caps]),
+            [p[0] for p in prims])
+
+
 def _padded(groups):
     """Ragged index lists -> (G, kmax) index array padded with the first index, and a mask."""
     kmax = max(len(g) for g in groups)
@@ -104,10 +117,8 @@ class RobotCollision:
         self.prim_obj = [fcl.CollisionObject(_fcl_geometry(p[2], p[3]), fcl.Transform()) for p in prims]
         self.spheres = sp = build_body_spheres(kin, sphere_spacing)
         self.prim_center = self.prim_T[:, :3, 3]
-        caps = [_capsule(p[2], p[3]) for p in prims]     # capsules in the body frames
-        self.cap_a = np.array([T[:3, :3] @ c[0] + T[:3, 3] for T, c in zip(self.prim_T, caps)])
-        self.cap_b = np.array([T[:3, :3] @ c[1] + T[:3, 3] for T, c in zip(self.prim_T, caps)])
-        self.cap_r = np.array([c[2] for c in caps])
+        # capsules in the body frames
+        _, self.cap_a, self.cap_b, self.cap_r, _ = primitive_capsules(kin, prims)
         groups = [np.nonzero(sp.prim == i)[0] for i in range(P)]
         self.prim_sph, self.prim_sph_mask = _padded(groups)
         self.prim_rho = np.array([(np.linalg.norm(sp.local[g] - self.prim_center[i], axis=1)

@@ -7,7 +7,7 @@
   not collide with the graspable objects (finger contacts are not simulated, the constraint is
   the grasp). A release removes the constraint and the object falls; it counts as delivered when
   it rests at the drop location (in the bowl or set down beside it, see in_bowl).
-- The person is a set of kinematic capsules (hrc_sim.person) that never push anything (their
+- The person is a set of kinematic capsules (bi_person.body) that never push anything (their
   collision mask is empty); robot-person contact and clearance are measured with pybullet's own
   getClosestPoints between the robot (and the object in its gripper) and every capsule: a
   contact is a pair of closest points at distance <= 0. When the person's hand arrives at an
@@ -25,7 +25,7 @@ from bi_geometry import quaternion_xyzw_z_onto
 from bi_robot.joints import UR5_JOINT_NAMES as ARM_JOINTS
 from bi_robot.trajectory import TrajectoryFollower
 
-from hrc_sim.person import PersonModel
+from bi_person.body import PersonModel
 
 FINGER_JOINTS = ("gripper_left_finger_joint", "gripper_right_finger_joint")
 FINGER_OPEN = 0.055

@@ -1,7 +1,7 @@
-"""hrc_sim's pure parts: the person's body model (the trajectory follower is bi_robot's)."""
+"""The person's body model: capsules from the keypoints."""
 import numpy as np
 
-from hrc_sim.person import FOREARM, UPPER_ARM, PersonModel, elbow_position
+from bi_person.body import FOREARM, UPPER_ARM, PersonModel, elbow_position
 
 
 def test_elbow_keeps_the_segment_lengths_and_bends_down():

@@ -1,0 +1,1 @@
+"""The person side: the body capsules built from the keypoints (bi_person.body)."""

@@ -1,0 +1,188 @@
+"""The speed and separation monitor's cycle: keypoints and joint state in, speed scale out.
+
+    mon = SsmMonitor(SsmParams())
+    mon.observe(stamp, points)          # each keypoints frame (base frame, name -> xyz/None/NaN)
+    out = mon.step(t, q, dq)            # each cycle: out.scale in [0, 1], out.stop, out.reason
+
+What means stop (scale 0, a protective stop held until it is clear again):
+
+- S <= S_p + (v_h + v_r) dt: the gap could close below S_p before the next cycle (dt: the time
+  since the previous cycle); at S_p + slow_zone and beyond the scale is 1, in between linear;
+- NaN or infinite joint positions or velocities, NaN in the person's capsules;
+- the person lost (no keypoint of the face or wrist for `stale_after` s: stale keypoints, a
+  missing transform upstream, a detector that stopped) while last seen within `reach_radius`
+  of the arm's base; after `lost_hold` s unseen the person is taken to have left.
+
+A NaN keypoint in a frame is an unobserved keypoint: the body keeps its last value
+(bi_person.body) and the age of the oldest keypoint in use lengthens the person's term
+S_h = v_h (T_r + T_s + age), so old data costs distance instead of being trusted.
+
+Resume: S - S_p(at rest) >= resume_margin without interruption for hold_time.
+"""
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+from bi_person.body import FACE, PersonModel
+
+from bi_safety.params import SsmParams
+from bi_safety.separation import ArmModel, SafetyInputError, protective_distance, speed_scale
+
+MOVING_JOINT_SPEED = 0.01     # rad/s: below this on every joint the arm is at rest
+
+
+@dataclass
+class MonitorOutput:
+    t: float
+    scale: float                 # 0..1, the speed scale to apply
+    stop: bool                   # a protective stop is in force
+    state: str                   # "clear" | "reduced" | "stop"
+    reason: str                  # why (empty when clear)
+    S: float = float("inf")      # separation distance, m
+    S_p: float = float("nan")    # protective separation distance at the current speeds, m
+    margin: float = float("inf")  # S - S_p, m
+    moving: bool = False         # the arm moved this cycle (the margin is checked while it does)
+    terms: dict = field(default_factory=dict)
+    arm_link: str = ""
+    person_part: str = ""
+    arm_point: tuple = None
+    person_point: tuple = None
+
+
+class SsmMonitor:
+    def __init__(self, params=None, arm=None, hand="right", facing=(-1.0, 0.0, 0.0)):
+        self.p = params or SsmParams()
+        self.arm = arm or ArmModel()
+        self.body = PersonModel(hand, facing)
+        self.reset()
+
+    def reset(self):
+        self.body.reset()
+        self._seen = {}                  # keypoint -> stamp last observed
+        self._caps = None
+        self._history = deque()          # (stamp, capsule end points (2K, 3))
+        self._tracked_speed = 0.0
+        self._last_seen_in_reach = False
+        self._last_seen = None
+        self._stopped = False
+        self._clear_since = None
+        self._last_t = None
+        self.stops = 0
+
+    # ------------------------------------------------------------------ inputs
+    def observe(self, stamp, points):
+        """A keypoints frame measured at `stamp` (s), base frame; NaN/None: not observed."""
+        stamp = float(stamp)
+        valid = {}
+        for name, p in (points or {}).items():
+            if p is None:
+                continue
+            p = np.asarray(p, float)
+            if p.shape == (3,) and np.all(np.isfinite(p)):
+                valid[name] = p
+                self._seen[name] = max(stamp, self._seen.get(name, -np.inf))
+        if not valid:
+            return
+        caps = self.body.update(valid)
+        if caps is None:
+            return
+        self._caps = caps
+        ends = np.array([x for c in caps for x in (c.a, c.b)])
+        self._history.append((stamp, ends))
+        while len(self._history) > 2 and self._history[1][0] <= stamp - self.p.tracked_speed_window:
+            self._history.popleft()
+        s0, e0 = self._history[0]
+        if stamp - s0 > 1e-6 and e0.shape == ends.shape:
+            self._tracked_speed = float(np.max(np.linalg.norm(ends - e0, axis=1)) / (stamp - s0))
+        self._last_seen = stamp
+        self._last_seen_in_reach = self._within_reach(caps)
+
+    def _within_reach(self, caps):
+        return min(float(min(np.linalg.norm(c.a), np.linalg.norm(c.b))) - c.radius
+                   for c in caps) <= self.p.reach_radius
+
+    def _age(self, t):
+        """Age (s) of the oldest keypoint the body is built from (the newest face point, the
+        wrist), or inf when one of them was never seen."""
+        face = max((self._seen[n] for n in FACE if n in self._seen), default=-np.inf)
+        wrist = self._seen.get("wrist", -np.inf)
+        return t - min(face, wrist)
+
+    def person_speed(self):
+        v = self.p.human_speed
+        if self.p.use_tracked_speed:
+            v = max(v, self._tracked_speed)
+        return v
+
+    # ------------------------------------------------------------------ cycle
+    def step(self, t, q, dq):
+        t = float(t)
+        dt = 0.0 if self._last_t is None else max(0.0, t - self._last_t)
+        self._last_t = t
+        try:
+            q = np.asarray(q, float)
+            dq = np.asarray(dq, float)
+            moving = bool(np.all(np.isfinite(dq)) and np.max(np.abs(dq)) > MOVING_JOINT_SPEED)
+            age = self._age(t)
+            if self._caps is None or age > self.p.stale_after:
+                # no usable person: stop when they were last seen within reach, not long ago
+                self.arm.capsules(q)               # still validates the joint state
+                protective_distance(0.0, 0.0, dq, self.p)
+                unseen = np.inf if self._last_seen is None else t - self._last_seen
+                if self._last_seen_in_reach and unseen <= self.p.lost_hold + self.p.stale_after:
+                    return self._stop(t, moving, f"person lost {unseen:.2f} s ago, last seen "
+                                      f"within {self.p.reach_radius:g} m of the arm")
+                return self._clear(t, MonitorOutput(t, 1.0, False, "clear", "", moving=moving))
+            sep = self.arm.separation(q, dq, self._caps)
+            v_h = self.person_speed()
+            terms = protective_distance(v_h, sep.robot_speed, dq, self.p, age=max(age, 0.0))
+        except SafetyInputError as exc:
+            return self._stop(t, False, f"bad input: {exc}")
+        S_p = terms.S_p
+        margin = sep.distance - S_p
+        out = MonitorOutput(t, 0.0, False, "", "", S=sep.distance, S_p=S_p, margin=margin,
+                            moving=moving, terms=terms.as_dict(), arm_link=sep.arm_link,
+                            person_part=sep.person_part,
+                            arm_point=tuple(sep.arm_point), person_point=tuple(sep.person_point))
+        closing = (v_h + sep.robot_speed) * dt
+        if margin <= closing:
+            return self._stop(t, moving, f"S - S_p = {margin:.3f} m <= {closing:.3f} m "
+                              f"({sep.arm_link} / {sep.person_part})", out)
+        if self._stopped:
+            rest = protective_distance(v_h, 0.0, np.zeros(6), self.p, age=max(age, 0.0)).S_p
+            if sep.distance - rest < self.p.resume_margin:
+                self._clear_since = None
+                return self._stop(t, moving, f"holding: S - S_p(at rest) = "
+                                  f"{sep.distance - rest:.3f} m < {self.p.resume_margin:g} m", out,
+                                  new=False)
+            if self._clear_since is None:
+                self._clear_since = t
+            if t - self._clear_since < self.p.hold_time:
+                return self._stop(t, moving, f"holding: clear for {t - self._clear_since:.2f} s "
+                                  f"of {self.p.hold_time:g} s", out, new=False)
+            self._stopped = False
+        out.scale = speed_scale(sep.distance, S_p, self.p.slow_zone)
+        out.state = "clear" if out.scale >= 1.0 else "reduced"
+        out.reason = "" if out.scale >= 1.0 else f"S - S_p = {margin:.3f} m within the slow zone"
+        return out
+
+    def _stop(self, t, moving, reason, out=None, new=True):
+        if not self._stopped and new:
+            self.stops += 1
+        if new or not self._stopped:
+            self._clear_since = None
+        self._stopped = True
+        out = out or MonitorOutput(t, 0.0, True, "stop", reason, moving=moving)
+        out.scale, out.stop, out.state, out.reason = 0.0, True, "stop", reason
+        return out
+
+    def _clear(self, t, out):
+        """No person to keep away from: a held stop still needs its hold time."""
+        if self._stopped:
+            if self._clear_since is None:
+                self._clear_since = t
+            if t - self._clear_since < self.p.hold_time:
+                return self._stop(t, out.moving, f"holding: clear for {t - self._clear_since:.2f} s "
+                                  f"of {self.p.hold_time:g} s", out, new=False)
+            self._stopped = False
+        return out
