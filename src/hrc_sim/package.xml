@@ -19,6 +19,7 @@
   <exec_depend>bi_geometry</exec_depend>
   <exec_depend>bi_robot</exec_depend>
   <exec_depend>bi_person</exec_depend>  <!-- simulator.py: the person's capsules -->
+  <exec_depend>bi_safety</exec_depend>  <!-- speed_scaling.py: the UR5 decelerations the monitor assumes -->
   <exec_depend>bi_tabletop</exec_depend>  <!-- layout.py: the tabletop layout -->
   <exec_depend>chomp_lite</exec_depend>  <!-- layout.py: HOME_Q (chomp_lite.tabletop) -->
   <exec_depend>robot_state_publisher</exec_depend>

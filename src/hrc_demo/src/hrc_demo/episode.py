@@ -83,11 +83,11 @@ class SimRobot:
         self.sim.hold()
 
     def motion_done(self):
-        return self.sim.follower.done(self.sim.time) and \
+        return self.sim.trajectory_done() and \
             float(np.abs(self.sim.joint_velocities()).max()) < 0.05
 
     def elapsed(self):
-        return self.sim.time - self.sim.follower._t0 if self.sim.follower.active else 0.0
+        return self.sim.trajectory_elapsed()
 
     def grasp(self, name):
         return self.sim.grasp(name)

@@ -26,6 +26,7 @@ from bi_robot.joints import UR5_JOINT_NAMES as ARM_JOINTS
 from bi_robot.trajectory import TrajectoryFollower
 
 from bi_person.body import PersonModel
+from hrc_sim.speed_scaling import SpeedScaling
 
 FINGER_JOINTS = ("gripper_left_finger_joint", "gripper_right_finger_joint")
 FINGER_OPEN = 0.055
@@ -120,6 +121,7 @@ class Simulator:
         self._link_names = {i: n for n, i in self._link_index.items()}
         self._link_names[-1] = "base_link"
         self.follower = TrajectoryFollower(len(ARM_JOINTS))
+        self.speed = SpeedScaling()      # the monitor's speed scale (hrc_sim.speed_scaling)
         self._build_static()
         self._build_objects()
         self._build_person(person_hand)
@@ -220,6 +222,7 @@ class Simulator:
         self.follower.hold(q)
         self._finger_target = FINGER_OPEN
         self.time = 0.0
+        self.speed.reset()
 
     def joint_positions(self, include_fingers=False):
         idx = self._all if include_fingers else self._arm
@@ -248,7 +251,16 @@ class Simulator:
     # ------------------------------------------------------------------ commands
     def follow(self, path):
         """Start following a JointPath now (replaces the current trajectory)."""
-        self.follower.start(path, self.time, self.joint_positions(), self.joint_velocities())
+        k = self.speed.scale     # the follower's clock is the (speed-scaled) trajectory time
+        dq = self.joint_velocities() / k if k > 0.05 else np.zeros(6)
+        self.follower.start(path, self.speed.clock, self.joint_positions(), dq)
+
+    def trajectory_done(self):
+        return self.follower.done(self.speed.clock)
+
+    def trajectory_elapsed(self):
+        """Trajectory time since the current path started (s; 0 when none)."""
+        return self.speed.clock - self.follower._t0 if self.follower.active else 0.0
 
     def hold(self):
         self.follower.hold(self.joint_positions())
@@ -373,9 +385,11 @@ class Simulator:
     def step(self, n=1):
         c = self.cid
         for _ in range(n):
-            q_des, dq_des = self.follower.setpoint(self.time)
+            q_des, dq_des = self.follower.setpoint(self.speed.clock)
             if q_des is None:
                 q_des, dq_des = self.joint_positions(), np.zeros(6)
+            k = self.speed.advance(self.dt, dq_des)
+            dq_des = dq_des * k
             targets = list(q_des) + [self._finger_target] * 2
             vels = list(dq_des) + [0.0, 0.0]
             pb.setJointMotorControlArray(self.robot, self._all, pb.POSITION_CONTROL,
