@@ -135,3 +135,44 @@ def test_tracked_speed_above_the_default_is_used(arm):
         t = k / 30
         slow.observe(t, person(2.5 - 0.5 * t))
     assert slow.person_speed() == 1.6             # the ISO 13855 default is the floor
+
+
+def test_a_person_appearing_inside_s_p_is_a_first_sight_stop(arm):
+    from bi_safety.record import SsmRecord
+    m, rec = SsmMonitor(SsmParams(), arm), SsmRecord()
+    m.observe(0.0, person(2.0))
+    rec.add(m.step(0.0, Q, DQ), 1 / 30)
+    assert rec.summary()["ssm_min_margin_m"] > 0        # seen far away while the arm turned
+    m.reset()                                            # a new person, already close
+    m.observe(1.0, person(1.0))
+    out = m.step(1.0, Q, DQ)
+    assert out.first_sight and out.stop and out.margin < 0
+    rec.add(out, 1 / 30)
+    m.observe(1.03, person(1.0))
+    out2 = m.step(1.03, Q, DQ)
+    assert not out2.first_sight and out2.stop
+    rec.add(out2, 1 / 30)
+    s = rec.summary()
+    assert s["first_sight_stops"] == 1 and s["first_sight_margin_m"] == pytest.approx(
+        min(out.margin, out2.margin))
+    assert s["ssm_min_margin_m"] > 0                     # the transient is not in the check
+    assert s["protective_stops"] == 1
+    assert s["reduced_speed_time_s"] == pytest.approx(2 / 30)
+    assert s["stopped_time_s"] == pytest.approx(2 / 30)
+
+
+def test_record_counts_moving_margins_and_rest_separately(arm):
+    from bi_safety.monitor import MonitorOutput
+    from bi_safety.record import SsmRecord
+    rec = SsmRecord()
+    rec.add(MonitorOutput(0.0, 1.0, False, "clear", "", S=1.0, S_p=0.4, margin=0.6, moving=True), 0.1)
+    rec.add(MonitorOutput(0.1, 0.5, False, "reduced", "", S=0.6, S_p=0.45, margin=0.15, moving=True), 0.1)
+    rec.add(MonitorOutput(0.2, 0.0, True, "stop", "", S=0.4, S_p=0.42, margin=-0.02, moving=True), 0.1)
+    rec.add(MonitorOutput(0.3, 0.0, True, "stop", "", S=0.1, S_p=0.3, margin=-0.2, moving=False), 0.1)
+    rec.add(MonitorOutput(0.4, 1.0, False, "clear", "", moving=True), 0.1)
+    s = rec.summary()
+    assert s["ssm_min_margin_m"] == pytest.approx(-0.02)    # a violation while moving shows
+    assert s["min_separation_at_rest_m"] == pytest.approx(0.1)
+    assert s["protective_stops"] == 1
+    assert s["reduced_speed_time_s"] == pytest.approx(0.3)
+    assert s["stopped_time_s"] == pytest.approx(0.2)

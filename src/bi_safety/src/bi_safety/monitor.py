@@ -42,6 +42,7 @@ class MonitorOutput:
     S_p: float = float("nan")    # protective separation distance at the current speeds, m
     margin: float = float("inf")  # S - S_p, m
     moving: bool = False         # the arm moved this cycle (the margin is checked while it does)
+    first_sight: bool = False    # the first cycle with this person after none was tracked
     terms: dict = field(default_factory=dict)
     arm_link: str = ""
     person_part: str = ""
@@ -67,12 +68,14 @@ class SsmMonitor:
         self._stopped = False
         self._clear_since = None
         self._last_t = None
+        self._fresh = False              # a person appeared since the last cycle
         self.stops = 0
 
     # ------------------------------------------------------------------ inputs
     def observe(self, stamp, points):
         """A keypoints frame measured at `stamp` (s), base frame; NaN/None: not observed."""
         stamp = float(stamp)
+        was_tracked = self._caps is not None and self._age(stamp) <= self.p.stale_after
         valid = {}
         for name, p in (points or {}).items():
             if p is None:
@@ -86,6 +89,7 @@ class SsmMonitor:
         caps = self.body.update(valid)
         if caps is None:
             return
+        self._fresh = self._fresh or not was_tracked
         self._caps = caps
         ends = np.array([x for c in caps for x in (c.a, c.b)])
         self._history.append((stamp, ends))
@@ -141,9 +145,11 @@ class SsmMonitor:
         S_p = terms.S_p
         margin = sep.distance - S_p
         out = MonitorOutput(t, 0.0, False, "", "", S=sep.distance, S_p=S_p, margin=margin,
-                            moving=moving, terms=terms.as_dict(), arm_link=sep.arm_link,
+                            moving=moving, first_sight=self._fresh, terms=terms.as_dict(),
+                            arm_link=sep.arm_link,
                             person_part=sep.person_part,
                             arm_point=tuple(sep.arm_point), person_point=tuple(sep.person_point))
+        self._fresh = False
         closing = (v_h + sep.robot_speed) * dt
         if margin <= closing:
             return self._stop(t, moving, f"S - S_p = {margin:.3f} m <= {closing:.3f} m "

@@ -1,7 +1,7 @@
 """hrc-bench: N randomised episodes, each run with the policies bi, reactive and oblivious (and
 bi_hand, bi plus the reactive hand sphere, an extra row).
 
-    ./bin/hrc-bench --episodes 30 --seed 0 --json out/bench/hrc_bench.json
+    ./bin/hrc-bench --episodes 30 --seed 0 --json out/bench/hrc_bench.json [--ssm on]
 
 In-process, not through ROS: the same libraries the demo's nodes use (bi_intent's filter,
 ur5_virtual_obstacle's obstacle policy and task sequence, chomp_lite's planner, hrc_sim's
@@ -43,7 +43,28 @@ def summarise(results):
         "plan_failures": int(sum(r.plan_failures for r in results)),
         "planning_time_median_ms": (1000 * float(np.median([p for r in results for p in r.planning_times]))
                                     if any(r.planning_times for r in results) else None),
+        "collisions_arm_moving": int(sum(r.collisions_arm_moving for r in results)),
+        **ssm_summary([r.ssm for r in results if r.ssm is not None]),
     }
+
+
+def ssm_summary(records):
+    """The monitor's figures over episodes (bi_safety.record summaries); {} without a monitor."""
+    if not records:
+        return {}
+    margins = [s["ssm_min_margin_m"] for s in records if s["ssm_min_margin_m"] is not None]
+    rest = [s["min_separation_at_rest_m"] for s in records
+            if s["min_separation_at_rest_m"] is not None]
+    return {"ssm_min_margin_m": float(min(margins)) if margins else None,
+            "min_separation_at_rest_m": float(min(rest)) if rest else None,
+            "protective_stops": int(sum(s["protective_stops"] for s in records)),
+            "reduced_speed_time_s": float(sum(s["reduced_speed_time_s"] for s in records)),
+            "reduced_speed_time_median_s": float(np.median([s["reduced_speed_time_s"]
+                                                           for s in records])),
+            "stopped_time_s": float(sum(s["stopped_time_s"] for s in records)),
+            "first_sight_stops": int(sum(s["first_sight_stops"] for s in records)),
+            "first_sight_margin_m": min((s["first_sight_margin_m"] for s in records
+                                         if s["first_sight_margin_m"] is not None), default=None)}
 
 
 def main(argv=None):
@@ -57,6 +78,9 @@ def main(argv=None):
                     help="intent model file from bi-intent train (default: the model demo.launch "
                          "deploys, models/switching_intention.yaml; the paper's network is "
                          "models/default.yaml)")
+    ap.add_argument("--ssm", choices=("on", "off"), default="off",
+                    help="run the speed and separation monitor (bi_safety) every frame and "
+                         "apply its speed scale to the simulated arm (default off)")
     args = ap.parse_args(argv)
     from bi_intent.dataset import load_dataset
     from bi_intent.model_io import load_model
@@ -83,18 +107,22 @@ def main(argv=None):
     planner = LibraryPlanner(time_limit=1.5)
     poses = task_poses()
     results = {p: [] for p in policies}
+    ssm = None
+    if args.ssm == "on":
+        from bi_safety.monitor import SsmMonitor
+        ssm = SsmMonitor()
     t0 = time.time()
     for i, person in enumerate(draws):
         for p in policies:
             planner.planner.reseed([args.seed, i])   # the same episode, whatever ran before it
-            r = run_episode(p, person, ds, model, sim, planner, poses)
+            r = run_episode(p, person, ds, model, sim, planner, poses, ssm=ssm)
             results[p].append(r)
         print(f"episode {i + 1}/{len(draws)} {person.trajectory} start {person.start:.1f} s: " +
               ", ".join(f"{p} coll {results[p][-1].collisions} clr {results[p][-1].min_clearance:.3f} "
                         f"red {results[p][-1].redundant_actions}" for p in policies), flush=True)
     table = {p: summarise(results[p]) for p in policies}
     out = {"episodes": args.episodes, "seed": args.seed, "wall_time_s": time.time() - t0,
-           "model": str(model_path),
+           "model": str(model_path), "ssm": args.ssm,
            "mode": "in-process (no ROS), simulator faster than real time", "policies": table,
            "episodes_detail": [{"trajectory": d.trajectory, "target": d.target, "start": d.start,
                                 **{p: {"collisions": results[p][k].collisions,
@@ -102,7 +130,8 @@ def main(argv=None):
                                        "redundant": results[p][k].redundant_actions,
                                        "interrupted": results[p][k].interrupted_reaches,
                                        "task_time": results[p][k].task_time,
-                                       "completed": results[p][k].task_completed}
+                                       "completed": results[p][k].task_completed,
+                                       "ssm": results[p][k].ssm}
                                    for p in policies}} for k, d in enumerate(draws)]}
     path = pathlib.Path(args.json)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -110,6 +139,9 @@ def main(argv=None):
     keys = ["collisions", "episodes_with_collision", "min_clearance_m", "median_clearance_m",
             "redundant_actions", "interrupted_reaches", "task_completed", "task_time_median_s", "episodes_person_started",
             "replans", "plan_failures", "planning_time_median_ms"]
+    if ssm is not None:
+        keys += ["ssm_min_margin_m", "protective_stops", "reduced_speed_time_s",
+                 "collisions_arm_moving"]
     print("| policy | " + " | ".join(keys) + " |")
     print("|" + " --- |" * (len(keys) + 1))
     for p in policies:

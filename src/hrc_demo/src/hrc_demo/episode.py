@@ -61,6 +61,8 @@ class EpisodeResult:
     events: list = field(default_factory=list)
     predictions: list = field(default_factory=list)
     person_start: float = None      # s; None: the person never started (see person_may_start)
+    ssm: dict = None                # the monitor's figures (bi_safety.record) when it ran
+    collisions_arm_moving: int = 0  # contact onsets while some joint moved faster than 0.01 rad/s
 
 
 class SimRobot:
@@ -130,8 +132,10 @@ def scene_boxes():
 
 
 def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60.0,
-                intent_objects=None):
-    """Run one episode; returns an EpisodeResult. `sim` is reset here."""
+                intent_objects=None, ssm=None):
+    """Run one episode; returns an EpisodeResult. `sim` is reset here. `ssm`: a
+    bi_safety.monitor.SsmMonitor run every camera frame on the frame's keypoints and the arm's
+    joint state, its speed scale applied to the simulator (None: no monitor)."""
     from bi_intent.filter import IntentFilter
     if policy not in POLICIES:
         raise ValueError(f"policy must be one of {POLICIES}, got {policy!r}")
@@ -188,6 +192,11 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     first_wrist = next((p for p in pts["wrist"] if np.all(np.isfinite(p))), None)
     in_contact = False
     last_person = 0.0
+    if ssm is not None:
+        from bi_safety.record import SsmRecord
+        ssm.reset()
+        record = SsmRecord()
+    seen = None                        # the keypoints the camera sees now (the last frame)
     while t < max_time:
         if start is None and t >= person.start and person_may_start(sim, person.target, first_wrist):
             start = t
@@ -206,6 +215,13 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             sim.set_person(None)
         if sim.person_present:
             last_person = t
+        seen = frame if k is not None else (seen if sim.person_present else None)
+        if ssm is not None:            # the camera sees the person standing still as well
+            if seen is not None:
+                ssm.observe(t, seen)
+            out = ssm.step(t, sim.joint_positions(), sim.joint_velocities())
+            sim.speed.command(out.scale)
+            record.add(out, frame_dt)
         wrist = None
         if k is not None:
             wrist = frame.get("wrist")
@@ -255,10 +271,13 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             res.contact_steps += 1
             if not in_contact:
                 res.collisions += 1
+                res.collisions_arm_moving += int(np.abs(sim.joint_velocities()).max() > 0.01)
         in_contact = bool(c.contacts)
         if exe.finished and (t > person_done_at or start is None):
             break
     res.events = exe.events
+    if ssm is not None:
+        res.ssm = record.summary()
     res.task_time = next((ev.t for ev in exe.events if ev.kind == "home"), float("nan"))
     res.moved_by_robot = list(sim.moved_by_robot)
     res.moved_by_person = list(sim.moved_by_person)
