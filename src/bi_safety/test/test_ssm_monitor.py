@@ -110,6 +110,19 @@ def test_stale_keypoints_within_reach_stop_until_lost_hold(arm):
     assert m.step(2.9, Q, np.zeros(6)).scale == 1.0
 
 
+def test_an_input_fault_stops_even_a_person_never_seen_until_it_stays_away(arm):
+    p = SsmParams(stale_after=0.2, hold_time=0.5)
+    m = SsmMonitor(p, arm)
+    assert m.step(0.0, Q, DQ).scale == 1.0        # nobody seen: clear
+    m.fault(0.05, "no transform camera -> base_link")
+    out = m.step(0.1, Q, DQ)
+    assert out.stop and "no transform camera" in out.reason
+    assert m.step(0.25, Q, DQ).stop               # within stale_after of the fault
+    assert m.step(0.3, Q, np.zeros(6)).stop       # fault over: the hold time runs
+    assert m.step(0.9, Q, np.zeros(6)).scale == 1.0
+    assert m.stops == 1
+
+
 def test_a_person_lost_out_of_reach_does_not_stop(arm):
     m = SsmMonitor(SsmParams(), arm)
     m.observe(0.0, person(2.5))                   # every capsule beyond reach_radius

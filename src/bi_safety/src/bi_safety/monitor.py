@@ -9,6 +9,9 @@ What means stop (scale 0, a protective stop held until it is clear again):
 - S <= S_p + (v_h + v_r) dt: the gap could close below S_p before the next cycle (dt: the time
   since the previous cycle); at S_p + slow_zone and beyond the scale is 1, in between linear;
 - NaN or infinite joint positions or velocities, NaN in the person's capsules;
+- an input fault reported upstream within the last `stale_after` s (`fault()`: a keypoints frame
+  that arrived but could not be used, e.g. no transform into the base frame: the person may be
+  anywhere);
 - the person lost (no keypoint of the face or wrist for `stale_after` s: stale keypoints, a
   missing transform upstream, a detector that stopped) while last seen within `reach_radius`
   of the arm's base; after `lost_hold` s unseen the person is taken to have left.
@@ -26,7 +29,8 @@ import numpy as np
 from bi_person.body import FACE, PersonModel
 
 from bi_safety.params import SsmParams
-from bi_safety.separation import ArmModel, SafetyInputError, protective_distance, speed_scale
+from bi_safety.separation import (ArmModel, SafetyInputError, protective_distance, speed_scale,
+                                  stop_time)
 
 MOVING_JOINT_SPEED = 0.01     # rad/s: below this on every joint the arm is at rest
 
@@ -69,6 +73,7 @@ class SsmMonitor:
         self._clear_since = None
         self._last_t = None
         self._fresh = False              # a person appeared since the last cycle
+        self._fault = None               # (stamp, reason) of the last input fault
         self.stops = 0
 
     # ------------------------------------------------------------------ inputs
@@ -101,6 +106,11 @@ class SsmMonitor:
         self._last_seen = stamp
         self._last_seen_in_reach = self._within_reach(caps)
 
+    def fault(self, stamp, reason):
+        """A keypoints frame arrived at `stamp` but could not be used (`reason`): stop until
+        `stale_after` s have passed without another fault."""
+        self._fault = (float(stamp), str(reason))
+
     def _within_reach(self, caps):
         return min(float(min(np.linalg.norm(c.a), np.linalg.norm(c.b))) - c.radius
                    for c in caps) <= self.p.reach_radius
@@ -127,6 +137,10 @@ class SsmMonitor:
             q = np.asarray(q, float)
             dq = np.asarray(dq, float)
             moving = bool(np.all(np.isfinite(dq)) and np.max(np.abs(dq)) > MOVING_JOINT_SPEED)
+            if self._fault is not None and t - self._fault[0] <= self.p.stale_after:
+                self.arm.capsules(q)               # a bad joint state is named first
+                stop_time(dq, self.p)
+                return self._stop(t, moving, f"bad input: {self._fault[1]}")
             age = self._age(t)
             if self._caps is None or age > self.p.stale_after:
                 # no usable person: stop when they were last seen within reach, not long ago

@@ -114,3 +114,12 @@ class SsmParams:
     def position_uncertainty(self):
         """Z_d, m."""
         return self.uncertainty_k * self.keypoint_sigma
+
+
+@dataclasses.dataclass
+class MonitorNodeParams:
+    """The monitor node's own private parameters (the rest go to SsmParams)."""
+    rate: float = param(50.0, min=1.0)                  # Hz, monitor cycles
+    base_frame: str = param("base_link")
+    hand: str = param("right", choices=("right", "left"))   # the person's working hand
+    joint_state_timeout: float = param(0.1, min=0.0)    # s: older joint_states mean stop

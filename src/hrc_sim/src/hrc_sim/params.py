@@ -15,3 +15,5 @@ class SimParams:
     urdf: str = param("", allow_empty=True)           # "" = ur5_description's URDF
     publish_rate: float = param(125.0, min=1.0)       # Hz, /joint_states
     status_rate: float = param(30.0, min=1.0)         # Hz, sim/status and markers
+    # s; > 0: the monitor is required, and no safety/speed_scale for this long means scale 0
+    speed_scale_timeout: float = param(0.0, min=0.0)
