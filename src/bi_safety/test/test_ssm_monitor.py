@@ -51,7 +51,28 @@ def test_stop_triggers_before_s_reaches_s_p(arm):
             break
     assert out.stop
     assert margins[-1] > 0.0             # stopped while S - S_p was still positive
-    assert margins[-1] <= (m.person_speed() + 0.3) / 30 + 1e-9
+    # within one cycle's closing: twice the person's (motion + a frame's age), the arm's v_r
+    assert margins[-1] <= (2 * m.person_speed() + out.terms["v_r"]) / 30 + 1e-9
+    assert margins[-2] > (2 * m.person_speed() + out.terms["v_r"]) / 30    # not a cycle early
+
+
+def test_an_arm_speeding_up_stops_while_the_margin_still_looks_ample(arm):
+    """S_p grows with the arm's speed: an accelerating arm is stopped on the rise of S_p over
+    the last cycle, before a steady arm's one-cycle closing would stop it."""
+    m = SsmMonitor(SsmParams(), arm)
+    dt, R = 1 / 30, []
+    for k in range(60):
+        t = k * dt
+        dq = np.array([0.0, -2.0 * t, 0, 0, 0, 0])       # the shoulder at 2 rad/s^2
+        m.observe(t, person(1.7))
+        out = m.step(t, Q, dq)
+        R.append(out.terms["S_r"] + out.terms["S_s"] + out.terms["v_h"] * out.terms["T_s"])
+        if out.stop:
+            break
+    assert out.stop and out.margin > 0
+    steady = (2 * m.person_speed() + out.terms["v_r"]) * dt
+    assert out.margin > steady                            # the steady closing alone: no stop
+    assert out.margin <= steady + 2 * (R[-1] - R[-2]) + 1e-9
 
 
 def test_resume_needs_the_hold_time(arm):
@@ -189,3 +210,20 @@ def test_record_counts_moving_margins_and_rest_separately(arm):
     assert s["protective_stops"] == 1
     assert s["reduced_speed_time_s"] == pytest.approx(0.3)
     assert s["stopped_time_s"] == pytest.approx(0.2)
+
+
+def test_combine_takes_the_smallest_margins_and_sums_the_rest():
+    from bi_safety.record import combine
+    a = {"ssm_min_margin_m": 0.2, "ssm_min_margin_any_m": -0.1, "min_separation_at_rest_m": None,
+         "first_sight_margin_m": -0.3, "first_sight_stops": 1, "protective_stops": 2,
+         "reduced_speed_time_s": 1.5, "stopped_time_s": 0.5}
+    b = dict(a, ssm_min_margin_m=0.05, first_sight_margin_m=None, min_separation_at_rest_m=0.4,
+             protective_stops=1, reduced_speed_time_s=3.5, stopped_time_s=0.0)
+    c = dict(a, reduced_speed_time_s=0.5)
+    s = combine([a, b, c])
+    assert s["ssm_min_margin_m"] == 0.05 and s["min_separation_at_rest_m"] == 0.4
+    assert s["first_sight_margin_m"] == -0.3 and s["first_sight_stops"] == 3
+    assert s["protective_stops"] == 5 and s["stopped_time_s"] == pytest.approx(1.0)
+    assert s["reduced_speed_time_s"] == pytest.approx(5.5)
+    assert s["reduced_speed_time_median_s"] == pytest.approx(1.5)
+    assert combine([]) == {}

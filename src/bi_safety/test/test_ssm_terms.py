@@ -52,6 +52,10 @@ def test_each_term_of_the_protective_distance():
     assert t.Z_d == pytest.approx(3 * 0.012)
     assert t.Z_r == pytest.approx(0.0001)
     assert t.S_p == pytest.approx(1.6 * (0.15 + T_s) + 0.05 + 0.25 * T_s + 0.1 + 0.036 + 0.0001)
+    # a joint state 0.04 s old: the arm may have moved v_r x 0.04 since, on top of S_r
+    late = protective_distance(1.6, 0.5, [0, 1.0, 0, 0, 0, 0], p, age=0.05, state_age=0.04)
+    assert late.S_r == pytest.approx(0.5 * (0.1 + 0.04))
+    assert late.S_p - t.S_p == pytest.approx(0.5 * 0.04)
     # at rest only the person's reaction term and the constants remain
     rest = protective_distance(1.6, 0.0, np.zeros(6), p)
     assert rest.S_p == pytest.approx(0.16 + 0.1 + 0.036 + 0.0001)
@@ -126,6 +130,8 @@ def test_bad_numbers_are_errors_that_name_the_input(arm):
         arm.separation(np.zeros(6), np.zeros(6), [ball([np.nan, 0, 0])])
     with pytest.raises(SafetyInputError, match="person speed"):
         protective_distance(np.nan, 0.0, np.zeros(6), p)
+    with pytest.raises(SafetyInputError, match="joint state age"):
+        protective_distance(1.6, 0.0, np.zeros(6), p, state_age=-0.1)
 
 
 def test_parameters_are_validated_by_name():

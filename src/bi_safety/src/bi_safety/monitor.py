@@ -3,11 +3,18 @@
     mon = SsmMonitor(SsmParams())
     mon.observe(stamp, points)          # each keypoints frame (base frame, name -> xyz/None/NaN)
     out = mon.step(t, q, dq)            # each cycle: out.scale in [0, 1], out.stop, out.reason
+                                        # (state_age=: how old q, dq are, adds to S_r)
 
 What means stop (scale 0, a protective stop held until it is clear again):
 
-- S <= S_p + (v_h + v_r) dt: the gap could close below S_p before the next cycle (dt: the time
-  since the previous cycle); at S_p + slow_zone and beyond the scale is 1, in between linear;
+- S - S_p <= (2 v_h + v_r) dt + 2 max(0, R - R_prev): the gap could close below S_p before the
+  next cycle (dt: the time since the previous cycle). The person's part is twice v_h dt: in one
+  cycle the hand may come v_h dt closer while the face keypoints miss a frame, and that age
+  adds another v_h dt to S_h. R = S_r + S_s + v_h T_s is the part of S_p
+  that grows with the arm's speed; while the arm speeds up (after a resume, say) it grows from
+  cycle to cycle, and its last rise, doubled, is what it may add by the next one (R grows about
+  with the square of the speed). At S_p + slow_zone and beyond the scale is 1, in between
+  linear;
 - NaN or infinite joint positions or velocities, NaN in the person's capsules;
 - an input fault reported upstream within the last `stale_after` s (`fault()`: a keypoints frame
   that arrived but could not be used, e.g. no transform into the base frame: the person may be
@@ -72,6 +79,7 @@ class SsmMonitor:
         self._stopped = False
         self._clear_since = None
         self._last_t = None
+        self._last_R = None              # S_r + S_s + v_h T_s of the previous cycle
         self._fresh = False              # a person appeared since the last cycle
         self._fault = None               # (stamp, reason) of the last input fault
         self.stops = 0
@@ -129,7 +137,9 @@ class SsmMonitor:
         return v
 
     # ------------------------------------------------------------------ cycle
-    def step(self, t, q, dq):
+    def step(self, t, q, dq, state_age=0.0):
+        """One cycle at time t with the arm's joint positions q and velocities dq, measured
+        state_age s before t."""
         t = float(t)
         dt = 0.0 if self._last_t is None else max(0.0, t - self._last_t)
         self._last_t = t
@@ -144,6 +154,7 @@ class SsmMonitor:
             age = self._age(t)
             if self._caps is None or age > self.p.stale_after:
                 # no usable person: stop when they were last seen within reach, not long ago
+                self._last_R = None
                 self.arm.capsules(q)               # still validates the joint state
                 protective_distance(0.0, 0.0, dq, self.p)
                 unseen = np.inf if self._last_seen is None else t - self._last_seen
@@ -153,7 +164,8 @@ class SsmMonitor:
                 return self._clear(t, MonitorOutput(t, 1.0, False, "clear", "", moving=moving))
             sep = self.arm.separation(q, dq, self._caps)
             v_h = self.person_speed()
-            terms = protective_distance(v_h, sep.robot_speed, dq, self.p, age=max(age, 0.0))
+            terms = protective_distance(v_h, sep.robot_speed, dq, self.p, age=max(age, 0.0),
+                                        state_age=state_age)
         except SafetyInputError as exc:
             return self._stop(t, False, f"bad input: {exc}")
         S_p = terms.S_p
@@ -164,7 +176,10 @@ class SsmMonitor:
                             person_part=sep.person_part,
                             arm_point=tuple(sep.arm_point), person_point=tuple(sep.person_point))
         self._fresh = False
-        closing = (v_h + sep.robot_speed) * dt
+        R = terms.S_r + terms.S_s + v_h * terms.T_s
+        rise = 0.0 if self._last_R is None else max(0.0, R - self._last_R)
+        self._last_R = R
+        closing = (2.0 * v_h + sep.robot_speed) * dt + 2.0 * rise
         if margin <= closing:
             return self._stop(t, moving, f"S - S_p = {margin:.3f} m <= {closing:.3f} m "
                               f"({sep.arm_link} / {sep.person_part})", out)

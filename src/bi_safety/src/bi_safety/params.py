@@ -122,4 +122,5 @@ class MonitorNodeParams:
     rate: float = param(50.0, min=1.0)                  # Hz, monitor cycles
     base_frame: str = param("base_link")
     hand: str = param("right", choices=("right", "left"))   # the person's working hand
-    joint_state_timeout: float = param(0.1, min=0.0)    # s: older joint_states mean stop
+    # s: older joint_states mean stop; a younger one's age lengthens S_r (v_r x age)
+    joint_state_timeout: float = param(0.25, min=0.0)

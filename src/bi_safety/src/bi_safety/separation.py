@@ -4,7 +4,8 @@
 
 - S_h = v_h (T_r + T_s + age): the person's motion while the robot reacts and stops; `age` is how
   old the keypoints are at the monitor (a late frame is a longer reaction);
-- S_r = v_r T_r: the robot's motion during the reaction time, at its current speed;
+- S_r = v_r (T_r + state_age): the robot's motion during the reaction time, at its current
+  speed, and since its joint state was measured (`state_age`: a late joint state);
 - S_s = f v_r T_s: the robot's stopping distance (the stop model of bi_safety.params);
 - C, Z_d, Z_r: the intrusion distance and the person's and robot's position uncertainties.
 
@@ -59,15 +60,16 @@ def stop_time(dq, params):
     return float(np.max(np.abs(dq) / np.asarray(params.decelerations())))
 
 
-def protective_distance(v_h, v_r, dq, params, age=0.0):
+def protective_distance(v_h, v_r, dq, params, age=0.0, state_age=0.0):
     """Terms of S_p for a person speed v_h, the arm's closest-point speed v_r (m/s), the joint
-    speeds dq (rad/s) and keypoints `age` s old."""
-    for name, v in (("person speed", v_h), ("robot speed", v_r), ("keypoint age", age)):
+    speeds dq (rad/s), keypoints `age` s old and a joint state `state_age` s old."""
+    for name, v in (("person speed", v_h), ("robot speed", v_r), ("keypoint age", age),
+                    ("joint state age", state_age)):
         if not np.isfinite(v) or v < 0:
             raise SafetyInputError(f"{name}: expected a finite value >= 0, got {v!r}")
     T_s = stop_time(dq, params)
     T_r = params.reaction_time
-    return Terms(S_h=v_h * (T_r + T_s + age), S_r=v_r * T_r,
+    return Terms(S_h=v_h * (T_r + T_s + age), S_r=v_r * (T_r + state_age),
                  S_s=params.stop_distance_factor * v_r * T_s, C=params.intrusion_distance,
                  Z_d=params.position_uncertainty, Z_r=params.robot_uncertainty,
                  v_h=v_h, v_r=v_r, T_r=T_r, T_s=T_s)
