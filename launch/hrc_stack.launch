@@ -5,6 +5,7 @@
   <arg name="planner_node" default="true" doc="start chomp_lite's planner_node (else the executive plans in-process with the same library)"/>
   <arg name="planner_service" default="/plan_trajectory" doc="PlanTrajectory service the executive calls"/>
   <arg name="sim_rate" default="240" doc="simulator steps per second"/>
+  <arg name="ssm" default="true" doc="run bi_safety's speed and separation monitor between the executive and the arm (research software, not a certified safety function)"/>
 
   <param name="robot_description" textfile="$(find ur5_description)/urdf/ur5.urdf"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
@@ -13,6 +14,13 @@
 
   <node pkg="hrc_sim" type="sim_node" name="sim" output="screen">
     <param name="rate" value="$(arg sim_rate)"/>
+    <!-- with the monitor, its silence for 0.5 s holds the arm -->
+    <param if="$(arg ssm)" name="speed_scale_timeout" value="0.5"/>
+    <remap from="keypoints" to="/person/keypoints"/>
+  </node>
+
+  <!-- the executive's commands reach the arm through the monitor (safety/arm_command -> sim/command) -->
+  <node if="$(arg ssm)" pkg="bi_safety" type="ssm_monitor" name="ssm_monitor" output="screen">
     <remap from="keypoints" to="/person/keypoints"/>
   </node>
 
@@ -28,5 +36,6 @@
        latched state and the simulator's gripper (see src/hrc_demo/README.md, robustness) -->
   <node pkg="hrc_demo" type="executive" name="executive" output="screen" respawn="true" respawn_delay="1">
     <param name="planner_service" value="$(arg planner_service)"/>
+    <remap if="$(arg ssm)" from="sim/command" to="safety/arm_command"/>
   </node>
 </launch>

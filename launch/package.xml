@@ -12,6 +12,7 @@
   <exec_depend>ur5_virtual_obstacle</exec_depend>
   <exec_depend>chomp_lite</exec_depend>
   <exec_depend>hrc_sim</exec_depend>
+  <exec_depend>bi_safety</exec_depend>
   <exec_depend>hrc_demo</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
 </package>

@@ -1,6 +1,6 @@
 <launch>
   <!-- The demo (paper V-B): a pybullet UR5 and a replayed person make a bowl of cereal together.
-       roslaunch bi_intent_ros demo.launch [headless:=true] [scenario:=paper|banana|milk] [seed:=0] [rviz:=true]
+       roslaunch bi_intent_ros demo.launch [headless:=true] [scenario:=paper|banana|milk] [seed:=0] [rviz:=true] [ssm:=false]
        Ends by itself when the episode ends; outputs in out/demo/ (report.json, report.md, images). -->
   <arg name="headless" default="false" doc="true: no display needed (rviz under Xvfb, screenshots into out/demo)"/>
   <arg name="scenario" default="paper" doc="paper (both cases in turn), banana or milk (one case), leave (the person walks away mid-reach)"/>
@@ -12,6 +12,7 @@
   <arg name="model" default="$(find bi_intent_ros)/models/switching_intention.yaml"
        doc="intent model file (bi-intent train); the paper's network is models/default.yaml"/>
   <arg name="planner_node" default="true" doc="use chomp_lite's planner_node service (false: the executive plans in-process)"/>
+  <arg name="ssm" default="true" doc="run the speed and separation monitor (bi_safety) between the executive and the arm; false: leave it out"/>
   <arg name="case_timeout" default="60" doc="s, a case that takes longer is ended and noted in the report"/>
 
   <node pkg="bi_intent_ros" type="scene_tf_publisher" name="scene_tf_publisher">
@@ -26,6 +27,7 @@
 
   <include file="$(find bi_bringup)/hrc_stack.launch">
     <arg name="planner_node" value="$(arg planner_node)"/>
+    <arg name="ssm" value="$(arg ssm)"/>
   </include>
 
   <node pkg="hrc_demo" type="episode_node" name="episode" output="screen" required="true">

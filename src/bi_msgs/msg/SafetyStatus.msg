@@ -20,6 +20,7 @@ float64 robot_speed             # v_r: speed of the arm's point closest to the p
 float64 reaction_time           # T_r, s
 float64 stopping_time           # T_s, s, for the current joint speeds
 bool arm_moving                 # some joint faster than 0.01 rad/s
+bool first_sight                # the first cycle with a person after none was tracked
 uint32 protective_stops         # stops begun since the monitor started
 string arm_link                 # the arm's link nearest the person
 string person_part              # the person's capsule nearest the arm

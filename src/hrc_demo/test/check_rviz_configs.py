@@ -4,10 +4,10 @@ loads with no display in error.
 
 The graph (rviz_configs.test) has what the views are used with: the UR5 description and
 robot_state_publisher; this node publishes joint states, a static base_link -> camera
-transform, and intent and obstacle markers built by the real builders (bi_intent.ros.markers,
-ur5_virtual_obstacle.markers). Each view is opened in rviz under its own Xvfb with the Displays
-panel shown (hrc_demo.rviz_status.panel_visible_config) and judged by the status colours in the
-panel once they have settled. A view with a deliberately wrong robot description must come out
+transform, and intent, obstacle and safety markers built by the real builders
+(bi_intent.ros.markers, ur5_virtual_obstacle.markers, bi_safety.ros_io). Each view is opened in
+rviz under its own Xvfb with the Displays panel shown (hrc_demo.rviz_status.panel_visible_config)
+and judged by the status colours in the panel once they have settled. A view with a deliberately wrong robot description must come out
 in error: the detector sees errors here. Screenshots: out/test/rviz_configs/.
 """
 import pathlib
@@ -25,6 +25,7 @@ from geometry_msgs.msg import TransformStamped
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import MarkerArray
 
+from bi_safety.ros_io import markers as safety_markers
 from hrc_demo.rviz_status import in_error, panel_visible_config, status_pixels
 from hrc_demo.xvfb import Xvfb, read_rgb, rviz_command, screenshot
 
@@ -69,6 +70,15 @@ def obstacle_markers(stamp):
     return build(o, "base_link", stamp)
 
 
+def safety_output():
+    """A monitor cycle with a person in front of the arm (the S_p zone, the line S, the text)."""
+    from bi_safety.monitor import SsmMonitor
+    m = SsmMonitor()
+    m.observe(0.0, {"nose": np.array([1.3, 0.1, 0.45]), "chin": np.array([1.3, 0.1, 0.38]),
+                    "wrist": np.array([0.95, 0.1, 0.2])})
+    return m.step(0.0, HOME, np.array([0.3, 0, 0, 0, 0, 0]))
+
+
 class RvizConfigs(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -87,6 +97,8 @@ class RvizConfigs(unittest.TestCase):
         js = rospy.Publisher("/joint_states", JointState, queue_size=1)
         intent = rospy.Publisher("/intent/markers", MarkerArray, queue_size=1, latch=True)
         obstacle = rospy.Publisher("/virtual_obstacle/markers", MarkerArray, queue_size=1, latch=True)
+        safety = rospy.Publisher("/safety/markers", MarkerArray, queue_size=1, latch=True)
+        safety_out = safety_output()
 
         def tick(_):
             now = rospy.Time.now()
@@ -95,6 +107,7 @@ class RvizConfigs(unittest.TestCase):
             js.publish(msg)
             intent.publish(intent_markers(now))
             obstacle.publish(obstacle_markers(now))
+            safety.publish(MarkerArray(markers=safety_markers(safety_out, now, "base_link")))
 
         cls.timer = rospy.Timer(rospy.Duration(0.2), tick)
 

@@ -137,3 +137,26 @@ def test_posterior_figure_one_time_axis_per_case_and_marks():
         assert not any(box.overlaps(ax.get_window_extent(rend)) for ax in fig.axes)
     finally:
         plt.close(fig)
+
+
+def test_the_monitor_figures_per_case_and_over_the_episode():
+    from bi_safety.monitor import MonitorOutput
+    r = recorded_episode()
+    s = r.summary()
+    assert s["ssm"] is False and s["ssm_min_margin_m"] is None     # no monitor: n/a
+    r.start_case("2_milk", "milk", ["milk", "banana", "cereal"], 30.0)
+    # a status every 0.02 s: full speed, slowed (arm moving), stopped (at rest), full again
+    for k, (scale, stop, margin, moving) in enumerate(
+            [(1.0, False, 0.5, True)] * 5 + [(0.4, False, 0.12, True)] * 10 +
+            [(0.0, True, 0.03, True)] + [(0.0, True, -0.2, False)] * 24 + [(1.0, False, 0.6, True)] * 5):
+        r.safety(MonitorOutput(30.0 + 0.02 * k, scale, stop, "", "", S=margin + 0.4, S_p=0.4,
+                               margin=margin, moving=moving))
+    r.end_case(30.0 + 0.02 * 45, True)
+    s = r.summary()
+    assert s["ssm"] is True
+    assert s["cases"][0]["ssm"] is None
+    assert s["ssm_min_margin_m"] == pytest.approx(0.03)           # at rest not in the check
+    assert s["min_separation_at_rest_m"] == pytest.approx(0.2)
+    assert s["protective_stops"] == 1
+    assert s["reduced_speed_time_s"] == pytest.approx(35 * 0.02)
+    assert s["stopped_time_s"] == pytest.approx(25 * 0.02)

@@ -9,8 +9,11 @@
   the margins go to first_sight_margin_m instead;
 - protective_stops: stops begun (a stop held through several causes counts once);
 - reduced_speed_time_s: time with a scale below 1 (stops included); stopped_time_s: scale 0.
+
+`combine` sums the summaries of several episodes or demo cases into one.
 """
 import math
+import statistics
 
 
 class SsmRecord:
@@ -62,3 +65,29 @@ class SsmRecord:
                 "protective_stops": int(self.stops),
                 "reduced_speed_time_s": float(self.reduced),
                 "stopped_time_s": float(self.stopped)}
+
+
+def combine(summaries):
+    """One summary over several SsmRecord summaries (episodes, cases): the smallest margins,
+    the summed counts and times, the median reduced-speed time; {} for none."""
+    summaries = list(summaries)
+    if not summaries:
+        return {}
+
+    def smallest(key):
+        vals = [s[key] for s in summaries if s[key] is not None]
+        return float(min(vals)) if vals else None
+
+    def total(key):
+        return sum(s[key] for s in summaries)
+
+    return {"ssm_min_margin_m": smallest("ssm_min_margin_m"),
+            "ssm_min_margin_any_m": smallest("ssm_min_margin_any_m"),
+            "min_separation_at_rest_m": smallest("min_separation_at_rest_m"),
+            "first_sight_margin_m": smallest("first_sight_margin_m"),
+            "first_sight_stops": int(total("first_sight_stops")),
+            "protective_stops": int(total("protective_stops")),
+            "reduced_speed_time_s": float(total("reduced_speed_time_s")),
+            "reduced_speed_time_median_s": float(statistics.median(
+                s["reduced_speed_time_s"] for s in summaries)),
+            "stopped_time_s": float(total("stopped_time_s"))}

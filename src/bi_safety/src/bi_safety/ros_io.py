@@ -1,9 +1,12 @@
-"""Monitor output -> ROS messages: bi_msgs/SafetyStatus and the rviz markers (S_p, scale)."""
+"""Monitor output <-> ROS messages: bi_msgs/SafetyStatus (both ways: the demo's recorder reads
+the status back into a MonitorOutput for bi_safety.record) and the rviz markers (S_p, scale)."""
 import math
 
 from bi_msgs.msg import SafetyStatus
 from geometry_msgs.msg import Point
 from visualization_msgs.msg import Marker
+
+from bi_safety.monitor import MonitorOutput
 
 STATE_COLOURS = {"clear": (0.2, 0.8, 0.2), "reduced": (1.0, 0.75, 0.0), "stop": (0.9, 0.1, 0.1)}
 
@@ -24,10 +27,21 @@ def status_msg(out, stops, stamp, frame):
     m.person_uncertainty, m.robot_uncertainty = t.get("Z_d", nan), t.get("Z_r", nan)
     m.person_speed, m.robot_speed = t.get("v_h", nan), t.get("v_r", nan)
     m.reaction_time, m.stopping_time = t.get("T_r", nan), t.get("T_s", nan)
-    m.arm_moving, m.protective_stops = out.moving, stops
+    m.arm_moving, m.first_sight, m.protective_stops = out.moving, out.first_sight, stops
     m.arm_link, m.person_part = out.arm_link, out.person_part
     m.arm_point, m.person_point = _point(out.arm_point), _point(out.person_point)
     return m
+
+
+def output_from_status(m):
+    """The MonitorOutput a SafetyStatus was made from (its terms left out)."""
+    def xyz(p):
+        return None if math.isnan(p.x) else (p.x, p.y, p.z)
+    return MonitorOutput(m.header.stamp.to_sec(), m.speed_scale, m.protective_stop, m.state,
+                         m.reason, S=m.separation, S_p=m.protective_distance, margin=m.margin,
+                         moving=m.arm_moving, first_sight=m.first_sight, arm_link=m.arm_link,
+                         person_part=m.person_part, arm_point=xyz(m.arm_point),
+                         person_point=xyz(m.person_point))
 
 
 def markers(out, stamp, frame, text_at=(0.0, 0.0, 0.9)):

@@ -19,6 +19,7 @@ import time
 
 import numpy as np
 
+from bi_safety.record import combine as combine_ssm
 from hrc_demo.episode import POLICIES
 
 
@@ -44,27 +45,8 @@ def summarise(results):
         "planning_time_median_ms": (1000 * float(np.median([p for r in results for p in r.planning_times]))
                                     if any(r.planning_times for r in results) else None),
         "collisions_arm_moving": int(sum(r.collisions_arm_moving for r in results)),
-        **ssm_summary([r.ssm for r in results if r.ssm is not None]),
+        **combine_ssm(r.ssm for r in results if r.ssm is not None),
     }
-
-
-def ssm_summary(records):
-    """The monitor's figures over episodes (bi_safety.record summaries); {} without a monitor."""
-    if not records:
-        return {}
-    margins = [s["ssm_min_margin_m"] for s in records if s["ssm_min_margin_m"] is not None]
-    rest = [s["min_separation_at_rest_m"] for s in records
-            if s["min_separation_at_rest_m"] is not None]
-    return {"ssm_min_margin_m": float(min(margins)) if margins else None,
-            "min_separation_at_rest_m": float(min(rest)) if rest else None,
-            "protective_stops": int(sum(s["protective_stops"] for s in records)),
-            "reduced_speed_time_s": float(sum(s["reduced_speed_time_s"] for s in records)),
-            "reduced_speed_time_median_s": float(np.median([s["reduced_speed_time_s"]
-                                                           for s in records])),
-            "stopped_time_s": float(sum(s["stopped_time_s"] for s in records)),
-            "first_sight_stops": int(sum(s["first_sight_stops"] for s in records)),
-            "first_sight_margin_m": min((s["first_sight_margin_m"] for s in records
-                                         if s["first_sight_margin_m"] is not None), default=None)}
 
 
 def main(argv=None):

@@ -23,6 +23,9 @@ ROS episode node and tests feed it the same way. Definitions:
   before it (`reaction_stage_breakdown_ms`): where the reaction time goes. `executive_cpu_ms`
   beside them is not a stage: the executive thread's CPU time from `executive_start` to the
   sending (against the `sent` share: its own work, the rest waiting for a CPU).
+- the speed and separation monitor's figures when it ran (safety/status, bi_safety.record):
+  ssm_min_margin_m (smallest S - S_p while the arm moved), protective_stops,
+  reduced_speed_time_s; None without a monitor.
 """
 import json
 import math
@@ -34,7 +37,11 @@ import numpy as np
 REPORT_KEYS = ("task_completed", "objects_moved_by_robot", "objects_moved_by_person",
                "robot_person_collisions", "min_clearance_m", "replans",
                "planning_time_median_ms", "intent_accuracy_pct", "reaction_time_median_ms",
-               "reaction_time_p99_ms", "wall_time_s")
+               "reaction_time_p99_ms", "wall_time_s", "ssm_min_margin_m", "protective_stops",
+               "reduced_speed_time_s")
+SSM_KEYS = ("ssm_min_margin_m", "protective_stops", "reduced_speed_time_s", "stopped_time_s",
+            "first_sight_stops", "min_separation_at_rest_m")
+MAX_STATUS_GAP = 0.1    # s: a longer gap between monitor statuses counts as this long
 
 
 # the chain from the keypoints message to the simulator, in order; a replan carries the stages
@@ -85,6 +92,8 @@ class CaseRecord:
     finished: bool = False
     snapshots: list = field(default_factory=list)
     events: list = field(default_factory=list)          # the executive's, compact strings
+    ssm: object = None                                  # bi_safety.record.SsmRecord, if it ran
+    ssm_last: object = None                             # the last monitor output, not added yet
 
 
 class EpisodeRecord:
@@ -105,6 +114,10 @@ class EpisodeRecord:
     def end_case(self, t, finished):
         if self.case:
             self.case.t_end, self.case.finished = t, bool(finished)
+            c = self.case
+            if c.ssm_last is not None:           # the last monitor cycle, up to the case's end
+                c.ssm.add(c.ssm_last, min(MAX_STATUS_GAP, max(0.0, t - c.ssm_last.t)))
+                c.ssm_last = None
 
     # -- inputs -------------------------------------------------------------------------
     def posterior(self, stamp, names, probs, predicted, truth):
@@ -138,6 +151,19 @@ class EpisodeRecord:
         c.moved_by_robot, c.moved_by_person = list(moved_by_robot), list(moved_by_person)
         if traj_stamp:
             c.received.setdefault(traj_stamp, traj_received)
+
+    def safety(self, out):
+        """One monitor cycle (bi_safety.monitor.MonitorOutput, e.g. read back from
+        safety/status); it holds until the next one."""
+        c = self.case
+        if c is None:
+            return
+        if c.ssm is None:
+            from bi_safety.record import SsmRecord
+            c.ssm = SsmRecord()
+        if c.ssm_last is not None:
+            c.ssm.add(c.ssm_last, min(MAX_STATUS_GAP, max(0.0, out.t - c.ssm_last.t)))
+        c.ssm_last = out
 
     def replan(self, t, cause_stamp, traj_stamp, planning_time, trigger="obstacle", stages=None):
         """stages: {REACTION_STAGES name: ROS time} of what the recorder knows of the chain
@@ -214,6 +240,7 @@ class EpisodeRecord:
             "reaction_stages_ms": stages,
             "duration_s": c.t_end - c.t_start,
             "executive_events": c.events,
+            "ssm": c.ssm.summary() if c.ssm is not None else None,
         }
 
     def summary(self):
@@ -249,6 +276,10 @@ class EpisodeRecord:
             "cases": cases,
             "notes": self.notes,
         }
+        from bi_safety.record import combine
+        ssm = combine(s["ssm"] for s in cases if s["ssm"] is not None)
+        out["ssm"] = bool(ssm)
+        out.update({k: ssm.get(k) for k in SSM_KEYS})
         return out
 
 
