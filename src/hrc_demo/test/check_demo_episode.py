@@ -39,6 +39,10 @@ class DemoEpisode(unittest.TestCase):
         self.assertTrue(r["task_completed"], r)
         self.assertEqual(r["robot_person_collisions"], 0, r)
         self.assertGreater(r["min_clearance_m"], 0.0)
+        # the speed and separation monitor ran (hrc_stack's ssm:=true) and kept its margin
+        self.assertTrue(r["ssm"], "no safety/status recorded")
+        if r["ssm_min_margin_m"] is not None:
+            self.assertGreaterEqual(r["ssm_min_margin_m"], 0.0, r)
         expect = rospy.get_param("~expect")
         self.assertEqual(sorted(r["objects_moved_by_person"]), sorted(expect), r)
         for case, who in expect.items():
