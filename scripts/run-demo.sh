@@ -28,7 +28,8 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 keys = ["task_completed", "objects_moved_by_robot", "objects_moved_by_person",
         "robot_person_collisions", "min_clearance_m", "replans", "planning_time_median_ms",
-        "intent_accuracy_pct", "reaction_time_median_ms", "reaction_time_p99_ms", "wall_time_s"]
+        "intent_accuracy_pct", "reaction_time_median_ms", "reaction_time_p99_ms", "wall_time_s",
+        "ssm", "ssm_min_margin_m", "protective_stops", "reduced_speed_time_s"]
 print("[demo] report summary:")
 for k in keys:
     print(f"  {k}: {d.get(k)}")
