@@ -75,6 +75,22 @@ def test_an_arm_speeding_up_stops_while_the_margin_still_looks_ample(arm):
     assert out.margin <= steady + 2 * (R[-1] - R[-2]) + 1e-9
 
 
+def test_an_arm_part_moving_away_counts_less_than_one_coming_at_the_person(arm):
+    """v_r is the speed toward the person (ISO/TS 15066 5.5.4): beside the arm at -y, the base
+    turning +y takes the wrist away, turning -y brings it at them."""
+    side = {"nose": np.array([0.8, -1.15, 0.45]), "chin": np.array([0.8, -1.15, 0.38]),
+            "wrist": np.array([0.8, -0.75, 0.1])}
+    outs = {}
+    for sign in (1.0, -1.0):
+        m = SsmMonitor(SsmParams(), arm)
+        m.observe(0.0, side)
+        outs[sign] = m.step(0.0, Q, np.array([sign * 0.5, 0, 0, 0, 0, 0]))
+    away, toward = outs[1.0], outs[-1.0]
+    assert away.terms["v_r"] < 0.1 < toward.terms["v_r"]
+    assert away.S_p < toward.S_p
+    assert away.scale > toward.scale
+
+
 def test_resume_needs_the_hold_time(arm):
     p = SsmParams(hold_time=0.5)
     m = SsmMonitor(p, arm)
@@ -210,13 +226,20 @@ def test_record_counts_moving_margins_and_rest_separately(arm):
     assert s["protective_stops"] == 1
     assert s["reduced_speed_time_s"] == pytest.approx(0.3)
     assert s["stopped_time_s"] == pytest.approx(0.2)
+    assert s["lost_person_stop_time_s"] == 0.0
+    rec.add(MonitorOutput(0.5, 0.0, True, "stop", "person lost 0.30 s ago, last seen within 1 m "
+                          "of the arm", moving=False), 0.25)
+    s = rec.summary()
+    assert s["lost_person_stop_time_s"] == pytest.approx(0.25)
+    assert s["stopped_time_s"] == pytest.approx(0.45) and s["protective_stops"] == 2
 
 
 def test_combine_takes_the_smallest_margins_and_sums_the_rest():
     from bi_safety.record import combine
     a = {"ssm_min_margin_m": 0.2, "ssm_min_margin_any_m": -0.1, "min_separation_at_rest_m": None,
          "first_sight_margin_m": -0.3, "first_sight_stops": 1, "protective_stops": 2,
-         "reduced_speed_time_s": 1.5, "stopped_time_s": 0.5}
+         "reduced_speed_time_s": 1.5, "stopped_time_s": 0.5, "lost_person_stop_time_s": 0.25,
+         "first_sight_stop_time_s": 0.1}
     b = dict(a, ssm_min_margin_m=0.05, first_sight_margin_m=None, min_separation_at_rest_m=0.4,
              protective_stops=1, reduced_speed_time_s=3.5, stopped_time_s=0.0)
     c = dict(a, reduced_speed_time_s=0.5)
@@ -226,4 +249,5 @@ def test_combine_takes_the_smallest_margins_and_sums_the_rest():
     assert s["protective_stops"] == 5 and s["stopped_time_s"] == pytest.approx(1.0)
     assert s["reduced_speed_time_s"] == pytest.approx(5.5)
     assert s["reduced_speed_time_median_s"] == pytest.approx(1.5)
+    assert s["lost_person_stop_time_s"] == pytest.approx(0.75)
     assert combine([]) == {}

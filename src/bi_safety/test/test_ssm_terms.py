@@ -95,8 +95,16 @@ def test_separation_beside_the_wrist(arm):
     s = arm.separation(np.zeros(6), [1.0, 0, 0, 0, 0, 0], [ball([0.817, -0.3, 0.089])])
     assert s.distance == pytest.approx(0.3 - 0.006 - 0.045 - 0.05, abs=1e-3)   # URDF in mm
     assert s.arm_link == "wrist_1_link"
-    # the base's rotation moves that point at 1 rad/s x its 0.817 m lever, plus the radius
-    assert s.robot_speed == pytest.approx(np.hypot(0.817, 0.006) + 0.045, abs=1e-3)
+    # the base turning at +1 rad/s moves that point along +y, away from the person at -y:
+    # only the capsule's surface turning (1 rad/s x 4.5 cm) counts toward them
+    assert s.robot_speed == pytest.approx(0.045, abs=1e-3)
+    # at -1 rad/s it comes at them with its 0.817 m lever, plus the radius
+    toward = arm.separation(np.zeros(6), [-1.0, 0, 0, 0, 0, 0], [ball([0.817, -0.3, 0.089])])
+    assert toward.robot_speed == pytest.approx(0.817 + 0.045, abs=2e-3)
+    # per capsule: every arm capsule has its gap and speed, the nearest pair is their minimum
+    assert s.gaps.shape == s.speeds.shape == (len(arm.r),)
+    assert s.distance == pytest.approx(s.gaps.min())
+    assert np.all(s.speeds >= 0)
     assert np.linalg.norm(s.person_point - s.arm_point) == pytest.approx(s.distance, abs=1e-9)
 
 

@@ -5,6 +5,10 @@
     out = mon.step(t, q, dq)            # each cycle: out.scale in [0, 1], out.stop, out.reason
                                         # (state_age=: how old q, dq are, adds to S_r)
 
+Every arm capsule is checked with its own S, directed speed v_r and S_p (bi_safety.separation);
+the output's S, S_p and terms are those of the capsule that limits (the smallest S - S_p less
+its closing below), the scale the smallest over the capsules.
+
 What means stop (scale 0, a protective stop held until it is clear again):
 
 - S - S_p <= (2 v_h + v_r) dt + 2 max(0, R - R_prev): the gap could close below S_p before the
@@ -79,7 +83,7 @@ class SsmMonitor:
         self._stopped = False
         self._clear_since = None
         self._last_t = None
-        self._last_R = None              # S_r + S_s + v_h T_s of the previous cycle
+        self._last_R = None              # per arm capsule, S_r + S_s + v_h T_s of the last cycle
         self._fresh = False              # a person appeared since the last cycle
         self._fault = None               # (stamp, reason) of the last input fault
         self.stops = 0
@@ -164,39 +168,47 @@ class SsmMonitor:
                 return self._clear(t, MonitorOutput(t, 1.0, False, "clear", "", moving=moving))
             sep = self.arm.separation(q, dq, self._caps)
             v_h = self.person_speed()
-            terms = protective_distance(v_h, sep.robot_speed, dq, self.p, age=max(age, 0.0),
-                                        state_age=state_age)
+            age = max(age, 0.0)
+            rest = protective_distance(v_h, 0.0, dq, self.p, age=age, state_age=state_age)
         except SafetyInputError as exc:
             return self._stop(t, False, f"bad input: {exc}")
-        S_p = terms.S_p
-        margin = sep.distance - S_p
-        out = MonitorOutput(t, 0.0, False, "", "", S=sep.distance, S_p=S_p, margin=margin,
-                            moving=moving, first_sight=self._fresh, terms=terms.as_dict(),
-                            arm_link=sep.arm_link,
-                            person_part=sep.person_part,
-                            arm_point=tuple(sep.arm_point), person_point=tuple(sep.person_point))
-        self._fresh = False
-        R = terms.S_r + terms.S_s + v_h * terms.T_s
-        rise = 0.0 if self._last_R is None else max(0.0, R - self._last_R)
+        # per arm capsule: S_p = the at-rest part (S_h with the common T_s, C, Z_d, Z_r) plus
+        # its own v_r x (T_r + state age + f T_s); R: the part that grows with the arm's speed
+        per_v = self.p.reaction_time + state_age + self.p.stop_distance_factor * rest.T_s
+        S_p_all = rest.S_p + sep.speeds * per_v
+        margins = sep.gaps - S_p_all
+        R = sep.speeds * per_v + v_h * rest.T_s
+        rise = (np.zeros_like(R) if self._last_R is None or self._last_R.shape != R.shape
+                else np.maximum(0.0, R - self._last_R))
         self._last_R = R
-        closing = (2.0 * v_h + sep.robot_speed) * dt + 2.0 * rise
-        if margin <= closing:
-            return self._stop(t, moving, f"S - S_p = {margin:.3f} m <= {closing:.3f} m "
-                              f"({sep.arm_link} / {sep.person_part})", out)
+        closing = (2.0 * v_h + sep.speeds) * dt + 2.0 * rise
+        i = int(np.argmin(margins - closing))        # the arm part that limits
+        lim = sep.pair(i)
+        terms = protective_distance(v_h, lim.robot_speed, dq, self.p, age=age,
+                                    state_age=state_age)
+        S_p, margin = terms.S_p, lim.distance - terms.S_p
+        out = MonitorOutput(t, 0.0, False, "", "", S=lim.distance, S_p=S_p, margin=margin,
+                            moving=moving, first_sight=self._fresh, terms=terms.as_dict(),
+                            arm_link=lim.arm_link, person_part=lim.person_part,
+                            arm_point=tuple(lim.arm_point), person_point=tuple(lim.person_point))
+        self._fresh = False
+        if margin <= closing[i]:
+            return self._stop(t, moving, f"S - S_p = {margin:.3f} m <= {closing[i]:.3f} m "
+                              f"({lim.arm_link} / {lim.person_part})", out)
         if self._stopped:
-            rest = protective_distance(v_h, 0.0, np.zeros(6), self.p, age=max(age, 0.0)).S_p
-            if sep.distance - rest < self.p.resume_margin:
+            at_rest = protective_distance(v_h, 0.0, np.zeros(6), self.p, age=age).S_p
+            if sep.distance - at_rest < self.p.resume_margin:
                 self._clear_since = None
                 return self._stop(t, moving, f"holding: S - S_p(at rest) = "
-                                  f"{sep.distance - rest:.3f} m < {self.p.resume_margin:g} m", out,
-                                  new=False)
+                                  f"{sep.distance - at_rest:.3f} m < {self.p.resume_margin:g} m",
+                                  out, new=False)
             if self._clear_since is None:
                 self._clear_since = t
             if t - self._clear_since < self.p.hold_time:
                 return self._stop(t, moving, f"holding: clear for {t - self._clear_since:.2f} s "
                                   f"of {self.p.hold_time:g} s", out, new=False)
             self._stopped = False
-        out.scale = speed_scale(sep.distance, S_p, self.p.slow_zone)
+        out.scale = min(speed_scale(g, sp, self.p.slow_zone) for g, sp in zip(sep.gaps, S_p_all))
         out.state = "clear" if out.scale >= 1.0 else "reduced"
         out.reason = "" if out.scale >= 1.0 else f"S - S_p = {margin:.3f} m within the slow zone"
         return out

@@ -8,7 +8,10 @@
   no approach the monitor could see): from that first sight until the stop it causes is lifted
   the margins go to first_sight_margin_m instead;
 - protective_stops: stops begun (a stop held through several causes counts once);
-- reduced_speed_time_s: time with a scale below 1 (stops included); stopped_time_s: scale 0.
+- reduced_speed_time_s: time with a scale below 1 (stops included); stopped_time_s: scale 0;
+  of the stopped time, lost_person_stop_time_s was for a person lost within reach (the replayed
+  person vanishes when they leave: `lost_hold` + `hold_time` each time) and
+  first_sight_stop_time_s for a first-sight transient.
 
 `combine` sums the summaries of several episodes or demo cases into one.
 """
@@ -28,6 +31,8 @@ class SsmRecord:
         self.reduced = 0.0
         self.stopped = 0.0
         self.cycles = 0
+        self.lost_stopped = 0.0
+        self.first_sight_stopped = 0.0
         self._was_stopped = False
 
     def add(self, out, dt):
@@ -53,6 +58,10 @@ class SsmRecord:
             self.reduced += dt
         if out.scale <= 0.0:
             self.stopped += dt
+            if out.reason.startswith("person lost"):
+                self.lost_stopped += dt
+            elif self._transient:
+                self.first_sight_stopped += dt
 
     def summary(self):
         def num(x):
@@ -64,7 +73,9 @@ class SsmRecord:
                 "first_sight_stops": int(self.first_sight_stops),
                 "protective_stops": int(self.stops),
                 "reduced_speed_time_s": float(self.reduced),
-                "stopped_time_s": float(self.stopped)}
+                "stopped_time_s": float(self.stopped),
+                "lost_person_stop_time_s": float(self.lost_stopped),
+                "first_sight_stop_time_s": float(self.first_sight_stopped)}
 
 
 def combine(summaries):
@@ -90,4 +101,6 @@ def combine(summaries):
             "reduced_speed_time_s": float(total("reduced_speed_time_s")),
             "reduced_speed_time_median_s": float(statistics.median(
                 s["reduced_speed_time_s"] for s in summaries)),
-            "stopped_time_s": float(total("stopped_time_s"))}
+            "stopped_time_s": float(total("stopped_time_s")),
+            "lost_person_stop_time_s": float(total("lost_person_stop_time_s")),
+            "first_sight_stop_time_s": float(total("first_sight_stop_time_s"))}

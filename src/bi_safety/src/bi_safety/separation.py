@@ -9,9 +9,12 @@
 - S_s = f v_r T_s: the robot's stopping distance (the stop model of bi_safety.params);
 - C, Z_d, Z_r: the intrusion distance and the person's and robot's position uncertainties.
 
-S is the smallest distance between the arm's capsules (chomp_lite's capsules containing the
-URDF's collision primitives) and the person's capsules (bi_person.body); v_r is the speed of the
-arm's point closest to the person; T_s = max_j |dq_j| / a_j.
+S is the distance between the arm's capsules (chomp_lite's capsules containing the URDF's
+collision primitives) and the person's capsules (bi_person.body), taken per arm capsule; v_r is
+that capsule's directed speed toward the person (its closest point's velocity along the line to
+the person, a part moving away counts 0, plus radius x angular speed); T_s = max_j |dq_j| / a_j.
+Each arm capsule has its own S - S_p; the monitor keeps the smallest (a slow part near the
+person and a fast one farther off are both checked).
 
 The speed scale is 1 when S >= S_p + slow_zone, 0 at S <= S_p and linear in between.
 """
@@ -84,12 +87,27 @@ def speed_scale(S, S_p, slow_zone):
 
 @dataclass
 class Separation:
-    distance: float            # S, m (inf without a person)
+    """The arm's capsules against the person: per arm capsule (P of them) its gap to the nearest
+    person capsule and its directed speed toward it; `distance` etc. of the nearest pair."""
+    distance: float            # S, m: the smallest gap (inf without a person)
     arm_point: np.ndarray      # closest point on the arm (surface), base frame
     person_point: np.ndarray   # closest point on the person (surface)
     arm_link: str
     person_part: str
-    robot_speed: float         # v_r: speed of the arm's closest point (its axis point), m/s
+    robot_speed: float         # v_r of the nearest pair's arm capsule, m/s
+    gaps: np.ndarray = None    # (P,) m, each arm capsule to its nearest person capsule
+    speeds: np.ndarray = None  # (P,) m/s, each arm capsule's directed speed toward it
+    arm_points: np.ndarray = None      # (P, 3) surface points of those pairs
+    person_points: np.ndarray = None   # (P, 3)
+    person_parts: list = None          # (P,) names of those person capsules
+    links: list = None                 # (P,) arm link of each capsule
+
+    def pair(self, i):
+        """The same record for arm capsule i's pair (the one that limits, say)."""
+        return Separation(float(self.gaps[i]), self.arm_points[i], self.person_points[i],
+                          self.links[i], self.person_parts[i], float(self.speeds[i]),
+                          self.gaps, self.speeds, self.arm_points, self.person_points,
+                          self.person_parts, self.links)
 
 
 class ArmModel:
@@ -109,7 +127,11 @@ class ArmModel:
         return self.kin.points(T, self.body, self.a), self.kin.points(T, self.body, self.b), self.r
 
     def separation(self, q, dq, person_capsules):
-        """S between the arm at q and the person's capsules, and v_r at the closest point."""
+        """S between the arm at q and the person's capsules, per arm capsule and overall, and
+        each capsule's directed speed v_r toward the person (ISO/TS 15066 5.5.4: the robot's
+        speed in the direction of the operator): the velocity of its closest point projected
+        on the line to the person, not below 0, plus the capsule's radius times its angular
+        speed (its surface may turn toward the person whatever its axis does)."""
         if not person_capsules:
             return Separation(float("inf"), None, None, "", "", 0.0)
         A, B, R = self.capsules(q)
@@ -126,19 +148,22 @@ class ArmModel:
             raise SafetyInputError(f"person capsules: NaN or infinite points in {bad}")
         d, ca, cp = segment_distance(A[:, None], B[:, None], PA[None], PB[None], points=True)
         gap = d - R[:, None] - PR[None]
-        i, j = np.unravel_index(int(np.argmin(gap)), gap.shape)
-        u = (cp[i, j] - ca[i, j]) / max(d[i, j], 1e-12)
+        rows = np.arange(len(R))
+        j = np.argmin(gap, axis=1)                          # each arm capsule's nearest part
+        gaps, dist = gap[rows, j], d[rows, j]
+        a_axis, p_axis = ca[rows, j], cp[rows, j]
+        u = (p_axis - a_axis) / np.maximum(dist, 1e-12)[:, None]   # arm -> person
         T = self.kin.body_transforms(np.asarray(q, float))
-        body = np.array([self.body[i]])
-        J = self.kin.point_jacobians(T, body, ca[i, j][None])[0]
-        # the axis point's speed plus the capsule's radius times the angular speed bounds the
-        # speed of the surface point
-        w = np.linalg.norm(self._angular_velocity(T, int(self.body[i]), dq))
-        v = float(np.linalg.norm(J @ dq) + w * R[i])
-        return Separation(float(gap[i, j]), ca[i, j] + u * R[i], cp[i, j] - u * PR[j],
-                          self.links[i], person_capsules[j].name, v)
-
-    def _angular_velocity(self, T, body, dq):
+        J = self.kin.point_jacobians(T, self.body, a_axis)           # (P, 3, dof)
+        v = J @ dq                                                     # (P, 3)
         axes, _ = self.kin.joint_frames(T)
-        moved = np.arange(self.kin.dof) < body
-        return (axes * (dq * moved)[:, None]).sum(axis=0)
+        moved = np.arange(self.kin.dof)[None, :] < np.asarray(self.body)[:, None]
+        w = np.linalg.norm(np.einsum("pk,kx->px", moved * dq, axes), axis=1)   # (P,) rad/s
+        speeds = np.maximum(0.0, np.einsum("px,px->p", v, u)) + w * R
+        arm_pts = a_axis + u * R[:, None]
+        person_pts = p_axis - u * PR[j][:, None]
+        parts = [person_capsules[k].name for k in j]
+        i = int(np.argmin(gaps))
+        return Separation(float(gaps[i]), arm_pts[i], person_pts[i], self.links[i], parts[i],
+                          float(speeds[i]), gaps, speeds, arm_pts, person_pts, parts,
+                          list(self.links))

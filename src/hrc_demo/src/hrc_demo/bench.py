@@ -121,9 +121,10 @@ def main(argv=None):
     keys = ["collisions", "episodes_with_collision", "min_clearance_m", "median_clearance_m",
             "redundant_actions", "interrupted_reaches", "task_completed", "task_time_median_s", "episodes_person_started",
             "replans", "plan_failures", "planning_time_median_ms"]
+    keys.append("collisions_arm_moving")
     if ssm is not None:
-        keys += ["ssm_min_margin_m", "protective_stops", "reduced_speed_time_s",
-                 "collisions_arm_moving"]
+        keys += ["ssm_min_margin_m", "protective_stops", "reduced_speed_time_s", "stopped_time_s",
+                 "lost_person_stop_time_s", "first_sight_stops"]
     print("| policy | " + " | ".join(keys) + " |")
     print("|" + " --- |" * (len(keys) + 1))
     for p in policies:
