@@ -8,7 +8,8 @@
   <arg name="sim" default="true" doc="start the pybullet simulator (false: a real driver in its place)"/>
   <arg name="link_timeout" default="0" doc="s without /camera_host/heartbeat before the executive holds the arm (0: not watched)"/>
   <arg name="robot_interface" default="trajectory_controller" doc="the executive's arm interface: trajectory_controller (joint_trajectory_controller's command topic, what ur_robot_driver takes) or sim (the simulator's sim/command)"/>
-  <arg name="command_topic" default="/arm_controller/command" doc="joint_trajectory_controller command topic of the executive"/>
+  <arg name="command_topic" default="/arm_controller/command" doc="joint_trajectory_controller command topic of the arm (the executive's, or the monitor's with ssm)"/>
+  <arg name="ssm" default="true" doc="run bi_safety's speed and separation monitor between the executive and the arm (research software, not a certified safety function)"/>
 
   <param name="robot_description" textfile="$(find ur5_description)/urdf/ur5.urdf"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
@@ -17,6 +18,15 @@
 
   <node if="$(arg sim)" pkg="hrc_sim" type="sim_node" name="sim" output="screen">
     <param name="rate" value="$(arg sim_rate)"/>
+    <!-- with the monitor, its silence for 0.5 s holds the arm -->
+    <param if="$(arg ssm)" name="speed_scale_timeout" value="0.5"/>
+    <remap from="keypoints" to="/person/keypoints"/>
+    <remap from="arm_controller/command" to="$(arg command_topic)"/>
+  </node>
+
+  <!-- with ssm the executive's commands reach the arm through the monitor
+       (safety/arm_command -> the arm's command topic) -->
+  <node if="$(arg ssm)" pkg="bi_safety" type="ssm_monitor" name="ssm_monitor" output="screen">
     <remap from="keypoints" to="/person/keypoints"/>
     <remap from="arm_controller/command" to="$(arg command_topic)"/>
   </node>
@@ -35,6 +45,8 @@
     <param name="planner_service" value="$(arg planner_service)"/>
     <param name="link_timeout" value="$(arg link_timeout)"/>
     <param name="robot_interface" value="$(arg robot_interface)"/>
-    <remap from="arm_controller/command" to="$(arg command_topic)"/>
+    <remap unless="$(arg ssm)" from="arm_controller/command" to="$(arg command_topic)"/>
+    <remap if="$(arg ssm)" from="arm_controller/command" to="safety/arm_command"/>
+    <remap if="$(arg ssm)" from="sim/command" to="safety/arm_command"/>
   </node>
 </launch>
