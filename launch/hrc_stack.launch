@@ -7,9 +7,12 @@
   <arg name="sim_rate" default="240" doc="simulator steps per second"/>
   <arg name="sim" default="true" doc="start the pybullet simulator (false: a real driver in its place)"/>
   <arg name="link_timeout" default="0" doc="s without /camera_host/heartbeat before the executive holds the arm (0: not watched)"/>
-  <arg name="robot_interface" default="trajectory_controller" doc="the executive's arm interface: trajectory_controller (joint_trajectory_controller's command topic, what ur_robot_driver takes) or sim (the simulator's sim/command)"/>
   <arg name="command_topic" default="/arm_controller/command" doc="joint_trajectory_controller command topic of the arm (the executive's, or the monitor's with ssm)"/>
   <arg name="ssm" default="true" doc="run bi_safety's speed and separation monitor between the executive and the arm (research software, not a certified safety function)"/>
+  <!-- with the monitor the executive follows the simulator's status (trajectory done on the
+       monitor-scaled clock): the trajectory_controller port times its progress on the planned
+       clock, so a slowed trajectory would look finished early (see src/bi_safety/README.md) -->
+  <arg name="robot_interface" default="$(eval 'sim' if arg('ssm') else 'trajectory_controller')" doc="the executive's arm interface: trajectory_controller (joint_trajectory_controller's command topic, what ur_robot_driver takes) or sim (the simulator's sim/command and sim/status)"/>
 
   <param name="robot_description" textfile="$(find ur5_description)/urdf/ur5.urdf"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">

@@ -72,6 +72,18 @@ class Faults(unittest.TestCase):
         cls.stats = staticmethod(stats_client(15))
         wait_for(lambda: cls.pub.get_num_connections() > 0, 10, "intent_node on person/keypoints")
         wait_for(lambda: cls.go.get_num_connections() > 0, 10, "the fault publisher on fault/go")
+        # the node has the camera's transform (our static broadcast) once a good frame gets its
+        # posterior: before that, frames are dropped for no transform, which is not what the
+        # tests probe (in CI the first frames of test 1 came before the transform had)
+        end = time.monotonic() + 15
+        while time.monotonic() < end:
+            m = cls.msg(cls)
+            cls.pub.publish(m)
+            time.sleep(0.1)
+            if m.header.stamp.to_nsec() in cls.arrived:
+                break
+        else:
+            raise AssertionError("intent_node gave no posterior for a good frame within 15 s")
 
     @classmethod
     def tearDownClass(cls):
