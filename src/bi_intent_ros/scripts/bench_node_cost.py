@@ -99,7 +99,7 @@ def main(argv=None):
     t = 1000.0
     for tr in ds.split("test"):
         for k in range(len(tr)):
-            pts = {n: tr.points[n][k] for n in tr.points}
+            pts = tr.frame(k)
             msg = conversions.keypoints_to_msg(pts, rospy.Time.from_sec(t), scene.frame, person_id="p")
             frames.append((t, serialise(msg)))
             t += 1 / 30

@@ -228,10 +228,7 @@ def main(argv=None):
     from bi_intent import model_io
     from bi_intent.dataset import load_dataset
     ds = load_dataset(DATA)
-    frames = []
-    for tid in ds.splits["test"]:
-        tr = ds.trajectories[tid]
-        frames += [{n: tr.points[n][k] for n in tr.points} for k in range(len(tr))]
+    frames = [f for tr in ds.split("test") for f in tr.frames()]
     model = model_io.load_model()
     lib_med, lib_p99 = library_call_us(ds, model)
 

@@ -78,10 +78,7 @@ def main(argv=None):
 
     from bi_intent.dataset import load_dataset
     ds = load_dataset(DATA)
-    frames = []
-    for tid in ds.splits["test"]:
-        tr = ds.trajectories[tid]
-        frames += [{n: tr.points[n][k] for n in tr.points} for k in range(len(tr))]
+    frames = [f for tr in ds.split("test") for f in tr.frames()]
 
     load_before = os.getloadavg()
     graph = Graph()

@@ -2,6 +2,8 @@
 timeout in wall time, the intent node's stats service, and the node's entry point. Unique module
 name: one pytest run collects the whole workspace (this file holds no tests)."""
 import json
+import os
+import subprocess
 import sys
 import time
 
@@ -35,3 +37,15 @@ def run_test_node(name, case):
     """The `if __name__ == "__main__"` of a rostest node: init the node `name`, run `case`."""
     rospy.init_node(name)
     rostest.rosrun(PKG, name, case, sys.argv)
+
+
+def refused_model_output(case, model_path, node_name):
+    """Start a second intent_node (`node_name`) with the model file `model_path`: `case` fails
+    unless it exits non-zero saying it cannot load the model; returns what it printed."""
+    node = subprocess.run(
+        ["rosrun", PKG, "intent_node", f"__name:={node_name}", f"_model:={model_path}"],
+        capture_output=True, text=True, timeout=30, env=dict(os.environ))
+    out = node.stdout + node.stderr
+    case.assertNotEqual(node.returncode, 0, out)
+    case.assertIn("cannot load the model", out)
+    return out

@@ -19,7 +19,7 @@ def main():
     rate = float(rospy.get_param("~rate", 0.0))
     offset = rospy.Duration(float(rospy.get_param("~stamp_offset", 0.0)))
     tr = ds.trajectories[ds.splits["test"][0]]
-    points = [{n: tr.points[n][k] for n in tr.points} for k in range(len(tr))]
+    points = tr.frames()
     pub = rospy.Publisher("person/keypoints", PersonKeypoints, queue_size=10000)
     done = rospy.Publisher("fault/done", Int32, queue_size=10, latch=True)
 

@@ -11,8 +11,6 @@ keypoints (parked, not blocked); scene objects republished with a duplicate and 
 with NaN counts (and a recomputed checksum) at start-up."""
 import json
 import math
-import os
-import subprocess
 import sys
 import tempfile
 import threading
@@ -31,7 +29,7 @@ from std_srvs.srv import Trigger
 from bi_msgs.msg import IntentPosterior, PersonKeypoints, SceneObjects
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bi_ros_testnode_util import run_test_node, stats_client, wait_for  # noqa: E402
+from bi_ros_testnode_util import refused_model_output, run_test_node, stats_client, wait_for  # noqa: E402
 
 from bi_intent import model_io  # noqa: E402
 from bi_intent.dataset import load_dataset  # noqa: E402
@@ -49,7 +47,7 @@ class Faults(unittest.TestCase):
         cls.dataset = rospy.get_param("~dataset")
         cls.scene = ds.scene
         tr = ds.trajectories[ds.splits["test"][0]]
-        cls.frames = [{n: tr.points[n][k] for n in tr.points} for k in range(len(tr))]
+        cls.frames = tr.frames()
         cls.k = 0
         cls.arrived = {}          # posterior stamp (ns) -> monotonic arrival time
         cls.diags, cls.logs = [], []
@@ -251,12 +249,7 @@ class Faults(unittest.TestCase):
         doc["checksum"] = model_io._checksum(doc["model"])     # a careful corruption
         bad = Path(tempfile.mkdtemp()) / "nan_counts.yaml"
         bad.write_text(yaml.safe_dump(doc))
-        node = subprocess.run(
-            ["rosrun", "bi_intent_ros", "intent_node", "__name:=intent_node_nan",
-             f"_model:={bad}"], capture_output=True, text=True, timeout=30, env=dict(os.environ))
-        out = node.stdout + node.stderr
-        self.assertNotEqual(node.returncode, 0, out)
-        self.assertIn("cannot load the model", out)
+        out = refused_model_output(self, bad, "intent_node_nan")
         self.assertIn("counts", out)
 
     def test_9_the_node_is_alive_and_processing(self):

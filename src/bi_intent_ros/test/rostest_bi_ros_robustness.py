@@ -4,8 +4,6 @@ node in a working state: transform not yet available, NaN / invalid keypoints, s
 order stamps, a keypoints clock offset (logged), objects removed and added (markers cleared), an empty object list, a corrupt model
 file (a second node refuses to start), and the node still alive at the end."""
 import math
-import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -22,7 +20,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from bi_msgs.msg import IntentPosterior, PersonKeypoints, SceneObjects
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bi_ros_testnode_util import run_test_node, stats_client, wait_for  # noqa: E402
+from bi_ros_testnode_util import refused_model_output, run_test_node, stats_client, wait_for  # noqa: E402
 
 from bi_intent import model_io  # noqa: E402
 from bi_intent.dataset import load_dataset  # noqa: E402
@@ -58,7 +56,7 @@ class Robustness(unittest.TestCase):
         tr = self.traj
         k = Robustness.k % len(tr)
         Robustness.k += 1
-        pts = {n: tr.points[n][k] for n in tr.points}
+        pts = tr.frame(k)
         return conversions.keypoints_to_msg(pts, stamp or rospy.Time.now(), self.scene.frame)
 
     def send(self, msg):
@@ -236,12 +234,7 @@ class Robustness(unittest.TestCase):
         text = model_io.default_model_path().read_text()
         bad = Path(tempfile.mkdtemp()) / "corrupt.yaml"
         bad.write_text(text[: len(text) // 2])
-        node = subprocess.run(
-            ["rosrun", "bi_intent_ros", "intent_node", "__name:=intent_node_corrupt",
-             f"_model:={bad}"], capture_output=True, text=True, timeout=30, env=dict(os.environ))
-        out = node.stdout + node.stderr
-        self.assertNotEqual(node.returncode, 0, out)
-        self.assertIn("cannot load the model", out)
+        out = refused_model_output(self, bad, "intent_node_corrupt")
         self.assertIn(str(bad), out)
 
     def test_7_reset_service_and_topic_restart_from_the_prior(self):

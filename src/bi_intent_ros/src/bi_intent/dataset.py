@@ -65,6 +65,14 @@ class Trajectory:
     def __len__(self):
         return len(self.t)
 
+    def frame(self, k):
+        """Frame k's keypoints: {name: (3,) camera frame, NaN = unobserved}."""
+        return {n: self.points[n][k] for n in self.points}
+
+    def frames(self):
+        """Every frame's keypoints, in order (what a keypoints publisher would send)."""
+        return [self.frame(k) for k in range(len(self))]
+
     @property
     def main_target(self):
         """The first non-empty target (the trajectory's class for the default split)."""
