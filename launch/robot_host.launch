@@ -11,7 +11,7 @@
   <arg name="planner_node" default="true" doc="start chomp_lite's planner_node (else the executive plans in-process)"/>
   <arg name="command_topic" default="/arm_controller/command" doc="the joint_trajectory_controller's command topic the executive publishes on (UR driver: /scaled_pos_joint_traj_controller/command)"/>
   <arg name="link_timeout" default="0.5" doc="s without the camera host's heartbeat before the arm holds (0: not watched)"/>
-  <arg name="ssm" default="false" doc="bi_safety's speed and separation monitor between the executive and the arm (research software, not a certified safety function; demo.launch turns it on)"/>
+  <arg name="ssm" default="false" doc="bi_safety's speed and separation monitor between the executive and the arm (research software, not a certified safety function; demo.launch turns it on; with it the executive reads the simulator's sim/status, so not with sim:=false yet)"/>
 
   <include file="$(find bi_bringup)/hrc_stack.launch">
     <arg name="planner_node" value="$(arg planner_node)"/>
