@@ -1,16 +1,20 @@
 #!/usr/bin/env python3
-"""Soak: the perception half of the demo graph fed keypoints at 1 kHz for 10 minutes.
+"""Soak: the demo graph fed keypoints at 1 kHz for 10 minutes.
 
-Starts its own roscore (free port, loopback), scene_tf_publisher, intent_node and
-ur5_virtual_obstacle's virtual_obstacle.launch (obstacle_node, task_node), then publishes
-PersonKeypoints (the default dataset's test frames, fresh stamps) at --rate for --duration and
-reports: the posterior latency percentiles (publish -> posterior received, one monotonic
-clock, as bench_node_latency.py) over the whole run and per minute, each node's resident memory
-(VmRSS) after the warm-up, every minute and at the end, the posteriors that never came, the
-intent node's own drop counters, and the /virtual_obstacle messages seen. The simulator and
-the executive are not in it: the simulator publishes its own person's keypoints.
+Starts its own roscore (free port, loopback) and the demo's graph without its person player:
+`--graph demo` (the default) is bi_bringup's camera_host.launch (source:=none: scene TF, intent
+node, link probe) and robot_host.launch with the speed and separation monitor, as demo.launch
+runs them (robot description, simulator, monitor, obstacle and task nodes, planner, executive);
+`--graph perception` is the perception half only (scene_tf_publisher, intent_node,
+ur5_virtual_obstacle's obstacle and task nodes). It then publishes PersonKeypoints on
+/person/keypoints (the default dataset's test frames, fresh stamps) at --rate for --duration,
+where the demo's episode node would publish its person, and reports: the posterior latency
+percentiles (publish -> posterior received, one monotonic clock, as bench_node_latency.py) over
+the whole run and per minute, every node's resident memory (VmRSS) after the warm-up, every
+minute and at the end, the posteriors that never came, the intent node's own drop counters, the
+/virtual_obstacle messages seen and, with the demo graph, the simulator's /joint_states rate.
 
-  bin/ws-env python src/bi_intent_ros/scripts/soak.py [--rate 1000] [--duration 600] [--json out/soak.json]
+  bin/ws-env python src/bi_intent_ros/scripts/soak.py [--graph demo|perception] [--rate 1000] [--duration 600] [--json out/soak.json]
 
 A benchmark, not a test (not in `make test`): the figures depend on the machine's load.
 """
@@ -29,7 +33,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_node_latency import DATA, Client, Graph, node_stats, summary  # noqa: E402
 
-NODES = ("/scene_tf_publisher", "/intent_node", "/obstacle_node", "/task_node")
+PERCEPTION_NODES = ("/scene_tf_publisher", "/intent_node", "/obstacle_node", "/task_node")
+DEMO_NODES = PERCEPTION_NODES + ("/camera_link_probe", "/robot_state_publisher", "/sim", "/ssm_monitor",
+                                 "/planner_node", "/executive")
 DROP_KEYS = ("no transform", "transform late", "pending overflow", "no objects", "out of order",
              "too old", "from the future", "clock jumped back", "filter error")
 
@@ -44,11 +50,21 @@ def rss_mb(pid):
     return float("nan")
 
 
-def node_pids():
+def node_pids(nodes, timeout=90.0):
+    """{node: pid}, waiting up to `timeout` s for every node to register (None: never came)."""
     import rosgraph
     master = rosgraph.Master("/soak")
     out = {}
-    for name in NODES:
+    deadline = time.monotonic() + timeout
+    for name in nodes:
+        while True:
+            try:
+                master.lookupNode(name)
+                break
+            except Exception:
+                if time.monotonic() > deadline:
+                    break
+                time.sleep(0.2)
         try:
             code, _, pid = xmlrpc.client.ServerProxy(master.lookupNode(name)).getPid("/soak")
             out[name] = pid if code == 1 else None
@@ -66,6 +82,8 @@ def percentiles(lat):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--graph", choices=("demo", "perception"), default="demo",
+                    help="the demo's graph without its person player (default), or the perception half only")
     ap.add_argument("--rate", type=float, default=1000.0, help="keypoints per second (default 1000)")
     ap.add_argument("--duration", type=float, default=600.0, help="s (default 600)")
     ap.add_argument("--json", default=None, help="write the figures here")
@@ -84,31 +102,45 @@ def main(argv=None):
     graph = Graph()
     import rospy
     from bi_msgs.msg import VirtualObstacle
+    from sensor_msgs.msg import JointState
     rospy.init_node("soak", disable_signals=True)
-    obstacles = [0]
+    counts = {"/virtual_obstacle": 0, "/joint_states": 0}
     lock = threading.Lock()
 
-    def on_obstacle(_msg):
-        with lock:
-            obstacles[0] += 1
-    result = {"rate_hz": a.rate, "duration_s": a.duration, "graph": list(NODES)}
+    def counter(topic):
+        def on_message(_msg):
+            with lock:
+                counts[topic] += 1
+        return on_message
+    nodes = DEMO_NODES if a.graph == "demo" else PERCEPTION_NODES
+    result = {"rate_hz": a.rate, "duration_s": a.duration, "graph": a.graph, "nodes": list(nodes)}
     try:
-        graph.start(["rosrun", "bi_intent_ros", "scene_tf_publisher", f"_scene_yaml:={DATA / 'scene.yaml'}"])
-        graph.start(["rosrun", "bi_intent_ros", "intent_node", f"_scene_yaml:={DATA / 'scene.yaml'}"])
-        graph.start(["roslaunch", "ur5_virtual_obstacle", "virtual_obstacle.launch"])
-        rospy.Subscriber("/virtual_obstacle", VirtualObstacle, on_obstacle, queue_size=1000)
+        if a.graph == "demo":
+            graph.start(["roslaunch", "bi_bringup", "camera_host.launch", "source:=none", f"dataset:={DATA}"])
+            graph.start(["roslaunch", "bi_bringup", "robot_host.launch", "ssm:=true"])
+        else:
+            graph.start(["rosrun", "bi_intent_ros", "scene_tf_publisher", f"_scene_yaml:={DATA / 'scene.yaml'}"])
+            graph.start(["rosrun", "bi_intent_ros", "intent_node", f"_scene_yaml:={DATA / 'scene.yaml'}"])
+            graph.start(["roslaunch", "ur5_virtual_obstacle", "virtual_obstacle.launch"])
+        rospy.Subscriber("/virtual_obstacle", VirtualObstacle, counter("/virtual_obstacle"), queue_size=1000)
+        rospy.Subscriber("/joint_states", JointState, counter("/joint_states"), queue_size=1000)
+        pids = node_pids(nodes)
+        missing_nodes = [n for n in nodes if pids[n] is None]
+        if missing_nodes:
+            raise SystemExit(f"soak: node(s) {', '.join(missing_nodes)} never came up")
         client = Client(frames, ds.scene.frame)
-        client.wait_connected(n_sub=2, timeout=60)     # intent_node and obstacle_node
+        # intent_node and obstacle_node; with the demo graph the simulator and the monitor too
+        client.wait_connected(n_sub=4 if a.graph == "demo" else 2, timeout=60)
         client.warm_up()
-        pids = node_pids()
-        memory = {n: [] for n in NODES}
+        memory = {n: [] for n in nodes}
 
         def sample(t):
-            for n in NODES:
+            for n in nodes:
                 memory[n].append((round(t, 1), rss_mb(pids[n]) if pids[n] else float("nan")))
         stats0 = node_stats()
         with lock:
-            obstacles[0] = 0
+            for k in counts:
+                counts[k] = 0
         t0, t_soak = time.monotonic(), time.perf_counter()
         sample(0.0)
         chunk, next_sample, order = 10.0, 60.0, []
@@ -141,8 +173,9 @@ def main(argv=None):
             latency=percentiles(lat), per_minute=per_minute,
             intent_node_counts={k: stats1.get(k, 0) - stats0.get(k, 0)
                                 for k in ("received", "published") + DROP_KEYS if k in stats1},
-            virtual_obstacle_messages=obstacles[0],
-            memory_mb={n: memory[n] for n in NODES})
+            virtual_obstacle_messages=counts["/virtual_obstacle"],
+            joint_states_hz=counts["/joint_states"] / max(time.perf_counter() - t_soak, 1e-9),
+            memory_mb={n: memory[n] for n in nodes})
     finally:
         rospy.signal_shutdown("soak done")
         graph.close()
@@ -153,10 +186,11 @@ def main(argv=None):
     print(f"{result['messages']} keypoints at {a.rate:g} Hz for {a.duration:g} s: "
           f"{result['missing']} posteriors missing; intent_node counts {result['intent_node_counts']}")
     print("posterior latency: " + ", ".join(f"{k} {v:.2f}" for k, v in lt.items()))
-    for n in NODES:
+    for n in nodes:
         m = result["memory_mb"][n]
         print(f"  {n}: {m[0][1]:.1f} MB after warm-up -> {m[-1][1]:.1f} MB at the end")
-    print(f"/virtual_obstacle messages: {result['virtual_obstacle_messages']}")
+    print(f"/virtual_obstacle messages: {result['virtual_obstacle_messages']}; "
+          f"/joint_states {result['joint_states_hz']:.1f} Hz")
     if a.json:
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
         Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
