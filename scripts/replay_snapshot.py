@@ -16,6 +16,8 @@ import subprocess
 import sys
 import time
 
+from bi_cli import existing_output
+
 
 def free_port():
     with socket.socket() as s:
@@ -34,8 +36,9 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=120.0, help="give up after this many s (default 120)")
     ap.add_argument("--force", action="store_true", help="overwrite an existing picture")
     a = ap.parse_args(argv)
-    if os.path.exists(a.out) and not a.force:
-        ap.exit(2, f"replay_snapshot: {a.out} already exists; pass --force to overwrite it\n")
+    refused = existing_output(a.out, a.force, "picture", "replay_snapshot")
+    if refused:
+        ap.exit(2, refused + "\n")
     port = free_port()
     os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
     log = open(f"{a.out}.launch.log", "w")

@@ -6,6 +6,7 @@
   <maintainer email="maintainers@bi-intent.org">BI maintainers</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>bi_cli</exec_depend>  <!-- the refusal to overwrite an output of its commands -->
   <exec_depend>bi_msgs</exec_depend>
   <exec_depend>bi_geometry</exec_depend>
   <exec_depend>bi_tabletop</exec_depend>  <!-- the layout numbers, re-exported by chomp_lite.tabletop -->

@@ -29,6 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
+from bi_cli import existing_output
+
 PKG = Path(__file__).resolve().parents[1]
 DATA = PKG / "data" / "mrl1_default"
 
@@ -220,8 +222,9 @@ def main(argv=None):
     ap.add_argument("--force", action="store_true", help="overwrite an existing --json")
     ap.add_argument("--echo-node", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
-    if a.json and Path(a.json).exists() and not a.force:
-        ap.exit(2, f"bench_node_latency: results file {a.json} already exists; pass --force to overwrite it\n")
+    refused = existing_output(a.json, a.force, "results file", "bench_node_latency")
+    if refused:
+        ap.exit(2, refused + "\n")
     if a.echo_node:
         return echo_node()
 

@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from bi_cli import existing_output
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_node_latency import DATA, Client, Graph, node_stats, summary  # noqa: E402
 
@@ -91,8 +93,9 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if not (a.rate > 0 and a.duration > 0 and np.isfinite(a.rate) and np.isfinite(a.duration)):
         ap.exit(2, "soak: --rate and --duration must be finite numbers > 0\n")
-    if a.json and Path(a.json).exists() and not a.force:
-        ap.exit(2, f"soak: results file {a.json} already exists; pass --force to overwrite it\n")
+    refused = existing_output(a.json, a.force, "results file", "soak")
+    if refused:
+        ap.exit(2, refused + "\n")
 
     from bi_intent.dataset import load_dataset
     ds = load_dataset(DATA)

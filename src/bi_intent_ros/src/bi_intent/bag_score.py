@@ -148,8 +148,8 @@ def _run(a):
     if a.dataset:
         from .dataset import load_scene
         labels = [o.name for o in load_scene(Path(a.dataset) / "scene.yaml").objects]
-    if a.json and Path(a.json).exists() and not a.force:
-        raise SystemExit(f"bi-intent: results file {a.json} already exists; pass --force to overwrite it")
+    from .cli import _refuse_existing
+    _refuse_existing(a.json, a.force, "results file")
     try:
         result = score_bag(a.bag, a.posterior_topic, a.ground_truth_topic, a.keypoints_topic, labels)
     except BagScoreError as e:

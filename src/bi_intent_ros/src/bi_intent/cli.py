@@ -11,6 +11,8 @@ import sys
 import time
 from pathlib import Path
 
+from bi_cli import existing_output
+
 COMMANDS = {}
 
 
@@ -32,9 +34,9 @@ class Progress:
 
 
 def _refuse_existing(path, force, what):
-    p = Path(path)
-    if p.exists() and not force and (p.is_file() or any(p.iterdir())):
-        raise SystemExit(f"bi-intent: {what} {p} already exists; pass --force to overwrite it")
+    msg = existing_output(path, force, what, "bi-intent")
+    if msg:
+        raise SystemExit(msg)
 
 
 # ----------------------------------------------------------------------------- generate

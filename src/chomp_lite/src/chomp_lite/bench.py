@@ -29,6 +29,8 @@ import time
 import numpy as np
 import yaml
 
+from bi_cli import existing_output
+
 from . import peer as peer_mod
 from .parameters import ChompParameters
 from .planner import Planner
@@ -309,8 +311,9 @@ def main(argv=None):
     ap.add_argument("--only", help="comma-separated scenario names")
     ap.add_argument("--force", action="store_true", help="overwrite an existing --json file")
     args = ap.parse_args(argv)
-    if args.json and Path(args.json).exists() and not args.force:
-        ap.exit(2, f"chomp-bench: results file {args.json} already exists; pass --force to overwrite it\n")
+    refused = existing_output(args.json, args.force, "results file", "chomp-bench")
+    if refused:
+        ap.exit(2, refused + "\n")
     if args.repeats is None:
         args.repeats = 1 if args.random is not None else 5
     if args.repeats < 1:

@@ -11,11 +11,12 @@ and each kept scenario gets a moving variant (the wrist advancing 2 cm toward th
 replan, 5 replans).
 """
 
-import os
 import sys
 
 import numpy as np
 import yaml
+
+from bi_cli import existing_output
 
 from . import tabletop as tt
 from .planner import Planner
@@ -83,9 +84,9 @@ def main(argv=None):
     if len(argv) != 1:
         print("usage: python -m chomp_lite.make_scenarios OUT.yaml [--force]", file=sys.stderr)
         return 2
-    if os.path.exists(argv[0]) and not force:
-        print(f"make_scenarios: scenarios file {argv[0]} already exists; pass --force to overwrite it",
-              file=sys.stderr)
+    refused = existing_output(argv[0], force, "scenarios file", "make_scenarios")
+    if refused:
+        print(refused, file=sys.stderr)
         return 2
     scs = build(Planner())
     header = ("# chomp-bench scenarios on the paper's tabletop (chomp_lite/tabletop.py), written by\n"

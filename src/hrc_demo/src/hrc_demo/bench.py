@@ -19,6 +19,8 @@ import time
 
 import numpy as np
 
+from bi_cli import existing_output
+
 from bi_safety.record import combine as combine_ssm
 from hrc_demo.episode import POLICIES
 
@@ -65,8 +67,9 @@ def main(argv=None):
                     help="run the speed and separation monitor (bi_safety) every frame and "
                          "apply its speed scale to the simulated arm (default off)")
     args = ap.parse_args(argv)
-    if pathlib.Path(args.json).exists() and not args.force:
-        ap.exit(2, f"hrc-bench: results file {args.json} already exists; pass --force to overwrite it\n")
+    refused = existing_output(args.json, args.force, "results file", "hrc-bench")
+    if refused:
+        ap.exit(2, refused + "\n")
     from bi_intent.dataset import load_dataset
     from bi_intent.model_io import load_model
     from hrc_sim.layout import demo_layout
