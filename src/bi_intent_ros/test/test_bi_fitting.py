@@ -35,22 +35,55 @@ def ours(small):
     return train(small, "continuous_intention")
 
 
-def test_grasp_model_recovers_a_person_s_grasp_points():
-    from bi_intent.continuous import GraspModel
-    rng = np.random.default_rng(4)
-    truth = GraspModel((0.05, -0.02), (0.0, 0.0, 0.0), (0.08, 0.02, 0.05))
+def _rests(truth, n, rng, sd=0.002):
     rests = []
-    for _ in range(40):
+    for _ in range(n):
         o = np.array([rng.uniform(0.4, 0.7), rng.uniform(-0.3, 0.3), 0.05])
         af = int(rng.integers(3))
-        org = np.array([0.95, 0.1, 0.1])
-        g = truth.goals(o[None], np.array([af]), org[None])[0, 0]
-        rests.append((g + rng.normal(0, 0.002, 3), o, af, org))
+        g = truth.goals(o[None], np.array([af]))[0]
+        rests.append((g + rng.normal(0, sd, 3), o, af))
+    return rests
+
+
+def test_grasp_model_recovers_a_constant_offset():
+    from bi_intent.continuous import GraspModel
+    truth = GraspModel((0.05, -0.02), (0.0, 0.0, 0.0), (0.08, 0.02, 0.05))
+    rests = _rests(truth, 40, np.random.default_rng(4))
     fit = GraspModel.fit(rests)
+    assert fit.p is None
     np.testing.assert_allclose(fit.c, truth.c, atol=0.003)
     np.testing.assert_allclose(fit.b, truth.b, atol=0.003)
     few = GraspModel.fit(rests[:5])                      # too few reaches: one height for all
     assert np.all(few.b == few.b[0])
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_grasp_model_finds_the_person_the_reaches_come_from(seed):
+    """The wrist stops a hand's length short of each object toward the person: the fitted person
+    point and steps put every held-out goal within a few mm, where a constant offset misses by cm."""
+    from bi_intent.continuous import GraspModel
+    rng = np.random.default_rng(seed)
+    person = np.array([rng.uniform(0.9, 1.2), rng.uniform(-0.3, 0.3)])
+    truth = GraspModel((0.01, 0.0), (0.06, 0.09, 0.075), (0.1, 0.02, 0.05), person)
+    fit = GraspModel.fit(_rests(truth, 60, rng), radial=True)
+    assert fit.p is not None
+    test = _rests(truth, 30, rng, sd=0.0)
+    pos = np.array([o for _, o, _ in test])
+    afs = np.array([af for _, _, af in test])
+    want = np.array([g for g, _, _ in test])
+    err = np.linalg.norm(fit.goals(pos, afs) - want, axis=1)
+    assert GraspModel.fit(_rests(truth, 8, rng), radial=True).p is None      # too few reaches
+    const_err = np.linalg.norm(GraspModel(np.median(want[:, :2] - pos[:, :2], axis=0), b=fit.b).goals(pos, afs)
+                               - want, axis=1)
+    assert np.median(err) < 0.005 < np.median(const_err)
+    back = GraspModel.from_dict(fit.to_dict())
+    np.testing.assert_allclose(back.goals(pos, afs), fit.goals(pos, afs))
+
+
+def test_grasp_step_without_person_point_is_refused():
+    from bi_intent.continuous import GraspModel
+    with pytest.raises(ValueError, match="grasp.p"):
+        GraspModel.from_dict({"c": [0, 0], "a": [0.05, 0, 0], "b": [0, 0, 0]})
 
 
 def test_window_candidates_are_whole_frames_at_the_data_rate():
@@ -93,14 +126,22 @@ def test_a_one_trajectory_split_falls_back_with_a_warning(small):
         train(one, "continuous_intention", ("velocity",))
 
 
+def _cut(small, lo, hi):
+    """small with each trajectory cut to the frames [lo(tr), hi(tr))."""
+    trajs = {i: replace(tr, t=tr.t[lo(tr):hi(tr)], target=tr.target[lo(tr):hi(tr)],
+                        points={n: p[lo(tr):hi(tr)] for n, p in tr.points.items()})
+             for i, tr in small.trajectories.items()}
+    return Dataset(small.root, small.scene, trajs, small.splits)
+
+
 def test_no_frames_at_rest_is_said(small):
-    trajs = {}
-    for i, tr in small.trajectories.items():
-        first = next(k for k, y in enumerate(tr.target) if y)
-        trajs[i] = replace(tr, t=tr.t[first:], target=tr.target[first:],
-                           points={n: p[first:] for n, p in tr.points.items()})
-    ds = Dataset(small.root, small.scene, trajs, small.splits)
-    fit = fit_front_end(ds, ("velocity",))
+    def first(tr):
+        return next(k for k, y in enumerate(tr.target) if y)
+    # labelled from the first frame, but still before the reach and at the object: no warning
+    fit = fit_front_end(_cut(small, first, len), ("velocity",))
+    assert fit.fitted and not any("no frames at rest" in w for w in fit.warnings)
+    # only mid-reach frames (the hand moves from the first frame to the last): said
+    fit = fit_front_end(_cut(small, lambda tr: len(tr) // 2, lambda tr: len(tr) * 7 // 10), ("velocity",))
     assert fit.fitted and any("no frames at rest" in w for w in fit.warnings)
 
 
@@ -137,7 +178,7 @@ def test_design_and_fast_scores_agree(small, ours):
     frames = cache.frames(small.splits["test"][0], ours.feature_params)
     bound = ours.bind(small.scene.objects)
     arr = FrameArrays(frames)
-    goals = ours.grasp.goals(bound.positions, bound.aff_idx, arr.origin)
+    goals = ours.grasp.goals(bound.positions, bound.aff_idx)
     X = design(arr, goals, bound.aff_idx, ours.speed_ref, ours.modalities)
     assert X.shape == (len(frames), 3, N_FEATURES)
     S = block_scores(arr, goals, bound.aff_idx, ours.speed_ref, ours.modalities, ours.weights)
@@ -249,3 +290,31 @@ def test_the_node_s_filter_parameters_are_checked_against_the_model(small):
         check_filter_params(fitted, {"adapt": "yes"})
     fixed = train(small, "bayesian_intention", ("velocity",), fixed_features=True)
     check_filter_params(fixed, {"min_speed": 0.1})               # constants may be overridden
+
+
+def test_rest_noise_without_unlabelled_frames_comes_from_the_still_ends(small):
+    """A recording labelled from its first frame has no unlabelled lead: the at-rest noise then
+    comes from the still frames at the ends, and lands near the lead's estimate, far below the
+    speed of a reach."""
+    from bi_intent.frontend import rest_speed_noise
+    trains = small.split("train")
+    w = 4 / 30
+    lead = rest_speed_noise(FeatureCache(small.scene, trains), [t.id for t in trains], w)
+    full = [replace(t, target=[next(y for y in t.target if y)] * len(t.target)) for t in trains]
+    cache = FeatureCache(small.scene, full)
+    still = rest_speed_noise(cache, [t.id for t in full], w)
+    assert lead is not None and still is not None
+    assert lead / 3 < still < lead * 3
+    moving = np.nanpercentile(np.concatenate([cache.speeds(t.id, w) for t in full]), 90)
+    assert still < 0.3 * moving
+    one = [replace(full[0], t=full[0].t[:5], target=full[0].target[:5],
+                   points={n: p[:5] for n, p in full[0].points.items()})]
+    assert rest_speed_noise(FeatureCache(small.scene, one), [one[0].id], w) is None   # too few frames
+
+
+def test_a_richer_model_needs_a_gain_beyond_its_standard_error():
+    from bi_intent.continuous import clearly_better
+    assert clearly_better([2.0, 1.5, 2.5, 1.0, 2.0])             # consistent over the folds
+    assert not clearly_better([6.0, -5.0, 4.0, -4.0, 1.0])       # a mean gain that is noise
+    assert not clearly_better([-1.0, -2.0, -0.5])
+    assert not clearly_better([3.0])                               # one fold says nothing

@@ -2,8 +2,8 @@
 HMM over the target, every setting fitted on the train split, with bounded unsupervised
 adaptation to the person in front of the camera.
 
-Per frame and object i, with g_i = object i + the person's grasp offset (where their wrist comes
-to rest when they take an object, fitted on the train reaches), a feature vector x_i made of
+Per frame and object i, with g_i = object i's grasp point (where the person's wrist comes to rest
+when they take it, fitted on the train reaches: GraspModel), a feature vector x_i made of
 piecewise-linear ("hat") bases of
   - the distance |g_i - w| (log scale), alone and times how far the hand has moved since the
     trajectory began (a hand that has not left its start is not at its target);
@@ -20,9 +20,11 @@ Nothing is indexed by object identity: any number of objects, objects never seen
 The score s_i = w . x_i is a conditional logit (softmax over the objects) fitted by L-BFGS on the
 labelled train frames (L2 penalty). The posterior is an HMM filter with a sticky transition:
     post_t ~ ((1 - eps) post_{t-1} + eps / n) * exp(lam * s_t),
-so an intent switch is followed; lam (tempering for frame-to-frame correlated evidence), eps and
-the velocity window are chosen by grouped cross-validation on the train split (held-out
-per-frame accuracy, ties by the mean log-probability of the true target).
+so an intent switch is followed; lam (tempering for frame-to-frame correlated evidence), eps, the
+velocity window and the grasp-point model (a constant offset, or a step toward a fitted person
+point: GraspModel) are chosen by grouped cross-validation on the train split (held-out per-frame
+accuracy minus EARLY_WEIGHT x the early fraction, ties by the mean log-probability of the true
+target).
 
 Adaptation (on by default, `adapt=False` turns it off): when the hand comes to rest after a
 reach, the object the posterior favoured while the hand moved (mean >= ADAPT_CONFIDENCE) is taken
@@ -67,6 +69,7 @@ ADAPT_SPEED_RANGE = (0.6, 1.6)
 REST_TIME_S = 0.1          # s the hand must stay slow before a rest counts
 REST_SPEED = 2.0           # x the at-rest speed noise: slower counts as at rest
 WINDOW_TIMES_S = (2 / 30, 4 / 30, 8 / 30)      # velocity windows tried by the cross-validation
+GRASP_KINDS = ("constant", "radial")            # grasp-point models tried by the cross-validation
 
 
 SMALL_N = 16     # up to this many objects a step runs in plain floats (scores_one)
@@ -105,7 +108,6 @@ class FrameArrays:
         self.velocity = np.full((F, 3), np.nan)
         self.displacement = np.full((F, 3), np.nan)
         self.moved = np.zeros(F)
-        self.origin = np.full((F, 3), np.nan)
         self.state = np.full(F, -1, np.int64)
         self.theta = [None] * F
         self.t = np.zeros(F)
@@ -118,8 +120,6 @@ class FrameArrays:
             if f.displacement is not None:
                 self.displacement[k] = f.displacement
             self.moved[k] = f.moved
-            if f.origin is not None:
-                self.origin[k] = f.origin
             if f.hand_ok:
                 self.state[k] = f.state
             if f.head_ok:
@@ -247,72 +247,132 @@ def fit_logit(X, y, l2=L2):
     return res.x
 
 
-GRASP_MIN_REACHES = 12     # fewer train reaches: one height for every affordance
+GRASP_MIN_REACHES = 12     # fewer train reaches: one height for every affordance, no person point
+PERSON_MIN_DIST_M = 0.2    # a person point is at least this far from every object
+PERSON_SEARCH_M = 1.5      # ... and within this of the objects' bounding box
 
 
 class GraspModel:
-    """Where a person's wrist comes to rest when they take object i: the object's position plus
-    a horizontal offset c, a height b per affordance (a grasp from above ends higher than one
-    from the side) and, optionally, a step a per affordance toward where the wrist started.
-    `fit` sets c and b (medians over the train reaches' rest points) and leaves a at 0: the
-    start is no reliable direction to the person (a reach often starts at another object).
-    Object-agnostic (any layout)."""
+    """Where a person's wrist comes to rest when they take object i (object-agnostic, any layout):
+        g_i = o_i + (c, 0) + a[aff_i] u_i + (0, 0, b[aff_i]),
+    o_i the object's position, c a horizontal offset, b a height per affordance (a grasp from above
+    ends higher than one from the side) and, when a person point p is fitted, a step a per
+    affordance along u_i, the horizontal unit vector from the object toward p: the wrist stops on
+    the person's side of what they take, about a hand's length short, so on a dense layout the
+    offset turns with the direction the object is seen from. `fit` gives either the constant model
+    (p None, a 0) or the radial one; fit_continuous chooses between them by cross-validation.
+    A sharper grasp model is not always the better one: it makes the distance evidence sharper,
+    and a new person whose grasp points differ pays for it until the adaptation has caught up."""
 
-    def __init__(self, c=(0.0, 0.0), a=(0.0,) * len(AFFORDANCES), b=(0.0,) * len(AFFORDANCES)):
+    def __init__(self, c=(0.0, 0.0), a=(0.0,) * len(AFFORDANCES), b=(0.0,) * len(AFFORDANCES), p=None):
         self.c = np.asarray(c, float).reshape(2)
         self.a = np.asarray(a, float).reshape(len(AFFORDANCES))
         self.b = np.asarray(b, float).reshape(len(AFFORDANCES))
+        self.p = None if p is None else np.asarray(p, float).reshape(2)
+        if self.p is None and np.any(self.a != 0):
+            raise ValueError("grasp.a (a step toward the person) needs grasp.p (the person point)")
 
     def to_dict(self):
-        return {"c": [float(v) for v in self.c], "a": [float(v) for v in self.a], "b": [float(v) for v in self.b]}
+        return {"c": [float(v) for v in self.c], "a": [float(v) for v in self.a], "b": [float(v) for v in self.b],
+                "p": None if self.p is None else [float(v) for v in self.p]}
 
     @classmethod
     def from_dict(cls, d):
-        return cls(d["c"], d["a"], d["b"])
+        return cls(d["c"], d["a"], d["b"], d.get("p"))
 
     def finite(self):
-        return all(np.all(np.isfinite(v)) for v in (self.c, self.a, self.b))
+        return all(np.all(np.isfinite(v)) for v in (self.c, self.a, self.b) + (() if self.p is None else (self.p,)))
 
-    @staticmethod
-    def _toward(positions, origin):
-        """(..., n, 3) horizontal unit vectors from each object toward the origin (0 if none)."""
-        d = origin[..., None, :] - positions
-        d = d * np.array([1.0, 1.0, 0.0])
-        n = np.linalg.norm(d, axis=-1, keepdims=True)
-        return np.where(n > 0.05, d / np.maximum(n, 1e-9), 0.0)
-
-    def goals(self, positions, aff_idx, origin, shift=None):
-        """(F, n, 3) goal points for origins (F, 3) (nan rows: no step toward the person)."""
-        u = self._toward(positions, np.nan_to_num(origin, nan=0.0))
-        u = np.where(np.isfinite(origin)[..., None, :1], u, 0.0)
-        g = positions[None] + np.array([self.c[0], self.c[1], 0.0]) + self.a[aff_idx][None, :, None] * u
-        g = g + (self.b[aff_idx][None, :, None] * np.array([0.0, 0.0, 1.0]))
+    def goals(self, positions, aff_idx, shift=None):
+        """(n, 3) goal points of objects at `positions` (n, 3) with affordance indices (n,)."""
+        positions = np.asarray(positions, float).reshape(-1, 3)
+        g = positions + np.array([self.c[0], self.c[1], 0.0]) + self.b[aff_idx][:, None] * np.array([0.0, 0.0, 1.0])
+        if self.p is not None:
+            g[:, :2] += self.a[aff_idx][:, None] * _toward(positions[:, :2], self.p)
         return g if shift is None else g + shift
 
     @classmethod
-    def fit(cls, rests):
-        """rests: [(rest point (3,), object position (3,), affordance index, origin (3,))]."""
+    def fit(cls, rests, radial=False):
+        """rests: [(rest point (3,), object position (3,), affordance index)]. radial: fit the
+        person point and the steps toward it (with GRASP_MIN_REACHES reaches to 3 or more places;
+        else, or when no person point qualifies, the constant model)."""
         if not rests:
             return cls()
-        R = np.array([r for r, _, _, _ in rests]) - np.array([o for _, o, _, _ in rests])
+        R = np.array([r for r, _, _ in rests], float) - np.array([o for _, o, _ in rests], float)
+        O = np.array([o for _, o, _ in rests], float)[:, :2]
+        afs = np.array([af for _, _, af in rests], np.int64)
         if len(rests) < GRASP_MIN_REACHES:
             med = np.median(R, axis=0)
             return cls(med[:2], b=np.full(len(AFFORDANCES), med[2]))
         k = len(AFFORDANCES)
-        afs = np.array([af for _, _, af, _ in rests])
         b = np.array([np.median(R[afs == j, 2]) if np.any(afs == j) else np.median(R[:, 2]) for j in range(k)])
-        return cls(np.median(R[:, :2], axis=0), np.zeros(k), b)
+        r = R[:, :2]
+        if radial and len(np.unique(np.round(O, 3), axis=0)) >= 3:
+            p, c, a = _fit_radial(r, O, afs)
+            if p is not None:
+                return cls(c, a, b, p)
+        return cls(np.median(r, axis=0), np.zeros(k), b)
+
+
+def _toward(xy, p):
+    """(n, 2) horizontal unit vectors from the points xy (n, 2) toward p (2,)."""
+    d = np.asarray(p, float) - xy
+    return d / np.maximum(np.linalg.norm(d, axis=-1, keepdims=True), 1e-9)
+
+
+def _radial_lstsq(r, O, afs, P):
+    """For candidate person points P (M, 2): least-squares c (M, 2) and a (M, k) of
+    r ~ c + a[af] u(P), and the sum of squared residuals (M,)."""
+    k = len(AFFORDANCES)
+    N, M = len(r), len(P)
+    d = P[:, None, :] - O[None]                                  # (M, N, 2)
+    U = d / np.maximum(np.linalg.norm(d, axis=2, keepdims=True), 1e-9)
+    A = np.zeros((M, N, 2, 2 + k))                               # rows x, y of each rest
+    A[:, :, 0, 0] = 1.0
+    A[:, :, 1, 1] = 1.0
+    for j in range(k):
+        A[..., 2 + j][:, afs == j] = U[:, afs == j]
+    A = A.reshape(M, 2 * N, 2 + k)
+    y = np.broadcast_to(r.reshape(1, 2 * N), (M, 2 * N))
+    AtA = np.einsum("mij,mik->mjk", A, A) + 1e-6 * np.eye(2 + k)   # a tiny ridge: unused affordances
+    x = np.linalg.solve(AtA, np.einsum("mij,mi->mj", A, y)[..., None])[..., 0]
+    res = y - np.einsum("mij,mj->mi", A, x)
+    return x[:, :2], x[:, 2:], (res * res).sum(axis=1)
+
+
+def _fit_radial(r, O, afs):
+    """(p, c, a) of the radial grasp model: p by a coarse-to-fine grid search over the plane
+    around the objects (at least PERSON_MIN_DIST_M from each), c and a by least squares;
+    (None, None, None) when no point qualifies."""
+    lo, hi = O.min(axis=0) - PERSON_SEARCH_M, O.max(axis=0) + PERSON_SEARCH_M
+    best, step = None, 0.1
+    centre, half = (lo + hi) / 2, (hi - lo) / 2
+    for _ in range(3):
+        gx = np.arange(centre[0] - half[0], centre[0] + half[0] + 1e-9, step)
+        gy = np.arange(centre[1] - half[1], centre[1] + half[1] + 1e-9, step)
+        P = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1).reshape(-1, 2)
+        P = P[np.linalg.norm(P[:, None] - O[None], axis=2).min(axis=1) >= PERSON_MIN_DIST_M]
+        if not len(P):
+            break
+        c, a, sse = _radial_lstsq(r, O, afs, P)
+        j = int(np.argmin(sse))
+        if best is None or sse[j] < best[0]:
+            best = (sse[j], P[j], c[j], a[j])
+        centre, half, step = best[1], np.array([2 * step, 2 * step]), step / 5
+    if best is None:
+        return None, None, None
+    return best[1], best[2], best[3]
 
 
 def rest_points(frames_by_traj, labels_by_traj, positions, affordances):
     """Per train trajectory, its last labelled frame with the wrist seen: (wrist, object
-    position, affordance index, first wrist position)."""
+    position, affordance index)."""
     out = []
     for frames, labels in zip(frames_by_traj, labels_by_traj):
         for k in range(len(frames) - 1, -1, -1):
             f, y = frames[k], labels[k]
-            if f.wrist is not None and y and f.origin is not None:
-                out.append((np.asarray(f.wrist), positions[y], affordances[y], np.asarray(f.origin)))
+            if f.wrist is not None and y:
+                out.append((np.asarray(f.wrist), positions[y], affordances[y]))
                 break
     return out
 
@@ -373,9 +433,9 @@ class BoundContinuous:
         self.aff_idx = np.array([AFFORDANCES.index(o.affordance) for o in objects])
         self.adapt = adapt
         self._blocks = self._weights_by_block()
-        self._pos = [tuple(float(x) for x in p) for p in self.positions]
         self._aff = [int(a) for a in self.aff_idx]
-        self._a = [float(x) for x in model.grasp.a]
+        self.goals = model.grasp.goals(self.positions, self.aff_idx)   # (n, 3) before the person's shift
+        self._goal = [tuple(float(x) for x in g) for g in self.goals]
         # the person's shift is bounded by half the spacing of the objects as well: a larger
         # one would move a grasp point onto the neighbour's
         if self.n > 1:
@@ -384,7 +444,6 @@ class BoundContinuous:
             self.max_shift = float(min(ADAPT_MAX_OFFSET_M, 0.5 * np.median(dist.min(axis=1))))
         else:
             self.max_shift = ADAPT_MAX_OFFSET_M
-        self._b = [float(x) for x in model.grasp.b]
         self._last = None
         self.reset_person()
 
@@ -423,21 +482,10 @@ class BoundContinuous:
         out = [0.0] * n
         w = f.wrist if "velocity" in self.modalities else None
         if w is not None:
-            gr = m.grasp
-            c0, c1 = float(gr.c[0]), float(gr.c[1])
-            org = f.origin
             dd, us, uxy = [], [], []
+            sx, sy, sz = self.offset
             for i in range(n):
-                ox, oy, oz = self._pos[i]
-                af = self._aff[i]
-                gx, gy, gz = ox + c0, oy + c1, oz + self._b[af]
-                if org is not None:
-                    hx, hy = org[0] - ox, org[1] - oy
-                    hn = math.sqrt(hx * hx + hy * hy)
-                    if hn > 0.05:
-                        gx += self._a[af] * hx / hn
-                        gy += self._a[af] * hy / hn
-                sx, sy, sz = self.offset
+                gx, gy, gz = self._goal[i]
                 ex, ey, ez = gx + sx - w[0], gy + sy - w[1], gz + sz - w[2]
                 d = max(math.sqrt(ex * ex + ey * ey + ez * ez), 1e-3)
                 dd.append(d)
@@ -501,7 +549,7 @@ class BoundContinuous:
 
     def scores(self, frames):
         arr = FrameArrays(frames)
-        goals = self.model.grasp.goals(self.positions, self.aff_idx, arr.origin, self.offset)
+        goals = self.goals + self.offset
         return block_scores(arr, goals, self.aff_idx, self.model.speed_ref,
                             self.modalities, self.model.weights, self.speed_scale)
 
@@ -567,9 +615,7 @@ class BoundContinuous:
         self._peak, self._reach_post, self._reach_frames = 0.0, None, 0
         if mean[k] < ADAPT_CONFIDENCE:
             return
-        origin = np.full((1, 3), np.nan) if f.origin is None else np.asarray(f.origin, float)[None]
-        goal = m.grasp.goals(self.positions[k:k + 1], self.aff_idx[k:k + 1], origin)[0, 0]
-        miss = np.asarray(f.wrist) - goal - self.offset
+        miss = np.asarray(f.wrist) - self.goals[k] - self.offset
         if np.linalg.norm(miss) > 2.0 * self.max_shift:
             return                           # too far from that object's grasp point: not it
         shift = self.offset + ADAPT_RATE * miss
@@ -642,8 +688,10 @@ def score_filtered(posts, ys):
 
 def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, base_params, progress=None,
                    name=METHOD, seed=0):
-    """Fit on the train trajectories `ids` of a FeatureCache: for each candidate velocity window,
-    grouped K-fold out-of-fold scores choose lam and eps; the best window wins; the logit is then
+    """Fit on the train trajectories `ids` of a FeatureCache: for each candidate velocity window
+    and grasp-point model (GraspModel, constant or radial), grouped K-fold out-of-fold scores
+    choose lam and eps; per window the radial model replaces the constant one only when it is
+    clearly better over the folds (clearly_better), and the best window wins; the logit is then
     refitted on every train trajectory. Returns (model, report dict)."""
     say = progress or (lambda m: None)
     modalities = parse_modalities(modalities)
@@ -655,38 +703,33 @@ def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, bas
     from .frontend import rest_speed_noise
     best = None
     report = {"windows": {}}
+    affs = {o.name: AFFORDANCES.index(o.affordance) for o in scene.objects}
     for w in windows:
         params = dict(base_params, velocity_window_s=w, min_speed=0.0)
         frames = [cache.frames(i, params) for i in ids]
         q = rest_speed_noise(cache, ids, w)
         speed_ref = q if q is not None else _noise_from_motion(frames)
-        affs = {o.name: AFFORDANCES.index(o.affordance) for o in scene.objects}
-        grasp = GraspModel.fit(rest_points(frames, [labels[i] for i in ids], positions, affs))
+        rests = rest_points(frames, [labels[i] for i in ids], positions, affs)
         arrs = [FrameArrays(fr) for fr in frames]
-        Xs = [design(a, grasp.goals(pos, aff_idx, a.origin), aff_idx, speed_ref, modalities) for a in arrs]
-        rng = np.random.default_rng(seed)
-        oof = [None] * len(ids)
-        for j in range(k):
-            tr = [b for b in range(len(ids)) if folds[b] != j]
-            te = [b for b in range(len(ids)) if folds[b] == j]
-            if not tr or not te:
-                continue
-            X, y = _training_set([Xs[b] for b in tr], [ys[b] for b in tr], rng)
-            wts = fit_logit(X, y)
-            for b in te:
-                oof[b] = Xs[b] @ wts
-        keep = [b for b in range(len(ids)) if oof[b] is not None]
-        S, Y = [oof[b] for b in keep], [ys[b] for b in keep]
-        grid = {}
-        for lam in LAMBDAS:
-            for eps in EPSILONS:
-                grid[(lam, eps)] = score_filtered(filter_scores(S, lam, eps), Y)
-        (lam, eps), (obj, acc, lp, early) = max(grid.items(), key=lambda kv: kv[1])
-        report["windows"][f"{w:.4f}"] = {"cv_accuracy": acc, "cv_early_fraction": early, "lam": lam,
-                                         "eps": eps, "speed_ref": speed_ref}
-        say(f"{name}: window {w:.3f} s, cv accuracy {acc:.1f} %, early fraction {early:.2f} (lam {lam}, eps {eps})")
-        if best is None or (obj, lp) > (best[0], best[1]):
-            best = (obj, lp, w, lam, eps, speed_ref, grasp, Xs, frames, acc)
+        tried = {}
+        for kind in GRASP_KINDS:
+            grasp = GraspModel.fit(rests, radial=kind == "radial")
+            if kind == "radial" and grasp.p is None:
+                continue                     # too few reaches or places for a person point
+            goals = grasp.goals(pos, aff_idx)
+            Xs = [design(a, goals, aff_idx, speed_ref, modalities) for a in arrs]
+            obj, acc, lp, early, lam, eps, per_fold = _cross_validate(Xs, ys, folds, k, seed)
+            tried[kind] = (obj, lp, w, lam, eps, speed_ref, grasp, Xs, frames, acc, per_fold)
+            report["windows"][f"{w:.4f} {kind}"] = {"cv_accuracy": acc, "cv_early_fraction": early, "lam": lam,
+                                                   "eps": eps, "speed_ref": speed_ref, "grasp": kind}
+            say(f"{name}: window {w:.3f} s, {kind} grasp points, cv accuracy {acc:.1f} %, early fraction "
+                f"{early:.2f} (lam {lam}, eps {eps})")
+        pick = tried["constant"]
+        if "radial" in tried and len(tried["radial"][-1]) == len(pick[-1]) and \
+                clearly_better(tried["radial"][-1] - pick[-1]):
+            pick = tried["radial"]
+        if best is None or pick[:2] > best[:2]:
+            best = pick[:10]
     obj, lp, w, lam, eps, speed_ref, grasp, Xs, frames, acc = best
     X, y = _training_set(Xs, ys, np.random.default_rng(seed))
     wts = fit_logit(X, y)
@@ -696,6 +739,43 @@ def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, bas
     model = ContinuousModel(name, modalities, wts, grasp, lam, eps, speed_ref, peak_speeds(frames), fp,
                             front_end=report)
     return model, report
+
+
+def _cross_validate(Xs, ys, folds, k, seed):
+    """Out-of-fold logit scores of the design matrices Xs through the filter, on the grid of lam
+    and eps: (objective, accuracy %, mean log P(true), early fraction, lam, eps, per-fold
+    objectives) of the best."""
+    rng = np.random.default_rng(seed)
+    oof = [None] * len(Xs)
+    for j in range(k):
+        tr = [b for b in range(len(Xs)) if folds[b] != j]
+        te = [b for b in range(len(Xs)) if folds[b] == j]
+        if not tr or not te:
+            continue
+        X, y = _training_set([Xs[b] for b in tr], [ys[b] for b in tr], rng)
+        wts = fit_logit(X, y)
+        for b in te:
+            oof[b] = Xs[b] @ wts
+    keep = [b for b in range(len(Xs)) if oof[b] is not None]
+    S, Y = [oof[b] for b in keep], [ys[b] for b in keep]
+    grid = {(lam, eps): score_filtered(filter_scores(S, lam, eps), Y) for lam in LAMBDAS for eps in EPSILONS}
+    (lam, eps), (obj, acc, lp, early) = max(grid.items(), key=lambda kv: kv[1])
+    posts = filter_scores(S, lam, eps)
+    per_fold = [score_filtered([posts[i] for i, b in enumerate(keep) if folds[b] == j],
+                               [Y[i] for i, b in enumerate(keep) if folds[b] == j])[0] for j in range(k)
+                if any(folds[b] == j for b in keep)]
+    return obj, acc, lp, early, lam, eps, np.array(per_fold)
+
+
+def clearly_better(gain_per_fold):
+    """The one-standard-error rule: a richer model is taken only when its mean gain over the
+    folds exceeds the standard error of that gain (else the simpler model, which generalises
+    more safely, for instance to a person whose grasp points differ)."""
+    g = np.asarray(gain_per_fold, float)
+    g = g[np.isfinite(g)]
+    if len(g) < 2:
+        return False
+    return float(g.mean()) > float(g.std(ddof=1) / math.sqrt(len(g)))
 
 
 def _noise_from_motion(frames):

@@ -5,8 +5,10 @@ people in the data instead of the constants of the synthetic 30 FPS camera.
 Procedure (`fit_front_end`), on the train split only:
 1. The frame rate is read from the timestamps (median frame interval).
 2. The at-rest speed noise: for each candidate window, the 95th percentile of the wrist speed
-   over the frames before the intent starts (the leading frames without a target); without
-   such frames the min_speed grid is the absolute one only, with a warning.
+   over the frames before the intent starts (the leading frames without a target); when every
+   frame is labelled, over the still frames at either end of each trajectory (the wrist within
+   2 cm of its first or its final position, rest_speed_noise); without either the min_speed
+   grid is the absolute one only, with a warning.
 3. Candidates: windows of 33, 67, 100, 133, 200 and 267 ms (1-8 frames of a 30 FPS camera),
    each rounded to a whole number of frames at the data's rate, and min_speed the absolute grid 0.05-0.5 m/s
    plus 1, 1.5, 2, 3 and 4 times the at-rest noise of that window; the defaults are candidates
@@ -103,9 +105,18 @@ class FeatureCache:
                                                                 "min_speed": 0.0})])
 
 
+STILL_RADIUS_M = 0.02      # a wrist within this of where it started (or ends) counts as still
+MIN_REST_FRAMES = 10
+
+
 def rest_speed_noise(cache, ids, window_s, quantile=95.0):
-    """The `quantile` of the wrist speed over the leading frames without a target, or None."""
-    vals = []
+    """The `quantile` of the wrist speed over the frames at rest, or None (fewer than
+    MIN_REST_FRAMES of them). At rest: the leading frames without a target; when the labels
+    cover whole trajectories (a recording labelled from its first frame), the frames before the
+    wrist first leaves STILL_RADIUS_M of its first position, and those more than a velocity window
+    after it last enters that radius of its final one (the hand waiting before the reach, and
+    resting at the object once the window no longer spans the reach)."""
+    lead, still = [], []
     for i in ids:
         tr = cache.trajectories[i]
         sp = cache.speeds(i, window_s)
@@ -113,8 +124,28 @@ def rest_speed_noise(cache, ids, window_s, quantile=95.0):
             if y:
                 break
             if math.isfinite(sp[k]):
-                vals.append(sp[k])
-    if len(vals) < 10:
+                lead.append(sp[k])
+        wrist = np.array([p["wrist"] if p.get("wrist") is not None else (np.nan,) * 3
+                          for p in cache.points[i]], float)
+        seen = np.nonzero(np.all(np.isfinite(wrist), axis=1))[0]
+        if len(seen) < 2:
+            continue
+        near = np.linalg.norm(wrist - wrist[seen[0]], axis=1) < STILL_RADIUS_M
+        for k in seen:                    # before the reach (the window looks back: no lag)
+            if not near[k]:
+                break
+            if math.isfinite(sp[k]):
+                still.append(sp[k])
+        near = np.linalg.norm(wrist - wrist[seen[-1]], axis=1) < STILL_RADIUS_M
+        entry = seen[-1]
+        for k in seen[::-1]:              # at the object, once the window has left the reach
+            if not near[k]:
+                break
+            entry = k
+        t = cache.trajectories[i].t
+        still += [sp[k] for k in seen if k >= entry and t[k] - t[entry] >= window_s and math.isfinite(sp[k])]
+    vals = lead if len(lead) >= MIN_REST_FRAMES else still
+    if len(vals) < MIN_REST_FRAMES:
         return None
     return float(np.percentile(vals, quantile))
 
@@ -344,7 +375,8 @@ def fit_front_end(ds, modalities, method="bayesian_intention", progress=None, ca
             if best is None or (acc, lp) > best[:2]:
                 best = (acc, lp, cand)
     if no_rest and "velocity" in modalities:
-        fit.warnings.append("no frames at rest (no leading frames without a target) for some windows: "
+        fit.warnings.append("no frames at rest (no leading frames without a target, no still frames at the "
+                            "ends of the trajectories) for some windows: "
                             "min_speed chosen from the absolute grid "
                             f"{', '.join(str(v) for v in MIN_SPEED_GRID)} m/s there")
     fit.cv_accuracy, _, fit.params = best
