@@ -5,7 +5,7 @@ import pytest
 from bi_intent import cli
 from bi_intent.frontend import FeatureCache
 from bi_intent.pipeline import train
-from bi_intent.robustness import VARIANTS, _bn_accuracy, oracle, reach_order, variant_dataset
+from bi_intent.robustness import TEST_SCALE, VARIANTS, _bn_accuracy, oracle, reach_order, variant_dataset
 
 BY_NAME = {v.name: v for v in VARIANTS}
 
@@ -27,6 +27,13 @@ def test_variants_change_what_they_say():
     person = variant_dataset(BY_NAME["person"], per_object=3)
     assert set(person.people.values()) == {"train_person", "test_person"}
     assert all(person.people[i] == "test_person" for i in person.splits["test"])
+    # the usual train split (2/3 of per_object per object), a test split TEST_SCALE times the usual 1/3
+    wrist = variant_dataset(BY_NAME["wrist"], per_object=6)
+    assert len(wrist.splits["train"]) == 12 and len(wrist.splits["test"]) == 6 * TEST_SCALE
+    assert not set(wrist.splits["train"]) & set(wrist.splits["test"])
+    assert set(wrist.trajectories) == set(wrist.splits["train"]) | set(wrist.splits["test"])
+    same = variant_dataset(BY_NAME["wrist"], per_object=6, test_scale=1)
+    assert len(same.splits["train"]) == 12 and len(same.splits["test"]) == 6
     order = reach_order(["b_01", "a_00", "a_01", "b_00"])
     assert order == ["a_00", "b_00", "a_01", "b_01"]
 

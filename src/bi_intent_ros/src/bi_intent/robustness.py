@@ -68,12 +68,28 @@ VARIANTS = (
 )
 
 
-def variant_dataset(v, seed=0, per_object=None):
-    """The variant's dataset (in memory): scene, trajectories, splits (and people)."""
-    knobs = dict(v.knobs, per_object=per_object or v.per_object)
+TEST_SCALE = 4    # the test split holds this many times the trajectories of the usual 1/3 split
+
+
+def variant_dataset(v, seed=0, per_object=None, test_scale=TEST_SCALE):
+    """The variant's dataset (in memory): scene, trajectories, splits (and people). The train
+    split has the usual 2/3 of `per_object` trajectories per object; the test split is
+    `test_scale` times the usual 1/3, so that a test figure, and the oracle's choice above all (the
+    best of some 40 candidates scored on the test split), is not decided by a few trajectories."""
+    from .generator import _split_ids
+    p0 = per_object or v.per_object
+    knobs = dict(v.knobs, per_object=p0 * test_scale)
     cfg = replace(GeneratorConfig(), **knobs)
     test_cfg = replace(cfg, **v.test_knobs) if v.test_knobs else None
     scene, trajs, splits = generate(seed, cfg, test_cfg=test_cfg)
+    if test_scale != 1:
+        names = sorted({t.id.rsplit("_", 1)[0] for t in trajs})
+        quota = _split_ids({n: [f"{n}_{k:02d}" for k in range(p0)] for n in names})["train"]
+        count = {n: sum(1 for i in quota if i.rsplit("_", 1)[0] == n) for n in names}
+        train = [i for n in names for i in sorted(i for i in splits["train"] if i.rsplit("_", 1)[0] == n)[:count[n]]]
+        splits = {"train": sorted(train), "test": splits["test"]}
+        keep = set(splits["train"]) | set(splits["test"])
+        trajs = [t for t in trajs if t.id in keep]
     people = person_names(splits) if test_cfg is not None else {}
     return Dataset(Path(f"<{v.name}>"), scene, {t.id: t for t in trajs}, splits, people=people)
 
