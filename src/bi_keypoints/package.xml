@@ -6,6 +6,7 @@
   <maintainer email="maintainers@bi-intent.org">BI maintainers</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>bi_conversions</exec_depend>  <!-- the parameter loader -->
   <exec_depend>bi_geometry</exec_depend>
   <exec_depend>bi_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

@@ -55,3 +55,48 @@ def test_the_nodes_dataclasses_load_their_defaults():
     config, rest = load(PolicyConfig, rest, "x")
     assert node.tf_timeout == 0.2 and config.r_b == 0.4 and rest == {}
     assert load(TaskNodeParams, {"frames": 5}, "x")[1] == {"frames": 5}
+
+
+@dataclass
+class Checked:
+    low: float = param(0.1, above=0.0)
+    high: float = param(1.0)
+    extra: dict = param({"a": 1})
+
+    def check(self):
+        return [("high", "~high must exceed ~low")] if not self.high > self.low else []
+
+
+def test_strict_bounds_mappings_and_the_dataclass_s_own_rules():
+    p, _ = load(Checked, {"extra": {"b": 2}}, "demo")
+    assert p.extra == {"b": 2} and Checked().extra == {"a": 1}
+    with pytest.raises(ValueError, match=r"demo: ~low must be > 0\.0"):
+        load(Checked, {"low": 0.0}, "demo")
+    with pytest.raises(ValueError, match="demo: ~extra must be a mapping"):
+        load(Checked, {"extra": 3}, "demo")
+    with pytest.raises(ValueError, match="demo: ~high must exceed ~low"):
+        load(Checked, {"low": 2.0}, "demo")
+
+
+def test_an_id_roslaunch_made_a_number_is_read_as_text():
+    @dataclass
+    class Ids:
+        person_id: str = param("", allow_empty=True, from_number=True)
+        frame: str = param("base_link")
+    assert load(Ids, {"person_id": 7}, "demo")[0].person_id == "7"
+    with pytest.raises(ValueError, match="~frame must be a non-empty string"):
+        load(Ids, {"frame": 7}, "demo")
+
+
+def test_every_node_dataclass_loads_its_defaults():
+    from bi_intent.ros.params import IntentNodeParams, Rep155Params, SceneTfParams
+    from bi_keypoints.params import KeypointsNodeParams
+    from hrc_demo.params import EpisodeParams, HeadlessRvizParams, LinkProbeParams
+    for cls in (IntentNodeParams, EpisodeParams, HeadlessRvizParams, LinkProbeParams, KeypointsNodeParams):
+        assert load(cls, {}, "x")[0] == cls()
+    assert load(Rep155Params, {"face_id": "1"}, "x")[0].face_id == "1"
+    assert load(SceneTfParams, {"scene_yaml": "/s.yaml"}, "x")[0].scene_yaml == "/s.yaml"
+    with pytest.raises(ValueError, match="~max_depth .* must exceed ~min_depth"):
+        load(KeypointsNodeParams, {"min_depth": 2.0, "max_depth": 1.0}, "x")
+    with pytest.raises(ValueError, match="~repeats must be >= 1"):
+        load(EpisodeParams, {"repeats": 0}, "x")
