@@ -115,7 +115,7 @@ def test_a_contested_next_subtask_is_awaited_at_home(world):
     exe = Executive(planner, robot, poses)
     exe.tick(0.0, "milk", contested=["milk"])  # at home, the reach may be for the milk: stay
     assert exe.phase == "idle" and robot.followed == []
-    assert exe.events == []                    # already home: nothing to do, nothing said
+    assert not exe.events                      # already home: nothing to do, nothing said
     t = 0.0
     for _ in range(20):                        # on the way to the milk
         exe.tick(t, "milk")

@@ -252,7 +252,7 @@ def test_a_contested_subtask_is_awaited_at_home(source):
 def test_at_home_a_contested_subtask_sends_nothing():
     r = in_state(S.IDLE)
     r.tick("milk", contested=["milk"])
-    assert r.state is S.IDLE and r.robot.followed == [] and r.exe.events == []
+    assert r.state is S.IDLE and r.robot.followed == [] and not r.exe.events
 
 
 def test_the_finished_sequence_goes_home_then_done():
@@ -588,3 +588,14 @@ def test_a_timed_out_plan_with_nobody_around_gets_more_time_on_retry():
     for _ in range(3):                                   # a person in the workspace: no patience
         assert not port2.plan(HOME, PRE, SPHERES).success
     assert slow2.limits[:1] == [1.5] and set(slow2.limits) == {1.5}
+
+
+def test_the_event_log_is_bounded():
+    """A node that runs for days keeps the newest HISTORY events and changes of state only."""
+    from hrc_demo.executive import HISTORY
+    r = Rig()
+    for k in range(HISTORY + 5):
+        r.exe._emit(float(k), "note", "")
+    assert len(r.exe.events) == HISTORY
+    assert (r.exe.events[0].t, r.exe.events[-1].t) == (5.0, HISTORY + 4.0)
+    assert r.exe.transitions.maxlen == HISTORY

@@ -275,7 +275,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
         in_contact = bool(c.contacts)
         if exe.finished and (t > person_done_at or start is None):
             break
-    res.events = exe.events
+    res.events = list(exe.events)
     if ssm is not None:
         res.ssm = record.summary()
     res.task_time = next((ev.t for ev in exe.events if ev.kind == "home"), float("nan"))

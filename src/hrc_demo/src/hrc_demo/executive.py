@@ -25,6 +25,7 @@ an abandoned descent backs straight up first (plans to the next object start aga
 object's box and fail); a contested object is not grasped (a reach committed to on an unsettled
 posterior is how a robot ends up doing what the person does).
 """
+from collections import deque
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Optional, Protocol, Sequence
@@ -71,6 +72,7 @@ class Leg(str, Enum):
 IDLE, APPROACH, DESCEND, LIFT, TRANSPORT, HOME, WAIT = (
     Leg.IDLE, Leg.APPROACH, Leg.DESCEND, Leg.LIFT, Leg.TRANSPORT, Leg.HOME, Leg.WAIT)
 
+HISTORY = 10000    # events and changes of state kept in memory (the newest)
 RETRYING = (State.HOLD, State.ESCAPE, State.WAIT_CLEAR)   # a failed leg, retried
 FREE = (State.IDLE, State.DONE, State.HOMING, State.WAIT_HOME)   # may start a subtask
 LEG_OF = {State.APPROACH: Leg.APPROACH, State.YIELD: Leg.APPROACH, State.BACK_UP: Leg.APPROACH,
@@ -301,8 +303,10 @@ class Executive:
         self.obstacles = []
         self.obstacle_cause = None      # opaque tag of the obstacle set (e.g. its stamp)
         self.next_retry = -1.0
-        self.events = []
-        self.transitions = []           # (t, source, input, target), every change of state
+        # the newest HISTORY events and changes of state (t, source, input, target): a node
+        # that runs for days keeps a bounded log (every event is published as it happens)
+        self.events = deque(maxlen=HISTORY)
+        self.transitions = deque(maxlen=HISTORY)
         self.closed = set()             # subtasks done or failed: never started again
         self._last_subtask = ""         # the object of the last leg (a failed grasp's back-off)
         self._now = 0.0
