@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from chomp_lite import tabletop as tt
-from hrc_sim.ik import TopDownIK
+from bi_robot.ik import TopDownIK
 from hrc_sim.layout import demo_layout
 from hrc_sim.simulator import Simulator
 from bi_robot.trajectory import JointPath
@@ -20,9 +20,7 @@ def sim():
 
 @pytest.fixture(scope="module")
 def ik():
-    k = TopDownIK(rest=tt.HOME_Q)
-    yield k
-    k.close()
+    return TopDownIK(rest=tt.HOME_Q)
 
 
 def move(sim, q, duration=2.0, settle=0.3):
