@@ -8,7 +8,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>bi_msgs</exec_depend>
   <exec_depend>bi_geometry</exec_depend>
-  <exec_depend>bi_tabletop</exec_depend>  <!-- the layout numbers, re-exported by chomp_lite.tabletop -->
+  <exec_depend>bi_tabletop</exec_depend>  <!-- the tabletop layout, its collision boxes, the home pose -->
   <exec_depend>rospy</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>ur5_description</exec_depend>

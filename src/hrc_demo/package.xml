@@ -11,7 +11,7 @@
   <exec_depend>bi_intent_ros</exec_depend>
   <exec_depend>ur5_virtual_obstacle</exec_depend>
   <exec_depend>chomp_lite</exec_depend>
-  <exec_depend>hrc_sim</exec_depend>
+  <exec_depend>hrc_sim</exec_depend>  <!-- bench.py only (hrc-bench runs the simulator); the executive does not -->
   <exec_depend>bi_safety</exec_depend>
   <exec_depend>bi_robot</exec_depend>
   <exec_depend>bi_geometry</exec_depend>
@@ -24,4 +24,11 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rostest</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>  <!-- rviz_status.py -->
+  <exec_depend>python3-rospkg</exec_depend>  <!-- nodes/headless_rviz -->
+  <test_depend>python3-pytest</test_depend>
+  <test_depend>tf2_ros</test_depend>
+  <test_depend>geometry_msgs</test_depend>
+  <test_depend>rosgraph</test_depend>
 </package>

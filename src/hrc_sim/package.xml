@@ -21,6 +21,9 @@
   <exec_depend>bi_person</exec_depend>  <!-- simulator.py: the person's capsules -->
   <exec_depend>bi_safety</exec_depend>  <!-- speed_scaling.py: the UR5 decelerations the monitor assumes -->
   <exec_depend>bi_tabletop</exec_depend>  <!-- layout.py: the tabletop layout -->
-  <exec_depend>chomp_lite</exec_depend>  <!-- layout.py: HOME_Q (chomp_lite.tabletop) -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>  <!-- simulator.py: the URDF outside the source tree -->
+  <!-- pybullet: pip (requirements.txt), no rosdep key -->
+  <test_depend>python3-pytest</test_depend>
   <exec_depend>robot_state_publisher</exec_depend>
 </package>

@@ -3,7 +3,7 @@ its home pose while the person walks in along the same line, hand first, and sta
 Without a monitor the gripper touches the hand (checked in test_ssm_scenario.py)."""
 import numpy as np
 
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 
 HOME = np.array(tt.HOME_Q)
 # tcp from (0.35, 0.11, 0.26) out to (0.70, 0.11, 0.24), the gripper pointing down (IK on the URDF)

@@ -50,3 +50,31 @@ def test_person_faces_the_robot_with_the_right_shoulder_at_positive_y():
     # the person is on the far side of the objects, the wrist rests between them and the body
     assert L.OBJECT_ROW_X < L.PERSON_WRIST_REST[0] < L.PERSON_SHOULDER[0] < L.PERSON_NECK[0]
     assert L.PERSON_NECK[0] < L.PERSON_X
+
+
+def test_collision_boxes_are_the_layout_and_exclude_names_what_it_cannot_drop():
+    import numpy as np
+    import pytest
+    boxes = {n: (c, s) for n, c, s in L.static_boxes()}
+    assert set(boxes) == set(L.OBJECT_NAMES) | {"table", L.BOWL_NAME}
+    for n in L.OBJECT_NAMES:
+        np.testing.assert_array_equal(boxes[n][0], L.OBJECT_POSITIONS[n])
+        np.testing.assert_array_equal(boxes[n][1], L.OBJECT_SIZES[n])
+    np.testing.assert_array_equal(boxes[L.BOWL_NAME][0], L.BOWL_POSITION)
+    assert [n for n, _, _ in L.static_boxes(include=("table",))] == ["table"]
+    assert "milk" not in [n for n, _, _ in L.static_boxes(exclude=("milk",))]
+    with pytest.raises(ValueError, match="cannot exclude unknown item 'jug'"):
+        L.static_boxes(exclude=("jug",))
+
+
+def test_pregrasp_pose_points_the_tcp_down_approach_height_above_the_top():
+    import numpy as np
+    import pytest
+    for n in L.OBJECT_NAMES:
+        T = L.pregrasp_pose(n)
+        top = L.OBJECT_POSITIONS[n][2] + L.OBJECT_SIZES[n][2] / 2
+        assert abs(T[2, 3] - (top + L.APPROACH_HEIGHT)) < 1e-12
+        np.testing.assert_allclose(T[:3, 2], (0.0, 0.0, -1.0))        # tcp z down
+        assert abs(np.linalg.det(T[:3, :3]) - 1.0) < 1e-12             # a rotation
+    with pytest.raises(ValueError, match="no object 'jug'"):
+        L.pregrasp_pose("jug")

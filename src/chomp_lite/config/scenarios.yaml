@@ -1,4 +1,4 @@
-# chomp-bench scenarios on the paper's tabletop (chomp_lite/tabletop.py), written by
+# chomp-bench scenarios on the paper's tabletop (bi_tabletop), written by
 # `python -m chomp_lite.make_scenarios`: pick-and-place legs between pre-grasp poses
 # where the person's wrist-to-target ellipsoid cuts the straight joint-space path;
 # *_moving: the wrist advances 2 cm toward the target before each of 5 replans.

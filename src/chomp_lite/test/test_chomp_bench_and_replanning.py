@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import yaml
 
-from chomp_lite import bench, tabletop as tt
+import bi_tabletop as tt
+from chomp_lite import bench
 from chomp_lite.planner import Planner
 from chomp_lite.replanning import Replanner
 from chomp_lite.scenarios import ScenarioError, load_scenarios

@@ -4,7 +4,7 @@ import os
 import numpy as np
 import pytest
 
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from chomp_lite.failures import PlanFailure
 from chomp_lite.make_scenarios import pregrasp_configs
 from chomp_lite.parameters import ChompParameters

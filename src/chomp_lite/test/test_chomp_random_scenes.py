@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from chomp_lite import bench
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from chomp_lite.failures import PlanFailure
 from chomp_lite.initializations import sampled_via_inits, via_inits
 from chomp_lite.make_scenarios import pregrasp_configs

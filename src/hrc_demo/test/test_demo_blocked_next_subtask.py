@@ -4,7 +4,7 @@ one plan by going to the waiting pose along a verified path, then takes the bloc
 when the person has left. Real simulator and planner."""
 import numpy as np
 
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from hrc_demo.executive import APPROACH, DESCEND, Executive
 from demo_testlib import Recorder, world  # noqa: F401 (pytest fixture)
 

@@ -16,7 +16,7 @@ def test_planner_failure_holds_position_and_retries(world):
     robot = Recorder(sim)
     exe = Executive(planner, robot, poses, retry_period=0.2)
     # a person's sphere around the milk's pre-grasp: no verified plan can end there
-    from chomp_lite import tabletop as tt
+    import bi_tabletop as tt
     pre = np.array(tt.pregrasp_pose("milk")[:3, 3])
     exe.set_obstacles([(pre, 0.15)])
     q0 = sim.joint_positions()

@@ -2,7 +2,7 @@
 person-start rule for an object that left its place, and the redundant / interrupted count."""
 import numpy as np
 
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from hrc_demo.episode import person_may_start, redundant_and_interrupted
 from hrc_demo.executive import DESCEND, LIFT, Executive, State
 from hrc_demo.planning import RETREAT_ACCELERATION, RETREAT_VELOCITY_SCALING

@@ -4,7 +4,7 @@ taken only with CHOMP's margin."""
 import numpy as np
 import pytest
 
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from hrc_demo.planning import LibraryPlanner, ServicePlanner
 from hrc_demo.poses import task_poses
 

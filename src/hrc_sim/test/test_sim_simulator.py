@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from bi_robot.ik import TopDownIK
 from hrc_sim.layout import demo_layout
 from hrc_sim.simulator import Simulator

@@ -8,7 +8,7 @@ import pytest
 from bi_robot.trajectory import JointPath
 from bi_safety.params import SsmParams
 from bi_safety.separation import stop_time
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from hrc_sim.layout import demo_layout
 from hrc_sim.simulator import Simulator
 from hrc_sim.speed_scaling import SpeedScaling

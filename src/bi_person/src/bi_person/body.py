@@ -7,7 +7,7 @@ index and pinky knuckles) only. The body the simulator needs is built from them:
   face by FACE_DEPTH along the face's backward normal (the face points lie on its front);
 - shoulder: below the head by NECK_DROP and SHOULDER_HALF_WIDTH to the side of the working
   hand; the body faces `facing` (default -x of the base frame: the person stands at the far end
-  of the table facing the robot, chomp_lite.tabletop), not the eye line, since the head turns
+  of the table facing the robot, bi_tabletop), not the eye line, since the head turns
   toward the objects while the shoulders stay;
 - elbow: two-link inverse kinematics from the shoulder to the wrist with the segment lengths
   UPPER_ARM and FOREARM, the elbow bent downward and outward (a natural reaching pose); when the

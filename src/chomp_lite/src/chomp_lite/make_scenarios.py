@@ -17,7 +17,7 @@ import sys
 import numpy as np
 import yaml
 
-from . import tabletop as tt
+import bi_tabletop as tt
 from .planner import Planner
 from .scenarios import ellipsoid_spheres
 
@@ -88,7 +88,7 @@ def main(argv=None):
               file=sys.stderr)
         return 2
     scs = build(Planner())
-    header = ("# chomp-bench scenarios on the paper's tabletop (chomp_lite/tabletop.py), written by\n"
+    header = ("# chomp-bench scenarios on the paper's tabletop (bi_tabletop), written by\n"
               "# `python -m chomp_lite.make_scenarios`: pick-and-place legs between pre-grasp poses\n"
               "# where the person's wrist-to-target ellipsoid cuts the straight joint-space path;\n"
               "# *_moving: the wrist advances 2 cm toward the target before each of 5 replans.\n")

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import tabletop
+import bi_tabletop as tabletop
 from .chomp import Metric, initial_trajectory, optimize, warm_interior
 from .collision_world import RobotCollision, Scene
 from .failures import PlanFailure, in_collision, out_of_limits

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import tabletop as tt
+import bi_tabletop as tt
 from .geometry import BoxObstacle
 from .planner import Planner
 from .scenarios import Scenario, ellipsoid_spheres

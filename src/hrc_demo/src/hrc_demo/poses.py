@@ -1,6 +1,6 @@
 """The task's joint configurations from the tabletop layout, by top-down IK (bi_robot.ik).
 
-Per object: the pre-grasp (tcp APPROACH_HEIGHT above its top, chomp_lite.tabletop's
+Per object: the pre-grasp (tcp APPROACH_HEIGHT above its top, bi_tabletop's
 pregrasp_pose), the grasp (the simulator's grasp point: GRASP_DEPTH below the top) and the drop
 pose (tcp over the object's drop spot, DROP_OFFSETS, so that its bottom is DROP_MARGIN above
 the bowl's rim or the table), and the
@@ -14,7 +14,7 @@ along y, side by side on the table), at the half turn that moves the joints leas
 """
 import numpy as np
 
-from chomp_lite import tabletop as tt
+import bi_tabletop as tt
 from bi_robot.ik import TopDownIK
 
 from hrc_demo.executive import Poses

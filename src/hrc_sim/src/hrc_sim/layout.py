@@ -1,18 +1,17 @@
 """The simulator's world built from bi_tabletop (the one home of the layout numbers, also used
 by the planner's collision world and the dataset generator), plus the simulator's own choices:
 colours (the paper's simulator figure: cereal blue, banana green, milk red), masses, the
-bowl's wall. The robot's home configuration is still chomp_lite.tabletop's HOME_Q (the
-planner's scenarios use it too): the simulator's last import of the planner package."""
+bowl's wall. The robot's home configuration is bi_tabletop's HOME_Q too (the planner's
+scenarios start there): the simulator does not import the planner package."""
 import bi_tabletop as tt
 import numpy as np
-from chomp_lite.tabletop import HOME_Q
 
 from hrc_sim.simulator import BoxSpec, Layout
 
 COLORS = {"cereal": (0.15, 0.3, 0.9, 1.0), "banana": (0.2, 0.85, 0.2, 1.0),
           "milk": (0.9, 0.15, 0.15, 1.0)}
 MASSES = {"cereal": 0.4, "banana": 0.15, "milk": 0.5}
-HOME = tuple(HOME_Q)
+HOME = tuple(tt.HOME_Q)
 
 
 def demo_layout():
