@@ -2,11 +2,14 @@
 bi_hand, bi plus the reactive hand sphere, an extra row).
 
     ./bin/hrc-bench --episodes 30 --seed 0 --json out/bench/hrc_bench.json [--ssm on]
+                    [--latency none|measured|MS]
 
 In-process, not through ROS: the same libraries the demo's nodes use (bi_intent's filter,
 ur5_virtual_obstacle's obstacle policy and task sequence, chomp_lite's planner, hrc_sim's
-simulator, hrc_demo's executive), the simulator stepping faster than real time and planning
-synchronous (simulated time waits for the planner). Per episode the draw is: the object the
+simulator, hrc_demo's executive), the simulator stepping faster than real time. With
+--latency none (the default) planning is synchronous (simulated time waits for the planner);
+measured charges each stage's wall time to simulated time, MS a stated latency in
+milliseconds (hrc_demo.episode explains both). Per episode the draw is: the object the
 person goes for, the trajectory of that object from the dataset's test split, and when the
 person starts (uniform in [0, 8] s after the robot starts). All three policies see the same
 draws.
@@ -20,7 +23,7 @@ import time
 import numpy as np
 
 from bi_safety.record import combine as combine_ssm
-from hrc_demo.episode import POLICIES
+from hrc_demo.episode import POLICIES, parse_latency
 
 
 def summarise(results):
@@ -45,6 +48,10 @@ def summarise(results):
         "planning_time_median_ms": (1000 * float(np.median([p for r in results for p in r.planning_times]))
                                     if any(r.planning_times for r in results) else None),
         "collisions_arm_moving": int(sum(r.collisions_arm_moving for r in results)),
+        "latency_median_ms": (1000 * float(np.median([x for r in results for x in r.latencies]))
+                              if any(r.latencies for r in results) else None),
+        "latency_max_ms": (1000 * float(max(x for r in results for x in r.latencies))
+                           if any(r.latencies for r in results) else None),
         **combine_ssm(r.ssm for r in results if r.ssm is not None),
     }
 
@@ -64,7 +71,16 @@ def main(argv=None):
     ap.add_argument("--ssm", choices=("on", "off"), default="off",
                     help="run the speed and separation monitor (bi_safety) every frame and "
                          "apply its speed scale to the simulated arm (default off)")
+    ap.add_argument("--latency", default="none",
+                    help="none (plan while simulated time stands still, the default), measured "
+                         "(charge each stage's wall time to simulated time: the person moves "
+                         "on while the robot perceives and plans) or a fixed latency in ms "
+                         "from a camera frame to the commands it causes")
     args = ap.parse_args(argv)
+    try:
+        latency = parse_latency(args.latency)
+    except ValueError as exc:
+        ap.error(str(exc))
     if pathlib.Path(args.json).exists() and not args.force:
         ap.exit(2, f"hrc-bench: results file {args.json} already exists; pass --force to overwrite it\n")
     from bi_intent.dataset import load_dataset
@@ -100,14 +116,14 @@ def main(argv=None):
     for i, person in enumerate(draws):
         for p in policies:
             planner.planner.reseed([args.seed, i])   # the same episode, whatever ran before it
-            r = run_episode(p, person, ds, model, sim, planner, poses, ssm=ssm)
+            r = run_episode(p, person, ds, model, sim, planner, poses, ssm=ssm, latency=latency)
             results[p].append(r)
         print(f"episode {i + 1}/{len(draws)} {person.trajectory} start {person.start:.1f} s: " +
               ", ".join(f"{p} coll {results[p][-1].collisions} clr {results[p][-1].min_clearance:.3f} "
                         f"red {results[p][-1].redundant_actions}" for p in policies), flush=True)
     table = {p: summarise(results[p]) for p in policies}
     out = {"episodes": args.episodes, "seed": args.seed, "wall_time_s": time.time() - t0,
-           "model": str(model_path), "ssm": args.ssm,
+           "model": str(model_path), "ssm": args.ssm, "latency": args.latency,
            "mode": "in-process (no ROS), simulator faster than real time", "policies": table,
            "episodes_detail": [{"trajectory": d.trajectory, "target": d.target, "start": d.start,
                                 **{p: {"collisions": results[p][k].collisions,
@@ -125,6 +141,8 @@ def main(argv=None):
             "redundant_actions", "interrupted_reaches", "task_completed", "task_time_median_s", "episodes_person_started",
             "replans", "plan_failures", "planning_time_median_ms"]
     keys.append("collisions_arm_moving")
+    if latency is not None:
+        keys += ["latency_median_ms", "latency_max_ms"]
     if ssm is not None:
         keys += ["ssm_min_margin_m", "protective_stops", "reduced_speed_time_s", "stopped_time_s",
                  "lost_person_stop_time_s", "first_sight_stops"]

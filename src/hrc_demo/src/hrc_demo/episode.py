@@ -3,8 +3,19 @@
 The simulator (hrc_sim) steps faster than real time; every camera frame (the dataset's fps) the
 person's keypoints of that frame go through the intent filter (bi_intent), the obstacle policy
 and the task sequence (ur5_virtual_obstacle) and the executive (hrc_demo.executive) with the
-chomp_lite planner. Planning is synchronous: simulated time stands still while the planner runs
-(the ROS demo measures the real latency; here the figure is the planning time).
+chomp_lite planner.
+
+Latency (`latency`): None (the default) plans synchronously, simulated time standing still
+while the robot side perceives and plans, so the arm reacts in the frame it sees the person.
+"measured" charges the wall time of each stage to simulated time, as the demo pays it: the
+perception stage (intent filter, obstacle policy, task sequence) of a frame ends its measured
+time after the frame, the executive (obstacles, tick, planning) starts then or when it is free
+of the frame before, whichever is later, and what it commands (a path, a hold) reaches the arm
+its measured time after that; while it works, the person and the arm move on, and frames that
+arrive meanwhile are superseded by the newest (a subscriber with queue size 1). A number
+(seconds) is a stated latency instead: every command reaches the arm that long after its
+frame, the executive taking every frame (a pipeline). The speed and separation monitor is not
+charged (it runs on its own, every frame).
 
 Policies:
 - bi: intent posterior -> ellipsoid (or the hand-sphere fallback when not confident) and task
@@ -14,6 +25,8 @@ Policies:
 - bi_hand (an extra, not the paper's): bi plus the reactive hand sphere at all times, so a
   confident but wrong prediction still leaves the current hand protected.
 """
+import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -63,6 +76,7 @@ class EpisodeResult:
     person_start: float = None      # s; None: the person never started (see person_may_start)
     ssm: dict = None                # the monitor's figures (bi_safety.record) when it ran
     collisions_arm_moving: int = 0  # contact onsets while some joint moved faster than 0.01 rad/s
+    latencies: list = field(default_factory=list)   # s from a frame to its commands at the arm
 
 
 class SimRobot:
@@ -101,6 +115,72 @@ class SimRobot:
         return self.sim.gripper_object
 
 
+class DelayedRobot(SimRobot):
+    """The robot port with the executive's commands delivered late: follow and hold, issued
+    while the executive works on a frame, are collected (`batch`), then `send(due)` queues them
+    for simulated time `due`, and `deliver(now)` hands over those that are due. Until then the
+    arm runs on (the old path, or held), motion_done is False and elapsed is 0 (the executive's
+    path is the one on its way)."""
+
+    def __init__(self, sim):
+        super().__init__(sim)
+        self.batch, self.pending = [], []
+
+    def follow(self, path):
+        self.batch.append((self.sim.follow, path))
+        return self.sim.time
+
+    def hold(self):
+        self.batch.append((self.sim.hold, None))
+
+    def waiting(self):
+        return bool(self.batch or self.pending)
+
+    def send(self, due):
+        self.pending += [(due, fn, arg) for fn, arg in self.batch]
+        self.batch = []
+
+    def next_due(self):
+        return self.pending[0][0] if self.pending else math.inf
+
+    def deliver(self, now):
+        while self.pending and self.pending[0][0] <= now + 1e-9:
+            _, fn, arg = self.pending.pop(0)
+            fn(arg) if arg is not None else fn()
+
+    def motion_done(self):
+        return not self.waiting() and super().motion_done()
+
+    def elapsed(self):
+        return 0.0 if self.waiting() else super().elapsed()
+
+
+def parse_latency(text):
+    """hrc-bench's --latency: "none" -> None, "measured", or milliseconds -> seconds."""
+    if text in (None, "none"):
+        return None
+    if text == "measured":
+        return text
+    try:
+        ms = float(text)
+    except ValueError:
+        raise ValueError(f"--latency must be none, measured or milliseconds, got {text!r}") from None
+    if not (math.isfinite(ms) and ms >= 0):
+        raise ValueError(f"--latency: milliseconds must be finite and >= 0, got {text!r}")
+    return ms / 1000.0
+
+
+def advance(sim, robot, n):
+    """Step the simulator n steps, handing the delayed robot's commands over when due."""
+    while n > 0:
+        due = robot.next_due()
+        k = n if due == math.inf else min(n, max(0, math.ceil((due - sim.time) / sim.dt - 1e-9)))
+        if k:
+            sim.step(k)
+            n -= k
+        robot.deliver(sim.time)
+
+
 START_CLEARANCE = 0.30     # m from the person's first wrist position to the tcp and held object
 OBJECT_MOVED = 0.05        # m from its place on the table: the object is no longer there
 
@@ -132,13 +212,18 @@ def scene_boxes():
 
 
 def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60.0,
-                intent_objects=None, ssm=None):
+                intent_objects=None, ssm=None, latency=None):
     """Run one episode; returns an EpisodeResult. `sim` is reset here. `ssm`: a
     bi_safety.monitor.SsmMonitor run every camera frame on the frame's keypoints and the arm's
-    joint state, its speed scale applied to the simulator (None: no monitor)."""
+    joint state, its speed scale applied to the simulator (None: no monitor). `latency`: None,
+    "measured" or seconds (see the module's docstring)."""
     from bi_intent.filter import IntentFilter
     if policy not in POLICIES:
         raise ValueError(f"policy must be one of {POLICIES}, got {policy!r}")
+    if not (latency is None or latency == "measured"
+            or (isinstance(latency, (int, float)) and latency >= 0)):
+        raise ValueError(f"latency must be None, 'measured' or seconds >= 0, got {latency!r}")
+    measured = latency == "measured"
     scene = dataset.scene
     traj = dataset.trajectories[person.trajectory]
     T = scene.base_T_camera
@@ -159,7 +244,8 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
     tasks = TaskSequence(DEFAULT_SEQUENCE)
     targets = {o.name: np.asarray(o.position, float) for o in scene.objects}
     boxes = scene_boxes()
-    robot = SimRobot(sim)
+    robot = SimRobot(sim) if latency is None else DelayedRobot(sim)
+    exe_free = -math.inf               # when the executive is done with its last frame (measured)
 
     def log(ev):
         if ev.kind == "replan" and ev.detail.get("trigger") == "obstacle":
@@ -223,6 +309,7 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             sim.speed.command(out.scale)
             record.add(out, frame_dt)
         wrist = None
+        perceive_wall = time.perf_counter()
         if k is not None:
             wrist = frame.get("wrist")
             post = filt.update(float(t), frame, T)
@@ -250,18 +337,33 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             if w is not None:
                 ob = obst_policy.hand_sphere(np.asarray(w, float), "reactive")
                 spheres = list(zip(ob.spheres.centers, ob.spheres.radii))
-        tasks.on_robot_holding(sim.gripper_object)
-        exe.set_obstacles(spheres, cause=t, now=t)
-        subtask, finished = tasks.current, tasks.finished
-        if finished:            # the same rule as the executive node (person left mid-reach)
-            orphans = orphaned_subtasks(tasks.taken_by_person, sim.moved_by_person,
-                                        t - last_person)
-            if orphans:
-                subtask, finished = orphans[0], False
-        contested = (contested_in_view(tasks.contested, t - last_person)
-                     if policy in ("bi", "bi_hand") and start is not None else [])
-        exe.tick(t, subtask, finished, contested)
-        sim.step(steps_per_frame)
+        ready = t + (time.perf_counter() - perceive_wall if measured else 0.0)
+        # the executive takes this frame unless it is still busy with an earlier one past the
+        # next frame (measured latency only: then the next frame supersedes this one)
+        if not measured or exe_free < t + frame_dt:
+            now = max(ready, exe_free) if measured else t
+            exe_wall = time.perf_counter()
+            tasks.on_robot_holding(sim.gripper_object)
+            exe.set_obstacles(spheres, cause=t, now=now)
+            subtask, finished = tasks.current, tasks.finished
+            if finished:            # the same rule as the executive node (person left mid-reach)
+                orphans = orphaned_subtasks(tasks.taken_by_person, sim.moved_by_person,
+                                            t - last_person)
+                if orphans:
+                    subtask, finished = orphans[0], False
+            contested = (contested_in_view(tasks.contested, t - last_person)
+                         if policy in ("bi", "bi_hand") and start is not None else [])
+            exe.tick(now, subtask, finished, contested)
+            if latency is not None:
+                due = now + time.perf_counter() - exe_wall if measured else t + latency
+                exe_free = due
+                if robot.batch:
+                    res.latencies.append(due - t)
+                robot.send(due)
+        if latency is None:
+            sim.step(steps_per_frame)
+        else:
+            advance(sim, robot, steps_per_frame)
         t = sim.time
         c = sim.clearance()
         if sim.person_present:
