@@ -25,7 +25,9 @@ GRASP_DEPTH = 0.03
 # Both on the side of the bowl facing the objects' row: the way from the cereal to a spot behind
 # the bowl (-0.16 m) crossed the bowl, and the planner, which does not know what the robot has
 # put in it, dragged the hanging cereal box (25 cm below the tcp) through the milk standing there.
-DROP_OFFSETS = {"milk": (0.0, 0.0), "banana": (0.17, 0.0), "cereal": (0.27, 0.0)}
+# 15 cm apart, so that the wrist over the banana's spot keeps clear of a cereal box set down
+# first (carried_object_boxes has them at these spots too).
+DROP_OFFSETS = {"milk": (0.0, 0.0), "banana": (0.15, 0.0), "cereal": (0.30, 0.0)}
 DROP_MARGIN = 0.05
 
 
@@ -65,14 +67,19 @@ def task_poses(objects=tt.OBJECT_NAMES, ik=None):
 def carried_object_boxes(name, size, hang):
     """Boxes the planner avoids while `name` hangs `hang` m below the tcp: every other object's
     box raised by `hang` and widened by the held object's footprint (the Minkowski sum of the
-    box with the held object's box, seen from the tcp). chomp_lite does not model a held
-    object; the gripper's links staying clear of these keeps the object clear of the others."""
+    box with the held object's box, seen from the tcp), where it stands on the table and, for
+    those set down beside the bowl, where the robot may have put it before (drop_spot; the
+    planner's world has the objects at their places only). chomp_lite does not model a held
+    object; the gripper's links staying clear of these keeps the object clear of the others.
+    The bowl's own object is left out: no transport crosses the bowl (DROP_OFFSETS)."""
     out = []
     for other in tt.OBJECT_NAMES:
         if other == name:
             continue
-        c = np.array(tt.OBJECT_POSITIONS[other], float)
         s = np.array(tt.OBJECT_SIZES[other], float)
         grown = s + np.array([size[0], size[1], hang])
-        out.append((c + np.array([0.0, 0.0, hang / 2]), grown))
+        places = [np.array(tt.OBJECT_POSITIONS[other], float)]
+        if DROP_OFFSETS.get(other, (0.0, 0.0)) != (0.0, 0.0):
+            places.append(drop_spot(other) + np.array([0.0, 0.0, s[2] / 2]))
+        out += [(c + np.array([0.0, 0.0, hang / 2]), grown) for c in places]
     return out
