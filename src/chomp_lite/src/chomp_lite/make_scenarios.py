@@ -16,9 +16,9 @@ import sys
 import numpy as np
 import yaml
 
+import bi_tabletop as tt
 from bi_cli import existing_output
 
-from . import tabletop as tt
 from .planner import Planner
 from .scenarios import ellipsoid_spheres
 
@@ -89,7 +89,7 @@ def main(argv=None):
         print(refused, file=sys.stderr)
         return 2
     scs = build(Planner())
-    header = ("# chomp-bench scenarios on the paper's tabletop (chomp_lite/tabletop.py), written by\n"
+    header = ("# chomp-bench scenarios on the paper's tabletop (bi_tabletop), written by\n"
               "# `python -m chomp_lite.make_scenarios`: pick-and-place legs between pre-grasp poses\n"
               "# where the person's wrist-to-target ellipsoid cuts the straight joint-space path;\n"
               "# *_moving: the wrist advances 2 cm toward the target before each of 5 replans.\n")
