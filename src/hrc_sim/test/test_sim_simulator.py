@@ -151,9 +151,10 @@ def test_camera_image_renders_the_scene_without_gl(sim):
 
 
 def test_a_moving_person_makes_a_bounded_number_of_pybullet_shapes(sim):
-    """pybullet keeps a shape after its body goes: the capsules' shapes are made once per 1 cm
-    length bin and reused, however many keypoints frames arrive (a shape per frame grew the
-    simulator by ~0.5 MB/s under a 1 kHz stream). A fresh shape's id counts the shapes made."""
+    """pybullet keeps a shape (and some of a body) after the body goes: a capsule's body per
+    1 cm length bin is made once and reused, however many keypoints frames arrive (a body and
+    shapes per rebuild grew the simulator by ~0.45 MB/s under a 1 kHz stream). A fresh shape's
+    id counts the shapes made."""
     import pybullet as pb
     rng = np.random.default_rng(0)
     tcp, _ = sim.tcp_pose()
@@ -161,14 +162,14 @@ def test_a_moving_person_makes_a_bounded_number_of_pybullet_shapes(sim):
     def next_shape_id():
         return pb.createCollisionShape(pb.GEOM_SPHERE, radius=0.01, physicsClientId=sim.cid)
 
-    bodies = pb.getNumBodies(physicsClientId=sim.cid)
     for _ in range(200):               # warm: every bin the stream below can reach
         sim.set_person(body_points(tcp + rng.uniform(-0.3, 0.3, 3) + [0.45, 0.0, 0.0]), target="")
-    before = next_shape_id()
+    before, bodies = next_shape_id(), pb.getNumBodies(physicsClientId=sim.cid)
     for _ in range(2000):
         sim.set_person(body_points(tcp + rng.uniform(-0.3, 0.3, 3) + [0.45, 0.0, 0.0]), target="")
     assert next_shape_id() - before < 20            # a few bins not seen in the warm-up at most
-    assert pb.getNumBodies(physicsClientId=sim.cid) == bodies      # bodies replaced, not added
-    for cap in sim._capsules.values():             # never shorter than the segment it stands for
-        assert cap["length"] >= 0.01
+    assert pb.getNumBodies(physicsClientId=sim.cid) - bodies < 10
+    for cap in sim._capsules.values():             # the shown body is the capsule's current bin
+        pos, _ = pb.getBasePositionAndOrientation(cap["body"], physicsClientId=sim.cid)
+        assert pos[2] > -5.0 and cap["length"] >= 0.01
     sim.set_person(None)

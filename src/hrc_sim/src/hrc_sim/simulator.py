@@ -34,8 +34,9 @@ GRIPPER_LINKS = ("gripper_base_link", "gripper_left_finger_link", "gripper_right
                  "tcp", "tool0", "flange")
 FAR_AWAY = np.array([0.0, 0.0, -10.0])   # where absent bodies are parked (below the floor)
 # the person's capsule lengths are rounded up to this: pybullet keeps a shape after its body is
-# removed, so a shape per length seen grew the simulator by ~0.5 MB/s under a 1 kHz keypoints
-# stream; with the lengths binned, one shape pair per bin is made once and reused
+# removed (and some of the body too), so rebuilding a capsule per length seen grew the simulator
+# by ~0.45 MB/s under a 1 kHz keypoints stream; with the lengths binned, one body per capsule
+# and bin is made once, parked away when not in use and reused
 CAPSULE_LENGTH_BIN_M = 0.01
 
 
@@ -175,12 +176,12 @@ class Simulator:
     def _build_person(self, hand):
         self.person_model = PersonModel(hand)
         self._capsules = {}
-        self._capsule_shapes = {}       # (radius, length bin) -> (collision, visual) shape ids
+        self._capsule_bodies = {}       # (capsule, length bin) -> pybullet body
         for name, r, length in (("head", 0.10, 0.18), ("upper_arm", 0.05, 0.30),
                                 ("forearm", 0.04, 0.28), ("hand", 0.035, 0.08)):
-            # unit-length shapes are not possible in pybullet; the capsule is rebuilt when its
-            # length moves to another 1 cm bin (the person's segments are rigid anyway)
-            self._capsules[name] = self._make_capsule(r, length)
+            # unit-length shapes are not possible in pybullet; the capsule's body is swapped
+            # when its length moves to another 1 cm bin (the person's segments are rigid anyway)
+            self._capsules[name] = self._capsule(name, r, length)
         self.person_present = False
 
     @staticmethod
@@ -188,19 +189,20 @@ class Simulator:
         """The capsule length bin of a segment: rounded up (a capsule never shorter than it)."""
         return max(1, int(np.ceil(length / CAPSULE_LENGTH_BIN_M - 1e-9)))
 
-    def _make_capsule(self, radius, length):
+    def _capsule(self, name, radius, length):
+        """The body of capsule `name` at `length`'s bin (made the first time, parked at FAR_AWAY)."""
         c = self.cid
-        key = (radius, self._length_bin(length))
-        shapes = self._capsule_shapes.get(key)
-        if shapes is None:
-            L = key[1] * CAPSULE_LENGTH_BIN_M
-            shapes = self._capsule_shapes[key] = (
-                pb.createCollisionShape(pb.GEOM_CAPSULE, radius=radius, height=L, physicsClientId=c),
-                pb.createVisualShape(pb.GEOM_CAPSULE, radius=radius, length=L,
-                                     rgbaColor=(0.95, 0.75, 0.6, 1.0), physicsClientId=c))
-        body = pb.createMultiBody(0.0, shapes[0], shapes[1], FAR_AWAY.tolist(), physicsClientId=c)
-        pb.setCollisionFilterGroupMask(body, -1, 0, 0, physicsClientId=c)
-        return {"body": body, "radius": radius, "bin": key[1], "length": key[1] * CAPSULE_LENGTH_BIN_M}
+        b = self._length_bin(length)
+        body = self._capsule_bodies.get((name, b))
+        if body is None:
+            L = b * CAPSULE_LENGTH_BIN_M
+            col = pb.createCollisionShape(pb.GEOM_CAPSULE, radius=radius, height=L, physicsClientId=c)
+            vis = pb.createVisualShape(pb.GEOM_CAPSULE, radius=radius, length=L,
+                                       rgbaColor=(0.95, 0.75, 0.6, 1.0), physicsClientId=c)
+            body = pb.createMultiBody(0.0, col, vis, FAR_AWAY.tolist(), physicsClientId=c)
+            pb.setCollisionFilterGroupMask(body, -1, 0, 0, physicsClientId=c)
+            self._capsule_bodies[(name, b)] = body
+        return {"body": body, "radius": radius, "bin": b, "length": b * CAPSULE_LENGTH_BIN_M}
 
     # ------------------------------------------------------------------ state
     def reset(self, q=None):
@@ -356,8 +358,9 @@ class Simulator:
             slot = self._capsules[cap.name]
             length = float(np.linalg.norm(cap.b - cap.a))
             if self._length_bin(length) != slot["bin"]:
-                pb.removeBody(slot["body"], physicsClientId=c)
-                slot.update(self._make_capsule(cap.radius, length))
+                pb.resetBasePositionAndOrientation(slot["body"], FAR_AWAY.tolist(), [0, 0, 0, 1],
+                                                   physicsClientId=c)
+                slot.update(self._capsule(cap.name, cap.radius, length))
             pb.resetBasePositionAndOrientation(slot["body"], ((cap.a + cap.b) / 2).tolist(),
                                                quaternion_xyzw_z_onto(cap.b - cap.a), physicsClientId=c)
         self._person_hand_point = caps[-1].b
