@@ -141,6 +141,12 @@ class RobotCollision:
                 chain = np.array([seg[j:bb - 1].sum() for bb in b])
                 reach = chain + np.linalg.norm(X0[on] - origins[b - 1], axis=1) + sp.radius[on]
                 self.lever[j] = reach.max()
+        # self pairs whose nearer primitive is a cylinder or sphere on the axis of the first
+        # joint between the two bodies: that joint turns the other body about the primitive's
+        # own axis and cannot change their distance (the base's housing under the shoulder)
+        i, j = self.self_prim_pairs.T
+        near = np.where(self.prim_body[i] <= self.prim_body[j], i, j)
+        self.self_pair_symmetric = np.array([self._on_joint_axis(prims[p]) for p in near], bool)
         self._req = fcl.DistanceRequest(enable_signed_distance=True)
         # pairs whose distance does not depend on q (a housing turning about its own axis above
         # the table, the upper-arm housing beside the base) are evaluated once, not per sample
@@ -150,6 +156,20 @@ class RobotCollision:
         self.self_invariant = np.array([self._invariant(lambda T, i=i, j=j: self._pair_at(T, i, j))
                                         for i, j in self.self_prim_pairs])
         self._env_invariant_cache = {}
+
+    def _on_joint_axis(self, prim, tol=1e-9):
+        """True when primitive ``prim`` (robot_primitives entry) is a sphere or cylinder whose
+        axis is the axis of the joint that follows its body (rotating about it maps it onto
+        itself)."""
+        _, body, kind, _, T = prim
+        if body >= self.kin.dof or kind not in ("cylinder", "sphere"):
+            return False
+        pre = self.kin.pre[body]                   # body frame <- joint frame at q = 0
+        axis = pre[:3, :3] @ self.kin.axes[body]
+        axis = axis / np.linalg.norm(axis)
+        off = T[:3, 3] - pre[:3, 3]
+        on_line = np.linalg.norm(off - axis * (off @ axis)) < tol
+        return bool(on_line and (kind == "sphere" or np.linalg.norm(np.cross(T[:3, 2], axis)) < tol))
 
     def _pair_at(self, T, i, j):
         self.place(T, i)
@@ -195,25 +215,60 @@ class RobotCollision:
     def fcl_distance(self, a, b):
         return fcl.distance(a, b, self._req, fcl.DistanceResult())
 
-    def segment_motion(self, traj):
-        """Upper bound (K-1,) of how far any point of the arm moves along each segment of the
-        waypoints ``traj`` (linear in joint space).
+    def reach(self, T):
+        """(N, S, dof) bound of each body sphere's distance (plus radius) to the origin of every
+        joint that moves it (0 for the joints that do not), at body transforms T (N, ...)."""
+        X = self.sphere_centers(T)                                    # (N, S, 3)
+        _, origins = self.kin.joint_frames(T)                         # (N, dof, 3)
+        # |x - o|^2 by a matrix product (no (N, S, dof, 3) temporary); 1e-9 m covers rounding
+        d2 = ((X * X).sum(-1)[:, :, None] + (origins * origins).sum(-1)[:, None, :]
+              - 2.0 * X @ np.swapaxes(origins, 1, 2))
+        d = np.sqrt(np.maximum(d2, 0.0)) + (self.spheres.radius[:, None] + 1e-9)
+        distal = self.spheres.body[:, None] > np.arange(self.kin.dof)[None, :]      # (S, dof)
+        return np.where(distal[None], d, 0.0)
+
+    def sphere_motion(self, qa, qb, reach_a, reach_b, per_joint=False):
+        """Upper bound (M, S) of how far any point of each body sphere moves along the joint-space
+        segments qa -> qb (M, dof), from the spheres' reach (see ``reach``) at both ends; with
+        ``per_joint`` the bound's terms (M, S, dof), joint by joint.
 
         A point moves at most sum_j |dq_j| R_j, with R_j its distance to joint j's origin. That
         distance is only changed by the joints after j, so over the segment
         R_j <= (its value at either end) + sum_{k>j} |dq_k| lever_k."""
-        kin = self.kin
-        T = kin.body_transforms(traj)
-        X = self.sphere_centers(T)                                    # (K, S, 3)
-        _, origins = kin.joint_frames(T)                              # (K, dof, 3)
-        d = np.linalg.norm(X[:, :, None, :] - origins[:, None, :, :], axis=-1) + self.spheres.radius[:, None]
-        distal = self.spheres.body[:, None] > np.arange(kin.dof)[None, :]      # (S, dof)
-        reach = np.where(distal[None], d, 0.0).max(axis=1)            # (K, dof)
-        dq = np.abs(np.diff(traj, axis=0))                            # (K-1, dof)
+        dq = np.abs(np.asarray(qb, float) - np.asarray(qa, float))    # (M, dof)
         moved = dq * self.lever
         later = np.cumsum(moved[:, ::-1], axis=1)[:, ::-1] - moved    # sum over k > j
-        R = np.minimum(reach[:-1], reach[1:]) + later
-        return (dq * R).sum(axis=1)
+        R = np.minimum(reach_a, reach_b) + later[:, None, :]          # (M, S, dof)
+        terms = R * dq[:, None, :]
+        return terms if per_joint else terms.sum(axis=-1)
+
+    def self_pair_motion(self, terms):
+        """(M, pairs) bound of the relative motion of each self pair's primitives, from
+        ``sphere_motion(..., per_joint=True)``: only the joints between the two bodies move one
+        relative to the other (the joints before both move them together), so the points of
+        the distal primitive move at most the sum of those joints' terms in the other's frame."""
+        i, j = self.self_prim_pairs.T
+        near, far = np.minimum(self.prim_body[i], self.prim_body[j]), np.maximum(self.prim_body[i], self.prim_body[j])
+        distal = np.where(self.prim_body[i] >= self.prim_body[j], i, j)
+        # suffix sums over the joints: from joint k on (joint k moves the bodies after k)
+        suffix = np.cumsum(terms[..., ::-1], axis=-1)[..., ::-1]        # (M, S, dof)
+        suffix = np.concatenate([suffix, np.zeros(suffix.shape[:-1] + (1,))], axis=-1)
+        sph, mask = self.prim_sph[distal], self.prim_sph_mask[distal]  # (pairs, kmax)
+        start = near + self.self_pair_symmetric                         # first joint that matters
+        v = suffix[:, sph, start[:, None]]                              # (M, pairs, kmax)
+        return np.where(mask[None] & (far > near)[:, None][None], v, 0.0).max(axis=-1)
+
+    def primitive_motion(self, sphere_motion):
+        """(M, P) the largest sphere motion of each collision primitive (its spheres cover it)."""
+        m = sphere_motion[:, self.prim_sph]                           # (M, P, kmax)
+        return np.where(self.prim_sph_mask[None], m, 0.0).max(axis=-1)
+
+    def segment_motion(self, traj):
+        """Upper bound (K-1,) of how far any point of the arm moves along each segment of the
+        waypoints ``traj`` (linear in joint space); see ``sphere_motion``."""
+        traj = np.asarray(traj, float)
+        R = self.reach(self.kin.body_transforms(traj))
+        return self.sphere_motion(traj[:-1], traj[1:], R[:-1], R[1:]).max(axis=1)
 
     def dense_path(self, traj, resolution, segments=None, motion=None):
         """Waypoints linearly interpolated so that no point of the arm moves more than
@@ -224,11 +279,12 @@ class RobotCollision:
         if len(traj) < 2:
             return traj.copy()
         disp = self.segment_motion(traj) if motion is None else motion
-        out = [traj[:1]]
-        for i, (a, b) in enumerate(zip(traj[:-1], traj[1:])):
-            m = max(1, int(np.ceil(disp[i] / resolution))) if segments is None or segments[i] else 1
-            out.append(a + (np.arange(1, m + 1) / m)[:, None] * (b - a))
-        return np.vstack(out)
+        m = np.maximum(1, np.ceil(np.asarray(disp) / resolution).astype(int))
+        if segments is not None:
+            m = np.where(segments, m, 1)
+        seg = np.repeat(np.arange(len(m)), m)                       # segment of each new sample
+        u = (np.arange(m.sum()) - np.repeat(np.cumsum(m) - m, m) + 1) / m[seg]   # (0, 1]
+        return np.vstack([traj[:1], traj[seg] + u[:, None] * (traj[seg + 1] - traj[seg])])
 
 
 class Scene:
@@ -455,39 +511,128 @@ class Scene:
                             sample, link, obst, calls + sc, len(Q))
 
     def verify_path(self, traj, resolution, thresholds, tolerance=REPORT_TOLERANCE, adaptive=False):
-        """check() over the dense interpolation of waypoints ``traj``.
+        """check() over the dense interpolation of waypoints ``traj`` (``RobotCollision.dense_path``:
+        no point of the arm moves more than ``resolution`` between consecutive samples).
 
-        ``adaptive``: segments certified from their ends are not subdivided. If every pair of
-        a group is at least d_a and d_b away at a segment's ends and no arm point moves more
-        than D along it, every configuration in between is at least (d_a + d_b - D) / 2 away
-        from static obstacles ((d_a + d_b - 2 D) / 2 between two links). A segment whose bounds
-        exceed all thresholds this way is clear without samples; the others are sampled at
-        ``resolution``. This applies to the robot-obstacle groups; self-collision is checked on
-        all dense samples. The thresholds are decided as strictly as without ``adaptive``; the
-        robot-obstacle minima reported are then over the waypoints and the sampled segments."""
+        ``adaptive``: dense samples proven clear by bounds are not checked with FCL. On a
+        stretch of the path between two samples where no point of primitive p moves more than
+        D_p, the distance of p to a (static) obstacle never drops below (l_a + l_b - D_p) / 2,
+        l_a and l_b lower bounds at the ends (the body-sphere bounds); for two links the
+        relative motion is at most D_i + D_j. A stretch whose bounds exceed the thresholds for
+        every pair this way is clear; the others are bisected over the dense samples (``_certify``)
+        down to neighbouring samples, which are then checked with FCL, with the waypoints. The
+        thresholds are decided as strictly as without ``adaptive`` (every dense sample is
+        checked or proven clear); the minima reported are over the samples FCL checked."""
         traj = np.asarray(traj, float)
         if not adaptive or len(traj) < 2 or not all(np.isfinite(thresholds)):
             return self.check(self.robot.dense_path(traj, resolution), thresholds, tolerance)
+        Q, env, slf = self._certify(traj, resolution, thresholds)
+        return self.check(Q[env], thresholds, tolerance, Q_self=Q[slf])
+
+    def _certify(self, traj, resolution, thresholds):
+        """(dense samples Q (N, dof), bool (N,) samples that need the FCL check against the
+        obstacles, the same for the self pairs): the waypoints and both ends of every pair of
+        neighbouring samples that the bounds could not prove clear."""
         r = self.robot
-        T = r.kin.body_transforms(traj)
         tp, ts, tself = thresholds
-        D = r.segment_motion(traj)
-        ok = np.ones(len(traj) - 1, bool)
-        if len(self.env_obj):
-            lb, _ = self.env_bounds(T, max(tp, ts, 0.0) + REFINE_CUTOFF)
-            for thr, mask in ((tp, ~self.static), (ts, self.static)):
-                if np.any(mask):
-                    m = lb[:, :, mask].reshape(len(traj), -1).min(axis=1)
-                    ok &= (m[:-1] + m[1:] - D) / 2 > thr
-        # self pairs, each on its own: the relative motion of two links is at most 2 D; pairs
-        # not certified on every segment (some sit millimetres apart by design) are checked on
-        # all dense samples, the others not at all
-        slb = self.self_bounds(T, np.inf)
-        okp = (slb[:-1] + slb[1:] - 2 * D[:, None]) / 2 > tself
-        tight = np.flatnonzero(~okp.all(axis=0) & np.isnan(r.self_invariant))
-        return self.check(r.dense_path(traj, resolution, ~ok, D), thresholds, tolerance,
-                          Q_self=r.dense_path(traj, resolution, None, D) if len(tight) else traj,
-                          self_pairs=tight)
+        T0 = r.kin.body_transforms(traj)
+        R0 = r.reach(T0)
+        D0 = r.sphere_motion(traj[:-1], traj[1:], R0[:-1], R0[1:]).max(axis=1)
+        m = np.maximum(1, np.ceil(D0 / resolution).astype(int))          # dense steps per segment
+        Q = r.dense_path(traj, resolution, motion=D0)
+        N = len(Q)
+        first = np.r_[0, np.cumsum(m)]                                    # waypoint w at Q[first[w]]
+        thr = np.where(self.static, ts, tp)                               # (O,)
+        cutoff = max(tp, ts, 0.0) + REFINE_CUTOFF
+        cache = {}                      # per node: body transforms, reach, bounds minus thresholds
+        for what, val in (("T", T0), ("reach", R0)):
+            cache[what] = [np.zeros(N, bool), np.empty((N,) + val.shape[1:])]
+            cache[what][0][first], cache[what][1][first] = True, val
+
+        def nodes(idx, what):
+            """``what`` ("T", "reach", "env", "self") at dense samples idx, computed once."""
+            store = cache.get(what)
+            if store is None:
+                store = cache[what] = [np.zeros(N, bool), None]
+            new = np.unique(idx[~store[0][idx]])
+            if len(new):
+                if what == "T":
+                    val = r.kin.body_transforms(Q[new])
+                elif what == "reach":
+                    val = r.reach(nodes(new, "T"))
+                elif what == "env":
+                    val = self.env_bounds(nodes(new, "T"), cutoff)[0] - thr
+                else:
+                    val = self.self_bounds(nodes(new, "T"), max(tself, 0.0) + REFINE_CUTOFF) - tself
+                if store[1] is None:
+                    store[1] = np.empty((N,) + val.shape[1:])
+                store[1][new] = val
+                store[0][new] = True
+            return store[1][idx]
+
+        def terms(lo, hi):
+            return r.sphere_motion(Q[lo], Q[hi], nodes(lo, "reach"), nodes(hi, "reach"), per_joint=True)
+
+        # each test returns, per stretch, how many times too long it is to be proven clear
+        # (<= 1: proven; inf: an end's bound is below the threshold)
+        def need(motion, margin):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return np.where(margin > 0, motion / np.where(margin > 0, margin, 1.0), np.inf).max(axis=1)
+
+        def env_need(lo, hi):
+            if not len(self.env_obj):
+                return np.zeros(len(lo))
+            Dp = r.primitive_motion(terms(lo, hi).sum(axis=-1))                     # (M, P)
+            return need(Dp, (nodes(lo, "env") + nodes(hi, "env")).min(axis=2))
+
+        exact = {}                      # (sample, self pair) -> FCL distance minus threshold
+
+        def exact_self(n, k):
+            out = np.empty(len(n))
+            for e, (a, b) in enumerate(zip(n, k)):
+                if (a, b) not in exact:
+                    i, j = r.self_prim_pairs[b]
+                    T = nodes(np.array([a]), "T")[0]
+                    r.place(T, i)
+                    r.place(T, j)
+                    exact[a, b] = r.fcl_distance(r.prim_obj[i], r.prim_obj[j]) - tself
+                out[e] = exact[a, b]
+            return out
+
+        def self_need(lo, hi):
+            if not len(r.self_prim_pairs):
+                return np.zeros(len(lo))
+            Dr = r.self_pair_motion(terms(lo, hi))                                  # (M, pairs)
+            ma, mb = nodes(lo, "self"), nodes(hi, "self")
+            # the capsules are loose at the housings' flat ends, which sit close by design:
+            # where they do not prove a pair clear, the ends' FCL distances may
+            s_, k_ = np.nonzero(ma + mb <= Dr)
+            if len(s_):
+                ma[s_, k_] = exact_self(lo[s_], k_)
+                mb[s_, k_] = exact_self(hi[s_], k_)
+            return need(Dr, ma + mb)
+
+        out = []
+        for need_fn in (env_need, self_need):
+            checked = np.zeros(N, bool)
+            checked[first] = True
+            lo, hi = first[:-1], first[1:]                                # stretches [lo, hi]
+            while len(lo):
+                f = need_fn(lo, hi)
+                L = hi - lo
+                leaf = (f > 1) & (L == 1)
+                checked[lo[leaf]] = checked[hi[leaf]] = True
+                split = (f > 1) & (L > 1)
+                lo, L, f = lo[split], L[split], f[split]
+                # into k parts, k from how much too long the stretch is (a little more, as the
+                # parts' bounds are not known yet); all the dense samples when an end is close
+                k = np.minimum(L, np.ceil(1.3 * np.minimum(f, 1e6))).astype(int)
+                k = np.maximum(k, 2)
+                rep = np.repeat(np.arange(len(lo)), k)
+                j = np.arange(k.sum()) - np.repeat(np.cumsum(k) - k, k)
+                lo, hi = lo[rep] + (j * L[rep]) // k[rep], lo[rep] + ((j + 1) * L[rep]) // k[rep]
+            out.append(checked)
+        return Q, out[0], out[1]
 
     def distance(self, q):
         """Smallest FCL signed distance from the arm at q to any obstacle (m)."""
