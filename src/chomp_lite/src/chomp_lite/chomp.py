@@ -90,12 +90,13 @@ def project_limits(xi, lower, upper, Ainv, rounds=10):
 
 
 def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=None,
-             extra_after_clear=None):
+             extra_after_clear=None, iterations=None):
     """Run CHOMP from interior waypoints ``xi``.
 
     ``obstacle_fn(full (K, dof)) -> (cost, grad (n, dof), slack)`` where slack is the smallest
     margin of the sphere model above its required clearance (>= 0 means clear).
-    ``extra_after_clear`` overrides params.max_iterations_after_collision_free.
+    ``extra_after_clear`` overrides params.max_iterations_after_collision_free, ``iterations``
+    params.max_iterations.
     An attempt whose slack has not risen by ``STALL_PROGRESS`` for ``params.stall_iterations``
     iterations is stopped (a local minimum: the time goes to the next initialisation).
     Returns (xi, iterations, clear, slack)."""
@@ -106,7 +107,7 @@ def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=Non
     slack = -np.inf
     best, since = -np.inf, 0
     stall = getattr(params, "stall_iterations", 0)
-    for it in range(1, params.max_iterations + 1):
+    for it in range(1, (params.max_iterations if iterations is None else iterations) + 1):
         full = np.vstack([q0, xi, q1])
         ocost, ograd, slack = obstacle_fn(full)
         if slack >= 0:

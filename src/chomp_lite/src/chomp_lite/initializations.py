@@ -56,14 +56,11 @@ def via_inits(kin, q0, q1, spheres, n, margin=0.12, ik_iterations=60):
         "right": pm + side * (np.dot(centre - pm, side) - radius - margin),
         "retract": pm - radial * (radius + margin) + np.array([0.0, 0.0, 0.5 * (radius + margin)]),
     }
-    out = []
-    for label, p in targets.items():
-        T = Tm.copy()
-        T[:3, 3] = p
-        qv, _ = kin.ik(T, qm, iterations=ik_iterations)      # unconverged is still a start
-        qv = np.clip(qv, kin.lower, kin.upper)
-        out.append((label, via_path(q0, qv, q1, n)))
-    return out
+    T = np.repeat(Tm[None], len(targets), axis=0)
+    T[:, :3, 3] = list(targets.values())
+    Qv, _ = kin.ik_many(T, np.repeat(qm[None], len(targets), axis=0), iterations=ik_iterations)
+    # an unconverged via configuration is still a start
+    return [(label, via_path(q0, qv, q1, n)) for label, qv in zip(targets, Qv)]
 
 
 def sampled_via_inits(q0, q1, n, cost, rng, lower, upper, count=3, samples=24, spread=1.0):

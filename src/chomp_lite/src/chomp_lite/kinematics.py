@@ -36,6 +36,13 @@ def _joint_motion(joint, value):
     return T
 
 
+def cross(a, b):
+    """a x b over the last axis, broadcast (np.cross is several times slower on these shapes)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def rotation_log(R):
     """Rotation vector (axis * angle) of a rotation matrix."""
     v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
@@ -147,7 +154,7 @@ class Kinematics:
         """d x / d q, shape (..., P, 3, dof), for world points x (..., P, 3) on ``bodies`` (P,)."""
         axes, origins = self.joint_frames(T)
         r = x[..., :, None, :] - origins[..., None, :, :]                    # (..., P, dof, 3)
-        J = np.cross(np.broadcast_to(axes[..., None, :, :], r.shape), r)     # (..., P, dof, 3)
+        J = cross(axes[..., None, :, :], r)                                   # (..., P, dof, 3)
         moved = np.arange(self.dof)[None, :] < np.asarray(bodies)[:, None]  # joint k moves body > k
         J = J * moved[..., None]
         return np.swapaxes(J, -1, -2)
@@ -156,7 +163,7 @@ class Kinematics:
         """d x / d q (M, 3, dof) for M world points x (M, 3), point m on body bodies[m] of the
         configuration whose body transforms are T[m] (M, n_bodies, 4, 4)."""
         axes, origins = self.joint_frames(T)                              # (M, dof, 3)
-        J = np.cross(axes, x[:, None, :] - origins)                       # (M, dof, 3)
+        J = cross(axes, x[:, None, :] - origins)                          # (M, dof, 3)
         J = J * (np.arange(self.dof)[None, :] < np.asarray(bodies)[:, None])[..., None]
         return np.swapaxes(J, -1, -2)
 
@@ -175,16 +182,29 @@ class Kinematics:
     # ---------------------------------------------------------------- inverse kinematics
     def ik(self, target, seed, link="tcp", iterations=200, tol=1e-6, damping=1e-3):
         """Damped-least-squares IK for a 4x4 pose of ``link``; returns (q, converged)."""
-        q = np.array(seed, float)
-        target = np.asarray(target, float)
+        q, ok = self.ik_many(np.asarray(target, float)[None], np.asarray(seed, float)[None], link,
+                             iterations, tol, damping)
+        return q[0], bool(ok[0])
+
+    def ik_many(self, targets, seeds, link="tcp", iterations=200, tol=1e-6, damping=1e-3):
+        """``ik`` of B poses (B, 4, 4) from seeds (B, dof) at once, each stopping where it
+        converges; returns (q (B, dof), converged (B,))."""
+        q = np.array(seeds, float)
+        targets = np.asarray(targets, float)
+        done = np.zeros(len(q), bool)
         for _ in range(iterations):
-            T = self.link_pose(q, link)
-            dp = target[:3, 3] - T[:3, 3]
-            dw = rotation_log(target[:3, :3] @ T[:3, :3].T)
-            err = np.r_[dp, dw]
-            if np.linalg.norm(err) < tol:
-                return np.clip(q, self.lower, self.upper), True
-            J = self.jacobian(q, link)
-            dq = J.T @ np.linalg.solve(J @ J.T + damping * np.eye(6), err)
-            q = q + np.clip(dq, -0.3, 0.3)
-        return np.clip(q, self.lower, self.upper), False
+            live = np.flatnonzero(~done)
+            T = self.link_pose(q[live], link)
+            dp = targets[live, :3, 3] - T[:, :3, 3]
+            dw = np.array([rotation_log(g[:3, :3] @ t[:3, :3].T) for g, t in zip(targets[live], T)])
+            err = np.concatenate([dp, dw.reshape(-1, 3)], axis=1)
+            conv = np.linalg.norm(err, axis=1) < tol
+            done[live[conv]] = True
+            live, err = live[~conv], err[~conv]
+            if not len(live):
+                break
+            J = self.jacobian(q[live], link)                                   # (L, 6, dof)
+            JJ = J @ np.swapaxes(J, 1, 2) + damping * np.eye(6)
+            dq = (np.swapaxes(J, 1, 2) @ np.linalg.solve(JJ, err[..., None]))[..., 0]
+            q[live] = q[live] + np.clip(dq, -0.3, 0.3)
+        return np.clip(q, self.lower, self.upper), done

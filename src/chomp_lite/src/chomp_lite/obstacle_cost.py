@@ -50,6 +50,7 @@ class ObstacleCost:
         self.eps = float(eps)
         self.self_weight = float(self_weight)
         self.radius = robot.spheres.radius
+        self.cap_rho = 0.5 * np.linalg.norm(robot.cap_b - robot.cap_a, axis=1) + robot.cap_r
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
@@ -76,14 +77,19 @@ class ObstacleCost:
         A = self.kin.points(T, r.prim_body, r.cap_a)
         B = self.kin.points(T, r.prim_body, r.cap_b)
         i, j = r.self_prim_pairs.T
-        d = segment_distance(A[:, i], B[:, i], A[:, j], B[:, j]) - r.cap_r[i] - r.cap_r[j] - self.self_offset
+        # spheres around the capsules first: a pair whose spheres are beyond the hinge has
+        # capsules beyond it too (no cost, no slack), only the others get segment distances
+        M = 0.5 * (A + B)
+        d = np.linalg.norm(M[:, i] - M[:, j], axis=-1) - self.cap_rho[i] - self.cap_rho[j] - self.self_offset
         d[:, ~np.isnan(r.self_invariant)] = np.inf
         n, k = np.nonzero(d < SELF_EPS)
         if not len(n):
             return n, k, np.zeros(0), None, None
         i, j = r.self_prim_pairs[k].T
         dist, c1, c2 = segment_distance(A[n, i], B[n, i], A[n, j], B[n, j], points=True)
-        return n, k, dist - r.cap_r[i] - r.cap_r[j] - self.self_offset, c1, c2
+        d = dist - r.cap_r[i] - r.cap_r[j] - self.self_offset
+        keep = d < SELF_EPS
+        return n[keep], k[keep], d[keep], c1[keep], c2[keep]
 
     def slacks(self, T):
         """Per-obstacle (O,) and self slack minima over configurations with transforms T."""
