@@ -51,23 +51,22 @@ class ObstacleCost:
         self.self_weight = float(self_weight)
         self.radius = robot.spheres.radius
         self.cap_rho = 0.5 * np.linalg.norm(robot.cap_b - robot.cap_a, axis=1) + robot.cap_r
+        self.sphere_mask = scene.pair_mask[robot.spheres.prim]             # (S, O) pairs checked
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
     def _env_terms(self, T, X=None):
-        """Flagged triples and their per-sphere distances above offset (M, k) and gradients."""
+        """Flagged (waypoint, body sphere, obstacle) triples: waypoint n, obstacle o, sphere
+        (M, 1), its distance above offset (M, 1) and gradient (M, 1, 3)."""
         r = self.robot
         if X is None:
             X = r.sphere_centers(T)
-        Pc = self.kin.points(T, r.prim_body, r.prim_center)
-        d, _ = self.obstacles.point_distance(Pc, grad=False)
-        lb = d - r.prim_rho[None, :, None] - self.offsets
-        lb = np.where(self.scene.pair_mask[None], lb, np.inf)
-        n, p, o = np.nonzero(lb < self.eps)
-        sph = r.prim_sph[p]
-        dd, g = self.obstacles.pair_distance(X[n[:, None], sph], o, grad=True)
-        dd = np.where(r.prim_sph_mask[p], dd - self.radius[sph] - self.offsets[o][:, None], np.inf)
-        return n, o, sph, dd, g
+        d, _ = self.obstacles.point_distance(X, grad=False)                   # (N, S, O)
+        d = d - self.radius[None, :, None] - self.offsets
+        d = np.where(self.sphere_mask[None], d, np.inf)
+        n, s, o = np.nonzero(d < self.eps)
+        dd, g = self.obstacles.pair_distance(X[n, s][:, None, :], o, grad=True)
+        return n, o, s[:, None], dd - self.radius[s][:, None] - self.offsets[o][:, None], g
 
     def _self_terms(self, T):
         """Flagged (sample, pair) self terms: distances above offset and closest points."""
