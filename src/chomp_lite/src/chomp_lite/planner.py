@@ -215,10 +215,11 @@ class Planner:
                 return fail(PlanFailure.BAD_INPUT, f"warm_start must be a finite (M >= 2, {dof}) array, got shape {W.shape}")
 
         # endpoints must be collision-free; a start closer than required relaxes the requirement
-        checks = []
-        for label, q in (("start", q0), ("goal", q1)):
+        # (both in one check; one by one only to name the one in collision)
+        checks = [scene.check(np.vstack([q0, q1]), (0.0, 0.0, 0.0))]
+        v = checks[0]
+        for label, q in (("start", q0), ("goal", q1)) if min(v.min_distance, v.self_distance) <= 0 else ():
             v = scene.check(q, (0.0, 0.0, 0.0))
-            checks.append(v)
             if v.person_distance <= 0:
                 return fail(in_collision(label, "person"), f"{label} in collision: {v.link} is inside the person's obstacle "
                             f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m); the obstacle "
