@@ -125,19 +125,80 @@ def test_invariant_pairs_are_really_constant(robot):
             assert np.ptp(d) < 1e-4
 
 
-def test_adaptive_verification_decides_like_the_full_one(robot):
-    # segments certified from their ends are skipped; a violation found by the full dense
-    # check must still be found, and a pass must still pass
-    rng = np.random.default_rng(6)
+def three_spheres_on_a_table(robot):
     spheres = [SphereObstacle(np.array([0.5, y, 0.3]), 0.1, f"s{i}") for i, y in enumerate((-0.3, 0.0, 0.3))]
     table = BoxObstacle(np.array([0.55, 0, -0.025]), np.array([1.6, 1.4, 0.05]), name="table")
-    scene = Scene(robot, ObstacleSet(spheres, [table]))
-    th = (0.03, 0.01, 0.002)
-    agree = {True: 0, False: 0}
-    for _ in range(12):
+    return Scene(robot, ObstacleSet(spheres, [table]))
+
+
+def random_paths(rng, count, waypoints=8):
+    for _ in range(count):
         a = np.array([rng.uniform(-1.5, 1.5), -1.6, 1.6, -1.6, -1.57, 0.0]) + rng.normal(scale=0.3, size=6)
         b = np.array([rng.uniform(-1.5, 1.5), -1.6, 1.6, -1.6, -1.57, 0.0]) + rng.normal(scale=0.3, size=6)
-        W = a + np.linspace(0, 1, 8)[:, None] * (b - a)
+        yield a + np.linspace(0, 1, waypoints)[:, None] * (b - a)
+
+
+def test_motion_bounds_cover_the_real_motion(robot):
+    # along joint-space segments: every body sphere's centre moves less than its bound, and
+    # every FCL distance (primitive - obstacle, self pair) changes less than the bound used to
+    # prove stretches clear (the per-primitive motion, the pairs' relative motion)
+    rng = np.random.default_rng(11)
+    scene = three_spheres_on_a_table(robot)
+    kin = robot.kin
+    s = np.linspace(0.0, 1.0, 41)[:, None]
+    for _ in range(8):
+        qa = rng.uniform(-2.5, 2.5, 6)
+        qb = qa + rng.normal(scale=0.4, size=6)
+        Q = qa + s * (qb - qa)
+        T = kin.body_transforms(Q)
+        R = robot.reach(T[[0, -1]])
+        terms = robot.sphere_motion(qa[None], qb[None], R[:1], R[1:], per_joint=True)
+        X = robot.sphere_centers(T)
+        assert np.all(np.linalg.norm(X - X[0], axis=-1).max(axis=0) <= terms.sum(-1)[0] + 1e-9)
+        Dp = robot.primitive_motion(terms.sum(-1))[0]
+        for p in range(len(robot.prim_obj)):
+            for o in (0, 3):                                        # a sphere, the table
+                d = []
+                for t in T:
+                    robot.place(t, p)
+                    d.append(robot.fcl_distance(robot.prim_obj[p], scene.env_obj[o]))
+                assert np.ptp(d) <= Dp[p] + 1e-6, (robot.prim_link[p], o)
+        Dr = robot.self_pair_motion(terms)[0]
+        for k, (i, j) in enumerate(robot.self_prim_pairs):
+            d = [robot._pair_at(t, i, j) for t in T]
+            assert np.ptp(d) <= Dr[k] + 1e-6, (robot.prim_link[i], robot.prim_link[j])
+    # the base's housing turns about the first joint's axis: that joint is left out of its pairs
+    assert robot.self_pair_symmetric.any()
+
+
+def test_adaptive_check_leaves_out_only_samples_proven_clear(robot):
+    # every dense sample that the adaptive check does not give to FCL really keeps the
+    # clearances (decided exactly by FCL here)
+    rng = np.random.default_rng(7)
+    scene = three_spheres_on_a_table(robot)
+    th = (0.03, 0.01, 0.002)
+    left_out = checked_beyond_waypoints = 0
+    for W in random_paths(rng, 10):
+        Q, env, slf = scene._certify(W, 0.01, th)
+        assert len(Q) == len(robot.dense_path(W, 0.01))
+        if np.any(~env):
+            v = scene.check(Q[~env], th)
+            assert v.person_distance > th[0] and v.static_distance > th[1]
+        if np.any(~slf):
+            assert scene.check(Q[~slf], th).self_distance > th[2]
+        left_out += int((~env).sum())
+        checked_beyond_waypoints += int(env.sum()) - len(W)
+    assert left_out and checked_beyond_waypoints         # both kinds of sample were exercised
+
+
+def test_adaptive_verification_decides_like_the_full_one(robot):
+    # stretches proven clear from their ends are skipped; a violation found by the full dense
+    # check must still be found, and a pass must still pass
+    rng = np.random.default_rng(6)
+    scene = three_spheres_on_a_table(robot)
+    th = (0.03, 0.01, 0.002)
+    agree = {True: 0, False: 0}
+    for W in random_paths(rng, 12):
         full = scene.verify_path(W, 0.01, th)
         fast = scene.verify_path(W, 0.01, th, adaptive=True)
         ok_full = full.person_distance > th[0] and full.static_distance > th[1] and full.self_distance > th[2]

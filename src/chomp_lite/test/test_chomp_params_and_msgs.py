@@ -44,6 +44,7 @@ def test_unknown_key_warns():
     ("collision_clearance", 0.02, "exceed min_clearance"),
     ("portfolio_order", "random", "one of"),
     ("portfolio_best_of", 0, ">= 1"),
+    ("straight_budget", -1, ">= 0"),
     ("max_obstacle_spheres", 0, ">= 1"),
     ("max_extra_boxes", 0, ">= 1"),
 ])
