@@ -139,29 +139,32 @@ def test_best_of_the_portfolio_is_never_longer_than_the_first(scenes):
     assert v.person_distance >= best.params.min_clearance
 
 
-def test_straight_budget_hands_the_line_over_to_the_vias_and_back():
+def test_straight_line_is_handed_over_to_the_vias_and_back():
     # the sphere across the bowl-to-milk leg where CHOMP from the straight line stalls
     q = pregrasp_configs(Planner().kin)
     spheres = [((0.528, -0.163, 0.439), 0.122)]
     runs = {}
-    for budget in (0, 4):
+    for budget, horizon in ((0, 0.0), (4, 0.0), (0, 6.0)):
         pl = Planner(ChompParameters(enable_failure_recovery=False, sampled_fallback=0,
-                                     planning_time_limit=30.0, straight_budget=budget))
-        runs[budget] = pl.plan(q["bowl"], q["milk"], spheres)
-        assert runs[budget].success, runs[budget].reason
-        assert runs[budget].initialization in ("over", "left", "right", "retract")
-    # the same via path, reached after fewer iterations on the line
-    assert runs[4].initialization == runs[0].initialization
-    assert runs[4].iterations < runs[0].iterations
+                                     planning_time_limit=30.0, straight_budget=budget,
+                                     straight_horizon=horizon))
+        r = runs[budget, horizon] = pl.plan(q["bowl"], q["milk"], spheres)
+        assert r.success, r.reason
+        assert r.initialization in ("over", "left", "right", "retract")
+    # the same via path, reached after fewer iterations on the line (its budget, or its pace)
+    assert runs[4, 0.0].initialization == runs[0, 0.0].initialization == runs[0, 6.0].initialization
+    assert runs[4, 0.0].iterations < runs[0, 0.0].iterations
+    assert runs[0, 6.0].iterations < runs[0, 0.0].iterations
     # the portfolio's order: the line on its budget, the vias, the line resumed
+    pl = Planner(ChompParameters(straight_budget=4), kinematics=pl.kin)
     scene = pl.build_scene(spheres)
     cost = ObstacleCost(scene, np.full(len(scene.obstacles), 0.035), 0.002, 0.07)
     base = np.linspace(q["bowl"], q["milk"], pl.params.num_waypoints + 2)[1:-1]
     entries = list(pl._portfolio(q["bowl"], q["milk"], base, None, scene, cost, pl.metric(len(base))))
-    assert entries[0][0] == "straight" and entries[0][2] == 4
+    assert entries[0][0] == "straight" and entries[0][2] == {"iterations": 4, "horizon": 6.0}
     assert sorted(e[0] for e in entries[1:5]) == ["left", "over", "retract", "right"]
-    assert entries[5][0] == "straight" and entries[5][1] is RESUME and entries[5][2] == pl.params.max_iterations - 4
+    assert entries[5][0] == "straight" and entries[5][1] is RESUME
     # no person: nothing to hand over to, the line gets every iteration
     empty = pl.build_scene([])
     first = next(pl._portfolio(q["bowl"], q["milk"], base, None, empty, cost, pl.metric(len(base))))
-    assert first[0] == "straight" and first[2] is None
+    assert first[0] == "straight" and first[2] == {}

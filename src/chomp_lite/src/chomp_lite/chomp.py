@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 STALL_PROGRESS = 0.002     # m of slack an attempt must gain per stall window
+TREND_WINDOW = 2           # iterations over which ``horizon`` measures the slack's pace
 
 
 def smoothness_metric(n, ridge=0.0):
@@ -90,7 +91,7 @@ def project_limits(xi, lower, upper, Ainv, rounds=10):
 
 
 def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=None,
-             extra_after_clear=None, iterations=None):
+             extra_after_clear=None, iterations=None, horizon=None):
     """Run CHOMP from interior waypoints ``xi``.
 
     ``obstacle_fn(full (K, dof)) -> (cost, grad (n, dof), slack)`` where slack is the smallest
@@ -99,6 +100,8 @@ def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=Non
     params.max_iterations.
     An attempt whose slack has not risen by ``STALL_PROGRESS`` for ``params.stall_iterations``
     iterations is stopped (a local minimum: the time goes to the next initialisation).
+    With ``horizon`` h it is also stopped when, at the pace its slack rose over the last
+    ``TREND_WINDOW`` iterations, it would need more than h more iterations to clear.
     Returns (xi, iterations, clear, slack)."""
     xi = np.array(xi, float)
     extra = 0
@@ -107,9 +110,15 @@ def optimize(xi, q0, q1, obstacle_fn, metric, params, lower, upper, deadline=Non
     slack = -np.inf
     best, since = -np.inf, 0
     stall = getattr(params, "stall_iterations", 0)
+    history = []
     for it in range(1, (params.max_iterations if iterations is None else iterations) + 1):
         full = np.vstack([q0, xi, q1])
         ocost, ograd, slack = obstacle_fn(full)
+        history.append(slack)
+        if horizon and slack < 0 and len(history) > TREND_WINDOW:
+            pace = (slack - history[-1 - TREND_WINDOW]) / TREND_WINDOW
+            if pace <= 0 or -slack / pace > horizon:
+                return xi, it - 1, False, slack
         if slack >= 0:
             if extra >= n_extra:
                 return xi, it - 1, True, slack

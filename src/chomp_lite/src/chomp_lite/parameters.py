@@ -50,8 +50,11 @@ class ChompParameters:
     sampled_fallback: int = 3                 # sampled via paths tried after those (0: none)
     portfolio_order: str = "straight-first"   # depth: line and vias by sphere-model depth;
                                               # straight-first: the line, then the vias
-    straight_budget: int = 8                  # straight-first: iterations the line gets before
+    straight_budget: int = 16                 # straight-first: iterations the line gets before
                                               # the via paths; resumed if they all fail (0: all)
+    straight_horizon: float = 6.0             # ... and it is handed over earlier when, at the pace
+                                              # of its last 2 iterations, it would need more
+                                              # iterations than this to clear (0: never)
     portfolio_best_of: int = 1                # verified results to collect (within the time
                                               # limit) before the shortest is returned
     max_obstacle_spheres: int = 200           # more obstacle spheres are merged into enclosing
@@ -78,7 +81,7 @@ class ChompParameters:
         for key in ("obstacle_cost_weight", "ridge_factor", "min_clearance", "static_clearance",
                     "self_clearance", "optimizer_margin", "restart_noise", "self_collision_weight",
                     "max_iterations_after_collision_free", "max_recovery_attempts", "sampled_fallback",
-                    "straight_budget",
+                    "straight_budget", "straight_horizon",
                     "stall_iterations"):
             need(getattr(self, key) >= 0, key, "must be >= 0")
         need(self.max_iterations >= 1, "max_iterations", "must be >= 1")

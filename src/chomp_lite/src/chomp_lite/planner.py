@@ -135,47 +135,53 @@ class Planner:
     # ------------------------------------------------------------------ initialisations
     def _portfolio(self, q0, q1, base, warm_xi, scene, cost, metric):
         """The initial paths in the order they are optimised, as (label, interior waypoints,
-        iteration budget or None for max_iterations), lazily (later ones are only built when
-        the earlier ones failed): the warm start, the straight line, the via paths over /
-        around / retracted from the person's obstacle (lowest sphere-model cost first), the
-        sampled via paths (fallback), then smooth random perturbations of the line.
+        chomp.optimize's keyword arguments), lazily (later ones are only built when the
+        earlier ones failed): the warm start, the straight line, the via paths over / around /
+        retracted from the person's obstacle (lowest sphere-model cost first), the sampled via
+        paths (fallback), then smooth random perturbations of the line.
 
-        With ``straight_budget`` k the line first gets k iterations only: a line that has not
-        cleared by then mostly ends in a local minimum (the via paths clear in a few), so the
-        vias come next and the line is resumed (``RESUME``) where it stopped if they all fail."""
+        The line first gets ``straight_budget`` iterations, less when its pace says it will not
+        clear within ``straight_horizon`` more: a line not clear by then mostly ends in a local
+        minimum (the via paths clear in a few), so the vias come next and the line is resumed
+        (``RESUME``) where it stopped if they all fail."""
         p = self.params
         n, dof = base.shape
         if warm_xi is not None:
-            yield "warm", warm_xi, None
+            yield "warm", warm_xi, {}
         if not p.homotopy_inits:
-            yield "straight", base, None
+            yield "straight", base, {}
         else:
             # the straight line and the via paths, the least deep in the obstacles first (the
             # straight line first on a tie)
             # (portfolio_order "straight-first": the line alone first, the vias only if it fails)
             first = p.portfolio_order == "straight-first"
             person = [s for s in scene.obstacles.spheres if s.group != "static"]
-            budget = p.straight_budget if first and person and 0 < p.straight_budget < p.max_iterations else None
+            handover = {}
+            if first and person:
+                if 0 < p.straight_budget < p.max_iterations:
+                    handover["iterations"] = p.straight_budget
+                if p.straight_horizon > 0:
+                    handover["horizon"] = p.straight_horizon
             if first:
-                yield "straight", base, budget
+                yield "straight", base, handover
             scored = []
             for i, (label, xi) in enumerate(([] if first else [("straight", base)]) + via_inits(
                     self.kin, q0, q1, scene.obstacles.spheres, n, ik_iterations=VIA_IK_ITERATIONS)):
                 c, _, slack = cost(np.vstack([q0, xi, q1]))
                 scored.append((-min(slack, 0.0), c, i, label, xi))
             for _, _, _, label, xi in sorted(scored, key=lambda t: t[:3]):
-                yield label, xi, None
-            if budget:
-                yield "straight", RESUME, p.max_iterations - budget
+                yield label, xi, {}
+            if handover:
+                yield "straight", RESUME, {}
         if p.sampled_fallback:
             for label, xi in sampled_via_inits(q0, q1, n, cost, self._rng, self.kin.lower, self.kin.upper,
                                                count=p.sampled_fallback):
-                yield label, xi, None
+                yield label, xi, {}
         if p.enable_failure_recovery:
             for _ in range(p.max_recovery_attempts):
                 z = self._rng.standard_normal((n, dof))
                 xi = base + p.restart_noise * (metric.noise_factor @ z)
-                yield "restart", np.clip(xi, self.kin.lower, self.kin.upper), None
+                yield "restart", np.clip(xi, self.kin.lower, self.kin.upper), {}
 
     # ------------------------------------------------------------------ plan
     def plan(self, start, goal, spheres=(), boxes=(), warm_start=None, exclude_static=(),
@@ -277,19 +283,20 @@ class Planner:
         for k in itertools.count():
             if k > 0 and time.perf_counter() > deadline:
                 break
-            label, xi, budget = next(portfolio, (None, None, None))
+            label, xi, opts = next(portfolio, (None, None, None))
             if label is None:
                 break
             if xi is RESUME:
                 if paused is None:
                     continue
-                xi, paused = paused, None
+                (xi, used), paused = paused, None
+                opts = {"iterations": max(p.max_iterations - used, 1)}
             xi, its, clear, slack = optimize(xi, q0, q1, cost, metric, p, self.kin.lower,
-                                             self.kin.upper, deadline, iterations=budget)
+                                             self.kin.upper, deadline, **opts)
             iterations += its
             tried = k + 1
-            if not clear and budget is not None and its >= budget and label == "straight":
-                paused = xi
+            if not clear and label == "straight" and opts:
+                paused = (xi, its)      # handed over: resumed after the vias
             if not clear:
                 if best is None or slack > best[0]:
                     best = (slack, f"attempt {k + 1} ({label}) ended {-slack * 100:.1f} cm short of the clearances")
