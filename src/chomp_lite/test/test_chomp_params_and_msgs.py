@@ -45,6 +45,7 @@ def test_unknown_key_warns():
     ("portfolio_order", "random", "one of"),
     ("portfolio_best_of", 0, ">= 1"),
     ("straight_budget", -1, ">= 0"),
+    ("straight_horizon", -1.0, ">= 0"),
     ("max_obstacle_spheres", 0, ">= 1"),
     ("max_extra_boxes", 0, ">= 1"),
 ])
