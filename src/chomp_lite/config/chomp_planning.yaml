@@ -16,8 +16,8 @@ max_recovery_attempts: 6
 stall_iterations: 8                   # an attempt gaining < 2 mm of slack this long stops
 homotopy_inits: true                  # via paths over / around / retracted from the person
 portfolio_order: straight-first       # or depth: the line and the vias by their depth in the obstacles
-straight_budget: 16                   # iterations of the line before the vias (resumed if they fail; 0: all)
-straight_horizon: 6.0                 # ... fewer when at its pace it would need more than this to clear (0: off)
+straight_budget: 8                    # iterations of the line before the vias (resumed if they fail; 0: all)
+straight_horizon: 0.0                 # ... fewer when at its pace it would need more than this to clear (0: off)
 sampled_fallback: 3                   # sampled via paths after those
 num_waypoints: 24
 min_clearance: 0.03                   # m, FCL distance to the person's spheres for success

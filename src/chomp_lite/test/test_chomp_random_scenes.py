@@ -156,7 +156,7 @@ def test_straight_line_is_handed_over_to_the_vias_and_back():
     assert runs[4, 0.0].iterations < runs[0, 0.0].iterations
     assert runs[0, 6.0].iterations < runs[0, 0.0].iterations
     # the portfolio's order: the line on its budget, the vias, the line resumed
-    pl = Planner(ChompParameters(straight_budget=4), kinematics=pl.kin)
+    pl = Planner(ChompParameters(straight_budget=4, straight_horizon=6.0), kinematics=pl.kin)
     scene = pl.build_scene(spheres)
     cost = ObstacleCost(scene, np.full(len(scene.obstacles), 0.035), 0.002, 0.07)
     base = np.linspace(q["bowl"], q["milk"], pl.params.num_waypoints + 2)[1:-1]

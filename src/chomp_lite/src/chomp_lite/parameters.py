@@ -50,9 +50,9 @@ class ChompParameters:
     sampled_fallback: int = 3                 # sampled via paths tried after those (0: none)
     portfolio_order: str = "straight-first"   # depth: line and vias by sphere-model depth;
                                               # straight-first: the line, then the vias
-    straight_budget: int = 16                 # straight-first: iterations the line gets before
+    straight_budget: int = 8                  # straight-first: iterations the line gets before
                                               # the via paths; resumed if they all fail (0: all)
-    straight_horizon: float = 6.0             # ... and it is handed over earlier when, at the pace
+    straight_horizon: float = 0.0             # ... and it is handed over earlier when, at the pace
                                               # of its last 2 iterations, it would need more
                                               # iterations than this to clear (0: never)
     portfolio_best_of: int = 1                # verified results to collect (within the time
