@@ -1,4 +1,6 @@
 """Shared set-up of the hrc_demo tests that drive the executive on the real simulator and planner."""
+import pathlib
+
 import pytest
 
 from hrc_demo.episode import SimRobot
@@ -14,6 +16,15 @@ def world():
     sim = Simulator(demo_layout())
     yield sim, LibraryPlanner(time_limit=1.5), task_poses()
     sim.close()
+
+
+@pytest.fixture(scope="module")
+def data():
+    """(the default dataset, the shipped model) of the episodes."""
+    from bi_intent.dataset import load_dataset
+    from bi_intent.model_io import load_model
+    return load_dataset(pathlib.Path(__file__).resolve().parents[3] / "src/bi_intent_ros/data/mrl1_default"), \
+        load_model()
 
 
 class Recorder(SimRobot):

@@ -1,13 +1,10 @@
 """The executive on the real simulator and planner: hold and retry on planner failure, the
 person leaving mid-episode, an episode per policy."""
 import numpy as np
-import pytest
 
-from bi_intent.dataset import load_dataset
-from bi_intent.model_io import load_model
 from hrc_demo.episode import PersonPlan, SimRobot, run_episode
 from hrc_demo.executive import APPROACH, DESCEND, Executive
-from demo_testlib import Recorder, world  # noqa: F401 (pytest fixture)
+from demo_testlib import Recorder, data, world  # noqa: F401 (pytest fixtures)
 
 
 def test_planner_failure_holds_position_and_retries(world):
@@ -39,12 +36,6 @@ def test_planner_failure_holds_position_and_retries(world):
             break
     assert len(robot.followed) >= 1 and exe.phase in (APPROACH, DESCEND)
     assert any(e.kind == "replan" and e.detail["trigger"] == "retry" for e in exe.events)
-
-
-@pytest.fixture(scope="module")
-def data():
-    return load_dataset(__import__("pathlib").Path(__file__).resolve().parents[3]
-                        / "src/bi_intent_ros/data/mrl1_default"), load_model()
 
 
 def test_person_leaving_mid_reach(world, data):

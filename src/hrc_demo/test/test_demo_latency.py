@@ -7,7 +7,7 @@ import pytest
 
 from hrc_demo import bench
 from hrc_demo.episode import DelayedRobot, PersonPlan, advance, parse_latency, run_episode
-from demo_testlib import world  # noqa: F401 (pytest fixture)
+from demo_testlib import data, world  # noqa: F401 (pytest fixtures)
 
 
 class FakeSim:
@@ -83,14 +83,6 @@ def test_run_episode_refuses_a_negative_latency(world):
     with pytest.raises(ValueError, match="latency"):
         run_episode("oblivious", PersonPlan("milk_06", "milk", 100.0), None, None, sim, planner,
                     poses, latency=-0.1)
-
-
-@pytest.fixture(scope="module")
-def data():
-    from bi_intent.dataset import load_dataset
-    from bi_intent.model_io import load_model
-    return load_dataset(__import__("pathlib").Path(__file__).resolve().parents[3]
-                        / "src/bi_intent_ros/data/mrl1_default"), load_model()
 
 
 def test_a_stated_latency_delays_the_first_motion_and_the_task(world, data):
