@@ -207,3 +207,25 @@ def test_adaptive_verification_decides_like_the_full_one(robot):
         assert fast.samples <= full.samples
         agree[ok_full] += 1
     assert agree[True] and agree[False]         # both outcomes were exercised
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_spheres_within_match_a_scene_per_sphere(robot, seed):
+    """Scene.spheres_within (one pass) finds the spheres a scene per sphere finds within the
+    threshold; they may differ only where a distance is within the report tolerance of it."""
+    from chomp_lite.collision_world import REPORT_TOLERANCE
+    rng = np.random.default_rng(seed)
+    kin = robot.kin
+    for _ in range(5):
+        q = rng.uniform(-np.pi, np.pi, kin.dof)
+        T = kin.body_transforms(q[None])
+        # spheres around the arm's links: some touching, some near, some far
+        links = kin.points(T, np.arange(kin.dof + 1) % (kin.dof + 1), np.zeros((kin.dof + 1, 3)))[0]
+        spheres = [SphereObstacle(links[rng.integers(len(links))] + rng.normal(0, 0.15, 3), rng.uniform(0.03, 0.1))
+                   for _ in range(24)]
+        thr = 0.03
+        got = set(Scene(robot, (spheres, [])).spheres_within(q, thr))
+        d = [Scene(robot, ([s], [])).check(q).person_distance for s in spheres]
+        want = {i for i, x in enumerate(d) if x <= thr}
+        assert all(abs(d[i] - thr) <= REPORT_TOLERANCE for i in got ^ want), (got, want)
+        assert got or not want

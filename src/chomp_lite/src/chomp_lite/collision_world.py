@@ -634,6 +634,31 @@ class Scene:
             out.append(checked)
         return Q, out[0], out[1]
 
+    def spheres_within(self, q, threshold):
+        """Indices (into ``obstacles.spheres``) of the sphere obstacles the arm at q is at most
+        ``threshold`` from (FCL signed distance), in one pass over this scene: the bounds of
+        every (primitive, sphere) pair first, FCL only on the pairs whose bound is within the
+        threshold, a sphere's search ending at its first distance within it."""
+        ns = len(self.obstacles.spheres)
+        if not ns:
+            return []
+        r = self.robot
+        T = r.kin.body_transforms(np.atleast_2d(np.asarray(q, float)))
+        lb, _ = self.env_bounds(T, threshold + REFINE_CUTOFF)
+        out = []
+        placed = set()
+        for o in range(ns):
+            for p in np.argsort(lb[0, :, o], kind="stable"):
+                if not lb[0, p, o] <= threshold:
+                    break                   # the bounds of the rest are larger still
+                if p not in placed:
+                    r.place(T[0], p)
+                    placed.add(p)
+                if r.fcl_distance(r.prim_obj[p], self.env_obj[o]) <= threshold:
+                    out.append(o)
+                    break
+        return out
+
     def distance(self, q):
         """Smallest FCL signed distance from the arm at q to any obstacle (m)."""
         return self.check(q).min_distance

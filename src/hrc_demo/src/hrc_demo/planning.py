@@ -65,14 +65,17 @@ class _Checker:
         """Spheres the configuration q is closer to than the planner's required clearance (the
         robot is already inside them: see Escape). One check against all the spheres first; the
         search sphere by sphere only when the robot is that close to one of them (the escape's
-        case): every obstacle check starts here, and one scene for 24 spheres instead of 24
-        took it from ~20 ms to ~1 ms."""
+        case), in the same scene (Scene.spheres_within) unless the planner merged spheres over
+        its budget: every obstacle check starts here, and a scene per sphere cost ~20 ms."""
         if not spheres:
             return []
         need = self.planner.params.min_clearance
         q = np.asarray(q, float)
-        if self.planner.build_scene(list(spheres)).check(q).person_distance > need:
+        scene = self.planner.build_scene(list(spheres))
+        if scene.check(q).person_distance > need:
             return []
+        if len(scene.obstacles.spheres) == len(spheres):      # none merged: one pass over the scene
+            return scene.spheres_within(q, need)
         return [i for i, s in enumerate(spheres)
                 if self.planner.build_scene([s]).check(q).person_distance <= need]
 
