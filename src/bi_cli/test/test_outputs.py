@@ -22,3 +22,12 @@ def test_force_a_missing_path_or_an_empty_folder_pass(tmp_path):
     (tmp_path / "empty").mkdir()
     assert existing_output(tmp_path / "empty", False, "output directory", "tool") is None
     assert existing_output(None, False, "results file", "tool") is None
+
+
+def test_results_land_in_a_folder_that_did_not_exist(tmp_path):
+    import json
+    from bi_cli import write_json
+    out = tmp_path / "new" / "deeper" / "r.json"
+    write_json(out, {"x": 1.5, "n": float("nan")}, default=float)
+    assert json.loads(out.read_text().replace("NaN", "null"))["x"] == 1.5
+    assert list(out.parent.iterdir()) == [out]          # no temporary file left behind

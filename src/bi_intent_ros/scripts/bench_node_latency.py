@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bi_cli import existing_output
+from bi_cli import existing_output, write_json
 
 PKG = Path(__file__).resolve().parents[1]
 DATA = PKG / "data" / "mrl1_default"
@@ -307,7 +307,7 @@ def main(argv=None):
               f"node dropped {r['node_dropped']}, sustained {r['sustained']}")
     print(f"highest sustained input rate: {result['max_sustained_rate_hz']:.0f} Hz [aim 1 kHz]")
     if a.json:
-        Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
+        write_json(a.json, result)
     return 0
 
 

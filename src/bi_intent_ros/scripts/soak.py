@@ -19,9 +19,7 @@ minute and at the end, the posteriors that never came, the intent node's own dro
 A benchmark, not a test (not in `make test`): the figures depend on the machine's load.
 """
 import argparse
-import json
 import os
-import subprocess
 import sys
 import threading
 import time
@@ -30,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bi_cli import existing_output
+from bi_cli import existing_output, write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_node_latency import DATA, Client, Graph, node_stats, summary  # noqa: E402
@@ -195,8 +193,7 @@ def main(argv=None):
     print(f"/virtual_obstacle messages: {result['virtual_obstacle_messages']}; "
           f"/joint_states {result['joint_states_hz']:.1f} Hz")
     if a.json:
-        Path(a.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
+        write_json(a.json, result)
     return 0
 
 

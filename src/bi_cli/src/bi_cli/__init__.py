@@ -1,2 +1,2 @@
 """Command-line conventions shared by the workspace's tools."""
-from .outputs import existing_output  # noqa: F401
+from .outputs import existing_output, write_json  # noqa: F401

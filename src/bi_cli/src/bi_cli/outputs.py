@@ -14,3 +14,16 @@ def existing_output(path, force, what, prog, flag="--force"):
     if p.is_file() or (p.is_dir() and any(p.iterdir())):
         return f"{prog}: {what} {p} already exists; pass {flag} to overwrite it"
     return None
+
+
+def write_json(path, obj, default=None):
+    """Write `obj` as indented JSON to `path`, creating its folder, through a temporary file
+    renamed into place (a run that ends mid-write leaves no half file; a missing folder never
+    loses a finished benchmark's results). `default`: json.dumps's fallback for other types."""
+    import json
+    import os
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_name(p.name + ".tmp")
+    tmp.write_text(json.dumps(obj, indent=2, default=default) + "\n")
+    os.replace(tmp, p)

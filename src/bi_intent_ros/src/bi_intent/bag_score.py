@@ -12,7 +12,6 @@ Pairing a frame's ground truth with its posterior, exactly:
 - without person/keypoints, the k-th ground truth is paired with the k-th posterior, and only
   when both counts are equal (otherwise the bag cannot be scored and the command says why).
 """
-import json
 import sys
 from collections import OrderedDict
 from pathlib import Path
@@ -161,8 +160,8 @@ def _run(a):
               f"{m['frames']} frames; {result['missing_posteriors']} missing posteriors, "
               f"paired by {result['pairing']}")
     if a.json:
-        Path(a.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
+        from bi_cli import write_json
+        write_json(a.json, result)
         print(f"wrote {a.json}")
     return 0 if result["missing_posteriors"] == 0 else 1
 

@@ -6,12 +6,10 @@ may call register() itself.
 """
 import argparse
 import importlib
-import json
 import sys
 import time
-from pathlib import Path
 
-from bi_cli import existing_output
+from bi_cli import existing_output, write_json
 
 COMMANDS = {}
 
@@ -182,8 +180,7 @@ def _eval_run(a):
         from .plots import write_plots
         for f in write_plots(ds, result, runs, a.plots):
             say(f"wrote {f}")
-    Path(a.json).parent.mkdir(parents=True, exist_ok=True)
-    Path(a.json).write_text(json.dumps(result, indent=2) + "\n")
+    write_json(a.json, result)
     print(format_table(result))
     for name, m in result["methods"].items():
         print(f"{name} feature parameters: {format_feature_params(m['feature_params'])}")

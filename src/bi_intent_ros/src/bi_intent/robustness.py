@@ -11,7 +11,6 @@ observed, a test person unlike the train person). On each, with the train split 
     without its adaptation.
 Every figure is per-frame accuracy on the test split, in percent.
 """
-import json
 import math
 import sys
 import time
@@ -258,8 +257,8 @@ def _run(a):
                          f"known: {', '.join(by_name)}")
     say = Progress()
     rows = [bench_variant(by_name[n], a.seed, a.per_object, say) for n in names]
-    Path(a.json).parent.mkdir(parents=True, exist_ok=True)
-    Path(a.json).write_text(json.dumps({"seed": a.seed, "variants": rows}, indent=2) + "\n")
+    from bi_cli import write_json
+    write_json(a.json, {"seed": a.seed, "variants": rows})
     print(table(rows))
     for r in rows:
         if "adaptation" in r:

@@ -21,15 +21,13 @@ again with the same dense FCL verification, and that check is what ``collision_f
 """
 
 import argparse
-from pathlib import Path
-import json
 import sys
 import time
 
 import numpy as np
 import yaml
 
-from bi_cli import existing_output
+from bi_cli import existing_output, write_json
 
 from . import peer as peer_mod
 from .parameters import ChompParameters
@@ -382,9 +380,7 @@ def main(argv=None):
     print_table(recs, summ)
     print(f"wall time {summ['wall_time_s']:.0f} s, load average {summ['load_average']}")
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump({"summary": summ, "scenarios": recs, "parameters": vars(params)}, f, indent=2,
-                      default=float)
+        write_json(args.json, {"summary": summ, "scenarios": recs, "parameters": vars(params)}, default=float)
     return 0 if summ["success_rate"] == 1.0 else 1
 
 

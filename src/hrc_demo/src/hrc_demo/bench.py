@@ -15,14 +15,13 @@ person starts (uniform in [0, 8] s after the robot starts). All three policies s
 draws.
 """
 import argparse
-import json
 import pathlib
 import sys
 import time
 
 import numpy as np
 
-from bi_cli import existing_output
+from bi_cli import existing_output, write_json
 
 from bi_safety.record import combine as combine_ssm
 from hrc_demo.episode import POLICIES, parse_latency
@@ -137,9 +136,7 @@ def main(argv=None):
                                        "completed": results[p][k].task_completed,
                                        "ssm": results[p][k].ssm}
                                    for p in policies}} for k, d in enumerate(draws)]}
-    path = pathlib.Path(args.json)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(out, indent=2, default=float) + "\n")
+    write_json(args.json, out, default=float)
     keys = ["collisions", "episodes_with_collision", "min_clearance_m", "median_clearance_m",
             "redundant_actions", "interrupted_reaches", "task_completed", "task_time_median_s", "episodes_person_started",
             "replans", "plan_failures", "planning_time_median_ms"]
@@ -154,7 +151,7 @@ def main(argv=None):
     for p in policies:
         row = [table[p][k] for k in keys]
         print(f"| {p} | " + " | ".join(f"{v:.3f}" if isinstance(v, float) else str(v) for v in row) + " |")
-    print(f"wrote {path} ({out['wall_time_s']:.0f} s)")
+    print(f"wrote {args.json} ({out['wall_time_s']:.0f} s)")
     return 0
 
 
