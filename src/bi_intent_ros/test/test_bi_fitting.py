@@ -216,7 +216,7 @@ def test_adaptation_is_bounded_and_can_be_turned_off(ours, small):
     post = np.array([1.0, 0.0, 0.0])
     for k in range(200):                          # reaches that end 30+ cm from object 0, again and again
         f = Frame(k * 0.05)
-        f.wrist, f.velocity, f.speed, f.moved, f.origin = tuple(far), (0.0, 0.0, 0.0), 0.0, 0.5, (0.9, 0.0, 0.1)
+        f.wrist, f.velocity, f.speed, f.moved = tuple(far), (0.0, 0.0, 0.0), 0.0, 0.5
         if k % 20 < 5:                            # the reach (fast), then rest
             f.velocity, f.speed = (1.0, 0.0, 0.0), 1.0
         bound._observe(f, post)

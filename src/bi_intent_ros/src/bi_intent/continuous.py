@@ -39,7 +39,7 @@ import numpy as np
 
 from .dataset import AFFORDANCES
 from .features import check_feature_params
-from .models import MODALITIES, parse_modalities
+from .models import parse_modalities
 
 METHOD = "continuous_intention"
 
@@ -758,9 +758,14 @@ def _cross_validate(Xs, ys, folds, k, seed):
             oof[b] = Xs[b] @ wts
     keep = [b for b in range(len(Xs)) if oof[b] is not None]
     S, Y = [oof[b] for b in keep], [ys[b] for b in keep]
-    grid = {(lam, eps): score_filtered(filter_scores(S, lam, eps), Y) for lam in LAMBDAS for eps in EPSILONS}
-    (lam, eps), (obj, acc, lp, early) = max(grid.items(), key=lambda kv: kv[1])
-    posts = filter_scores(S, lam, eps)
+    best = None
+    for lam_ in LAMBDAS:
+        for eps_ in EPSILONS:
+            p = filter_scores(S, lam_, eps_)
+            sc = score_filtered(p, Y)
+            if best is None or sc > best[0]:
+                best = (sc, lam_, eps_, p)
+    (obj, acc, lp, early), lam, eps, posts = best
     per_fold = [score_filtered([posts[i] for i, b in enumerate(keep) if folds[b] == j],
                                [Y[i] for i, b in enumerate(keep) if folds[b] == j])[0] for j in range(k)
                 if any(folds[b] == j for b in keep)]

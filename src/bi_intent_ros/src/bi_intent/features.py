@@ -183,7 +183,7 @@ class Frame:
     """The features of one frame (plain attributes, cheap to build)."""
     __slots__ = ("t", "head_ok", "head_reason", "head_dir", "nose", "theta",
                  "hand_ok", "hand_reason", "gamma", "state", "normal", "wrist",
-                 "vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved", "origin")
+                 "vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved")
 
     def __init__(self, t):
         self.t = t
@@ -193,7 +193,6 @@ class Frame:
         self.theta = self.beta = None
         self.displacement = None        # wrist motion over the long window (m, base frame)
         self.moved = 0.0                # m, farthest the wrist has been from its first position
-        self.origin = None              # the first wrist position since the reset (base frame)
         self.gamma = math.nan
         self.state = -1
         self.speed = math.nan
@@ -273,7 +272,6 @@ class FeatureExtractor:
         else:
             self._velocity(f, t, w)
         f.moved = self._moved
-        f.origin = self._first
         return f
 
     def _velocity(self, f, t, w):

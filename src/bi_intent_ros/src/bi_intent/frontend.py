@@ -38,7 +38,7 @@ REST_MULTIPLES = (1.0, 1.5, 2.0, 3.0, 4.0)
 MIN_TRAJECTORIES = 4
 K_FOLDS = 5
 CV_EM_ITERATIONS = 40      # EM sweeps per cross-validation fit (the final fit runs to convergence)
-VELOCITY_ATTRS = ("vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved", "origin")
+VELOCITY_ATTRS = ("vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved")
 
 
 class FrontEndWarning(UserWarning):
@@ -116,38 +116,51 @@ def rest_speed_noise(cache, ids, window_s, quantile=95.0):
     wrist first leaves STILL_RADIUS_M of its first position, and those more than a velocity window
     after it last enters that radius of its final one (the hand waiting before the reach, and
     resting at the object once the window no longer spans the reach)."""
-    lead, still = [], []
-    for i in ids:
-        tr = cache.trajectories[i]
-        sp = cache.speeds(i, window_s)
-        for k, y in enumerate(tr.target):
-            if y:
-                break
-            if math.isfinite(sp[k]):
-                lead.append(sp[k])
-        wrist = np.array([p["wrist"] if p.get("wrist") is not None else (np.nan,) * 3
-                          for p in cache.points[i]], float)
-        seen = np.nonzero(np.all(np.isfinite(wrist), axis=1))[0]
-        if len(seen) < 2:
-            continue
-        near = np.linalg.norm(wrist - wrist[seen[0]], axis=1) < STILL_RADIUS_M
-        for k in seen:                    # before the reach (the window looks back: no lag)
-            if not near[k]:
-                break
-            if math.isfinite(sp[k]):
-                still.append(sp[k])
-        near = np.linalg.norm(wrist - wrist[seen[-1]], axis=1) < STILL_RADIUS_M
-        entry = seen[-1]
-        for k in seen[::-1]:              # at the object, once the window has left the reach
-            if not near[k]:
-                break
-            entry = k
-        t = cache.trajectories[i].t
-        still += [sp[k] for k in seen if k >= entry and t[k] - t[entry] >= window_s and math.isfinite(sp[k])]
-    vals = lead if len(lead) >= MIN_REST_FRAMES else still
+    lead = [v for i in ids for v in _lead_speeds(cache, i, window_s)]
+    vals = lead if len(lead) >= MIN_REST_FRAMES else \
+        [v for i in ids for v in _still_speeds(cache, i, window_s)]
     if len(vals) < MIN_REST_FRAMES:
         return None
     return float(np.percentile(vals, quantile))
+
+
+def _lead_speeds(cache, i, window_s):
+    """Trajectory i's finite wrist speeds before its first labelled frame."""
+    sp = cache.speeds(i, window_s)
+    out = []
+    for k, y in enumerate(cache.trajectories[i].target):
+        if y:
+            break
+        if math.isfinite(sp[k]):
+            out.append(sp[k])
+    return out
+
+
+def _still_speeds(cache, i, window_s):
+    """Trajectory i's finite wrist speeds while the wrist is within STILL_RADIUS_M of its first
+    position (before the reach: the window looks back, no lag), and of its final position once
+    a velocity window has passed since it came within it (at the object)."""
+    sp = cache.speeds(i, window_s)
+    wrist = np.array([p["wrist"] if p.get("wrist") is not None else (np.nan,) * 3
+                      for p in cache.points[i]], float)
+    seen = np.nonzero(np.all(np.isfinite(wrist), axis=1))[0]
+    if len(seen) < 2:
+        return []
+    out = []
+    near = np.linalg.norm(wrist - wrist[seen[0]], axis=1) < STILL_RADIUS_M
+    for k in seen:
+        if not near[k]:
+            break
+        if math.isfinite(sp[k]):
+            out.append(sp[k])
+    near = np.linalg.norm(wrist - wrist[seen[-1]], axis=1) < STILL_RADIUS_M
+    entry = seen[-1]
+    for k in seen[::-1]:
+        if not near[k]:
+            break
+        entry = k
+    t = cache.trajectories[i].t
+    return out + [sp[k] for k in seen if k >= entry and t[k] - t[entry] >= window_s and math.isfinite(sp[k])]
 
 
 def grouped_folds(ids, people=None, k=K_FOLDS):
