@@ -31,6 +31,28 @@ def test_posterior_before_its_keypoints_waits_for_them():
     assert p.on_wrist(1.066, w2) is None
 
 
+def test_two_posteriors_ahead_of_their_keypoints_each_get_their_frame():
+    # the keypoints connection lags two frames behind the intent node: both posteriors wait,
+    # and each frame's keypoints release their own (keeping only the last dropped frame 1.0)
+    p = StampPairer(0.5)
+    p.on_wrist(0.967, W)
+    assert p.on_posterior(1.0, "milk", 0.6) is None
+    assert p.on_posterior(1.033, "milk", 0.7) is None
+    w1, w2 = (0.45, 0.1, 0.9), (0.5, 0.1, 0.9)
+    assert p.on_wrist(1.0, w1) == Decision(1.0, w1, "milk", 0.6)
+    assert p.on_wrist(1.033, w2) == Decision(1.033, w2, "milk", 0.7)
+    assert not p.waiting
+
+
+def test_keypoints_past_several_waiting_posteriors_take_the_newest():
+    p = StampPairer(0.5)
+    p.on_wrist(0.967, W)
+    p.on_posterior(1.0, "milk", 0.6)
+    p.on_posterior(1.033, "bowl", 0.7)              # the keypoints of 1.0 were lost
+    assert p.on_wrist(1.033, W) == Decision(1.033, W, "bowl", 0.7)
+    assert not p.waiting
+
+
 def test_a_late_posterior_takes_the_newest_wrist_within_the_timeout_else_none():
     p = StampPairer(0.5)
     p.on_wrist(2.0, W)
@@ -61,6 +83,9 @@ def test_history_is_bounded():
     for k in range(100):
         p.on_wrist(k * 0.033, W)
     assert len(p.wrists) == 10
+    for k in range(100):
+        p.on_posterior(10.0 + k * 0.033, "milk", 0.5)     # newer than every wrist: waiting
+    assert len(p.waiting) == 10
     assert min(p.wrists) == pytest.approx(90 * 0.033)
 
 

@@ -8,8 +8,11 @@ before or after the keypoints themselves. The pairer decides, for each arrival, 
 - keypoints with no posterior within ``posterior_timeout`` of their stamp: decide at once with
   no intent (the hand is protected without waiting for an intent that may never come);
 - a posterior whose keypoints came already: decide with that frame's wrist;
-- a posterior newer than every wrist seen: wait for its keypoints (the next keypoints at or
-  after its stamp release it);
+- a posterior newer than every wrist seen: wait for its keypoints (its own keypoints release
+  it; keypoints newer than a waiting posterior release it with their wrist). Several
+  posteriors can wait at once: when the keypoints connection lags, the posteriors of two
+  frames can both arrive before the first frame's keypoints (keeping only the last one
+  dropped the first frame's obstacle);
 - a posterior older than the newest wrist: the newest wrist if it is within
   ``posterior_timeout`` of the posterior, else no wrist.
 
@@ -18,7 +21,7 @@ Stamps are seconds (float). ROS-free; the node holds the lock.
 import collections
 from dataclasses import dataclass
 
-HISTORY = 90          # wrists kept by stamp (3 s at 30 Hz)
+HISTORY = 90          # wrists (and waiting posteriors) kept by stamp (3 s at 30 Hz)
 
 
 @dataclass(frozen=True)
@@ -37,7 +40,8 @@ class StampPairer:
         self.history = int(history)
         self.wrists = collections.OrderedDict()    # stamp -> wrist or None, in arrival order
         self.posterior = None                      # (stamp, top, p_top) of the last posterior
-        self.waiting = None                        # a posterior newer than every wrist seen
+        self.waiting = collections.OrderedDict()   # stamp -> (top, p_top): posteriors newer
+                                                   # than every wrist seen, oldest first
 
     def on_wrist(self, stamp, wrist):
         """A keypoints message's wrist (None when missing or untransformable): the decision to
@@ -45,10 +49,11 @@ class StampPairer:
         self.wrists[stamp] = wrist
         while len(self.wrists) > self.history:
             self.wrists.popitem(last=False)
-        waiting = self.waiting
-        if waiting is not None and stamp >= waiting[0]:
-            self.waiting = None
-            return Decision(stamp, wrist, waiting[1], waiting[2])
+        released = None
+        while self.waiting and next(iter(self.waiting)) <= stamp:
+            released = self.waiting.popitem(last=False)     # the newest at or before `stamp`
+        if released is not None:
+            return Decision(stamp, wrist, *released[1])
         if self.posterior is None or abs(stamp - self.posterior[0]) > self.posterior_timeout:
             return Decision(stamp, wrist, "", 0.0)
         return None
@@ -61,7 +66,9 @@ class StampPairer:
         if stamp in self.wrists:
             wrist = self.wrists[stamp]
         elif latest is not None and stamp > latest:
-            self.waiting = self.posterior
+            self.waiting[stamp] = (top, p_top)
+            while len(self.waiting) > self.history:
+                self.waiting.popitem(last=False)
             return None
         elif latest is not None and abs(latest - stamp) <= self.posterior_timeout:
             wrist = self.wrists[latest]
