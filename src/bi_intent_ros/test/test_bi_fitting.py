@@ -91,6 +91,10 @@ def test_window_candidates_are_whole_frames_at_the_data_rate():
         ws = window_candidates(fps)
         assert ws == sorted(set(ws)) and ws[0] >= 1 / fps - 1e-12
         assert all(abs(w * fps - round(w * fps)) < 1e-9 for w in ws)
+    # a rate read from timestamps is not exactly 30: the default window is not added twice
+    ws = window_candidates(1 / np.median(np.diff(np.arange(50) / 30.0)), default=4 / 30)
+    assert sum(abs(w - 4 / 30) < 1e-6 for w in ws) == 1
+    assert len(window_candidates(30.0, default=0.5)) == len(window_candidates(30.0)) + 1
 
 
 def test_fitted_front_end_is_stored_in_the_model_and_used_by_the_filter(small, tmp_path):
@@ -318,3 +322,23 @@ def test_a_richer_model_needs_a_gain_beyond_its_standard_error():
     assert not clearly_better([6.0, -5.0, 4.0, -4.0, 1.0])       # a mean gain that is noise
     assert not clearly_better([-1.0, -2.0, -0.5])
     assert not clearly_better([3.0])                               # one fold says nothing
+
+
+def test_evaluate_adapts_person_by_person(small, monkeypatch):
+    from bi_intent.pipeline import test_order
+    tests = small.splits["test"]
+    # two test people whose reaches interleave in the split's order
+    people = {i: ("ann" if k % 2 else "bob") for k, i in enumerate(tests)}
+    ds = replace(small, people=people)
+    order = [tr.id for tr in test_order(ds)]
+    assert sorted(order) == sorted(tests)
+    names = [people[i] for i in order]
+    assert names == sorted(names, key=names.index) and len(set(names)) == 2    # one block each
+    assert [i for i in order if people[i] == "bob"] == [i for i in tests if people[i] == "bob"]
+    resets = []
+    monkeypatch.setattr(IntentFilter, "reset_person", lambda self: resets.append(self.model.name))
+    evaluate(ds, methods=["continuous_intention"])
+    assert resets == ["continuous_intention"]                 # once: where the person changes
+    resets.clear()
+    evaluate(ds, methods=["continuous_intention"], adapt=False)
+    assert resets == []

@@ -46,7 +46,7 @@ def test_default_command_regenerates_the_shipped_dataset_byte_for_byte(tmp_path)
 
 def test_knobs_spelled_at_their_defaults_change_nothing(tmp_path):
     spelled = replace(SMALL, layout="paper", n_objects=3, noise_scale=1.0, speed_scale=1.0,
-                      observed="all", grasp_offset_m=(0.0, 0.0, 0.0))
+                      observed="all", grasp_offset_m=(0.0, 0.0, 0.0), label_from="intent")
     a = generate_dataset(tmp_path / "a", seed=4, cfg=SMALL)
     b = generate_dataset(tmp_path / "b", seed=4, cfg=spelled, test_cfg=None)
     assert _files(a) == _files(b)
@@ -142,10 +142,26 @@ def test_layout_fits_the_reach_and_the_error_gives_the_largest_spacing_that_does
     (dict(observed=" , "), "observed must be"),
     (dict(observed=None), "observed must be a string"),
     (dict(grasp_offset_m=3), "grasp_offset_m must be three numbers"),
+    (dict(label_from="end"), "label_from must be one of intent, start"),
 ])
 def test_bad_knob_values_are_clear_errors(kw, msg):
     with pytest.raises(ValueError, match=msg):
         GeneratorConfig(**kw)
+
+
+def test_label_from_start_labels_the_still_frames_before_the_reach_too():
+    cfg = replace(SMALL, per_object=2)
+    _, intent, _ = generate(5, cfg)
+    _, start, _ = generate(5, replace(cfg, label_from="start"))
+    assert any(not y for tr in intent for y in tr.target)        # the lead is unlabelled
+    for a, b in zip(intent, start):
+        assert all(b.target)
+        first = next(y for y in a.target if y)
+        k = a.target.index(first)
+        assert b.target[:k] == [first] * k and b.target[k:] == a.target[k:]
+        np.testing.assert_array_equal(a.t, b.t)
+    with pytest.raises(ValueError, match="label_from"):
+        generate(5, cfg, test_cfg=replace(cfg, label_from="start"))   # a dataset knob, not a person's
 
 
 def test_set_parses_the_new_knobs():

@@ -53,10 +53,14 @@ def frame_rate(trajectories):
     return float(1.0 / np.median(dts))
 
 
-def window_candidates(fps, times=WINDOW_TIMES_S):
+def window_candidates(fps, times=WINDOW_TIMES_S, default=None):
     """Velocity windows (s): each time of `times` as a whole number (>= 1) of frames at `fps`,
-    de-duplicated."""
-    return sorted({max(1, round(t * fps)) / fps for t in times})
+    de-duplicated, and `default` unless one of them is it to within a microsecond (the frame
+    rate read from timestamps is 29.999999999999996 Hz, not 30)."""
+    out = sorted({max(1, round(t * fps)) / fps for t in times})
+    if default is not None and all(abs(w - default) > 1e-6 for w in out):
+        out = sorted(out + [default])
+    return out
 
 
 class FeatureCache:
@@ -188,6 +192,7 @@ class FrontEndFit:
     default_cv_accuracy: float = None               # % of the defaults, same folds
     candidates: int = 0
     warnings: list = field(default_factory=list)
+    scores: list = field(default_factory=list)      # per candidate (window s, min_speed, cv %, cv log P)
 
     def summary(self):
         out = {"fitted": self.fitted, "fps": self.fps, "grouping": self.grouping, "folds": self.folds,
@@ -359,9 +364,7 @@ def fit_front_end(ds, modalities, method="bayesian_intention", progress=None, ca
         except ValueError as e:
             fit.warnings.append(f"palm thresholds kept at the defaults: {e}")
     best = None
-    windows = window_candidates(fit.fps)
-    if defaults["velocity_window_s"] not in windows:
-        windows.append(defaults["velocity_window_s"])
+    windows = window_candidates(fit.fps, default=defaults["velocity_window_s"])
     if "velocity" not in modalities:
         windows = [defaults["velocity_window_s"]]
     no_rest = False
@@ -382,8 +385,9 @@ def fit_front_end(ds, modalities, method="bayesian_intention", progress=None, ca
             coded = [_with_min_speed(p, ms) for p in parents]
             acc, lp = cv_score(fitter(modalities), coded, folds, k)
             fit.candidates += 1
+            fit.scores.append((w, ms, acc, lp))
             cand = dict(params, velocity_window_s=w, min_speed=ms)
-            if w == defaults["velocity_window_s"] and ms == defaults["min_speed"]:
+            if abs(w - defaults["velocity_window_s"]) < 1e-6 and ms == defaults["min_speed"]:
                 fit.default_cv_accuracy = acc
             if best is None or (acc, lp) > best[:2]:
                 best = (acc, lp, cand)

@@ -35,6 +35,7 @@ from .features import FACE_MODEL_ARRAY
 
 
 LAYOUTS = ("paper", "row", "grid")
+LABEL_FROM = ("intent", "start")   # labels begin when the intent starts | at the first frame
 MAX_OBJECTS = 100                  # obj_00 .. obj_99
 MIN_SPACING_M = 0.05               # closest centre-to-centre spacing of a row / grid
 REACH_MAX_M = 0.70                 # assumption: farthest wrist goal from the shoulder (arm ~0.6 m, leaning)
@@ -42,7 +43,8 @@ NOISE_SCALE_MAX = 10.0
 SPEED_SCALE_RANGE = (0.3, 3.0)
 GRASP_OFFSET_MAX_M = 0.10
 # knobs that define the scene or the dataset's shape: a test person cannot change them
-SCENE_KNOBS = ("fps", "per_object", "spacing_m", "layout", "n_objects", "n_distractors", "observed")
+SCENE_KNOBS = ("fps", "per_object", "spacing_m", "layout", "n_objects", "n_distractors", "observed",
+               "label_from")
 
 
 @dataclass(frozen=True)
@@ -94,6 +96,9 @@ class GeneratorConfig:
     speed_scale: float = 1.0               # reach duration (and its sd) divided by this
     observed: str = "all"                  # "all" or a comma list of keypoint names
     grasp_offset_m: tuple = (0.0, 0.0, 0.0)   # base-frame offset of this person's wrist goals
+    # "start": the whole trajectory carries its first target, the still frames before the
+    # reach included, as in recordings labelled per trial (the real sets of issue 12)
+    label_from: str = "intent"
 
     def __post_init__(self):
         bad = []
@@ -101,7 +106,7 @@ class GeneratorConfig:
             object.__setattr__(self, "grasp_offset_m", tuple(float(x) for x in self.grasp_offset_m))
         except (TypeError, ValueError):
             bad.append(f"grasp_offset_m must be three numbers dx,dy,dz, got {self.grasp_offset_m!r}")
-        for name in ("layout", "observed"):
+        for name in ("layout", "observed", "label_from"):
             if not isinstance(getattr(self, name), str):
                 bad.append(f"{name} must be a string, got {getattr(self, name)!r}")
         if bad:
@@ -140,6 +145,8 @@ class GeneratorConfig:
         except ValueError as e:
             bad.append(str(e))
         bad += self._layout_problems()
+        if self.label_from not in LABEL_FROM:
+            bad.append(f"label_from must be one of {', '.join(LABEL_FROM)}, got {self.label_from!r}")
         if bad:
             raise ValueError("; ".join(bad))
 
@@ -457,7 +464,9 @@ def render(plan, p0, r0, aim0, t_end, rng, cfg, scene):
     t = np.arange(N) * dt
     # labels
     labels = [""] * N
-    for t_from, name in plan.labels:
+    for j, (t_from, name) in enumerate(plan.labels):
+        if j == 0 and cfg.label_from == "start":
+            t_from = -math.inf
         for k in range(N):
             if t[k] >= t_from - 1e-9:
                 labels[k] = name

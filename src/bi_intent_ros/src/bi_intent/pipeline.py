@@ -143,6 +143,20 @@ def run_memoryless(model, scene, frames):
     return [names[int(np.argmax(bound.step(uni, f)))] for f in frames]
 
 
+def person_of(ds, tr):
+    return ds.people.get(tr.id, "")
+
+
+def test_order(ds):
+    """The test trajectories person by person (splits.yaml's `people`; one group without it),
+    each person's in the split's order."""
+    tests = ds.split("test")
+    first = {}
+    for tr in tests:
+        first.setdefault(person_of(ds, tr), len(first))
+    return sorted(tests, key=lambda tr: first[person_of(ds, tr)])
+
+
 def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_params=None,
              fixed_features=False, methods=None, adapt=True):
     """Train every method on the train split, score on the test split (Table I). With
@@ -152,7 +166,9 @@ def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_pa
     fitted on the train split (the defaults with `fixed_features`). `methods`: a subset of the
     names to run. `adapt`: the test trajectories are replayed in order through one filter per
     method, so a model that adapts to the person (continuous_intention) carries what it learnt
-    from one reach to the next (False: a fresh filter per trajectory)."""
+    from one reach to the next (False: a fresh filter per trajectory); when splits.yaml names
+    the test trajectories' people, they are replayed person by person and the adaptation starts
+    afresh at each new person (as the node's reset_person when someone else steps in)."""
     modalities = parse_modalities(modalities)
     say = progress or (lambda msg: None)
     train_ds = train_ds or ds
@@ -186,8 +202,10 @@ def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_pa
             result["skipped"][name] = str(e)
             continue
         y_true, y_pred, lats, early, y_mem = [], [], [], [], []
-        tests = ds.split("test")
+        tests = test_order(ds)
         for i, tr in enumerate(tests):
+            if adapt and i and person_of(ds, tr) != person_of(ds, tests[i - 1]):
+                filt.reset_person()
             preds, probs, lat = run(model, ds.scene, tr, filt if adapt else None)
             y_true += tr.target
             y_pred += preds

@@ -64,6 +64,15 @@ VARIANTS = (
     Variant("person", "6 objects 10 cm apart; test person: grasp point 6 cm along the row and 3 cm higher, "
             "reaches x1.4 as fast", {"layout": "row", "n_objects": 6, "spacing_m": 0.10},
             test_knobs={"grasp_offset_m": (0.0, 0.06, 0.03), "speed_scale": 1.4}, per_object=10),
+    # as the first real set of issue 12 is described: a depth camera at 20 Hz, the wrist only,
+    # every frame labelled (the still ones before the reach too), trained on one person and
+    # tested on another
+    Variant("depth20_person", "20 FPS, only the wrist, labelled from the first frame; 6 objects 10 cm "
+            "apart; test person as above",
+            {"fps": 20.0, "observed": "wrist", "label_from": "start", "layout": "row", "n_objects": 6,
+             "spacing_m": 0.10},
+            test_knobs={"grasp_offset_m": (0.0, 0.06, 0.03), "speed_scale": 1.4}, modalities="velocity",
+            per_object=10),
 )
 
 
@@ -119,10 +128,10 @@ def oracle(ds, train_cache, test_cache, modalities, params):
     best (a ceiling: it looks at the answers)."""
     fps = 1.0 / np.median(np.concatenate([np.diff(ds.trajectories[i].t) for i in train_cache.ids]))
     best = None
-    windows = set(window_candidates(fps)) | {DEFAULT_FEATURE_PARAMS["velocity_window_s"]}
+    windows = window_candidates(fps, default=DEFAULT_FEATURE_PARAMS["velocity_window_s"])
     if "velocity" not in modalities:
-        windows = {DEFAULT_FEATURE_PARAMS["velocity_window_s"]}
-    for w in sorted(windows):
+        windows = [DEFAULT_FEATURE_PARAMS["velocity_window_s"]]
+    for w in windows:
         q = rest_speed_noise(train_cache, train_cache.ids, w)
         speeds = set(MIN_SPEED_GRID) | {DEFAULT_FEATURE_PARAMS["min_speed"]}
         if q is not None:

@@ -17,7 +17,10 @@ class IntentNodeParams:
     tf_pending: int = param(30, min=1)             # messages parked per source frame while their transform is late
     max_age: float = param(1.0, min=0.0)           # s, drop keypoints older than this w.r.t. ROS now (0 = off)
     max_future: float = param(0.5, min=0.0)        # s, drop keypoints stamped further ahead of ROS now (0 = off)
-    marker_rate: float = param(0.0, min=0.0)       # Hz of stamps, marker arrays at most this often (0 = every frame)
+    # Hz of stamps, marker arrays at most this often (0 = every frame). Not every frame: an
+    # array per posterior, serialised beside it, cost the node 1 kHz (300 Hz sustained, and a
+    # 30 Hz p99 three times the markerless one); rviz needs no more than this.
+    marker_rate: float = param(15.0, min=0.0)
     diagnostics_period: float = param(1.0, min=0.0)  # s of wall time between DiagnosticArrays (0 = off)
     queue_size: int = param(1000, min=1)           # keypoints subscriber queue (large: never drop silently)
     reset_on_person_change: bool = param(True)     # a new PersonKeypoints.person_id starts a new track
