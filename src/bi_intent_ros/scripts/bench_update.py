@@ -9,6 +9,10 @@ reference implementation measured in the same run on the same frames.
 - `update`: IntentFilter.update(t, keypoints, base_T_camera), a whole camera frame: features
   (solvePnP head pose, palm normal, velocity, the angles to every object), the step, and the
   Posterior with its Evidence.
+- the stage table (the shipped `continuous_intention`, 3 objects): where one camera frame's
+  library time goes - solvePnP alone, the head pose around it, the rest of the features, the
+  step, the Posterior with its per-modality evidence, and the bi_msgs/IntentPosterior built and
+  serialised as intent_node publishes it - against the 100 us budget of issue 14.
 - `reference`: the same posterior update written plainly with numpy from the model's tables
   (for the BN: the smoothed joint table marginalised per call; for ours: arrays built and exp
   taken per call); its result is checked against `step` (max |diff|).
@@ -27,6 +31,7 @@ from bi_intent.models import ANGLE_BINS, MODALITIES, SPEED_EDGES, discrete_codes
 from bi_intent.pipeline import base_points, train
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "mrl1_default"
+MODELS = Path(__file__).resolve().parents[1] / "models"
 
 
 def scene_objects(n, rng):
@@ -119,6 +124,63 @@ def main(argv=None):
             worst = max(worst, float(np.abs(p_lib - p_ref).max()))
         ref_txt, diff_txt, ratio = f"{ref_us:10.2f}", f"{worst:11.1e}", f"{ref_us / step_us:8.1f}"
         print(f"{model.name:22s} {n:7d} {step_us:9.2f} {ref_txt:>10s} {ratio:>8s} {upd_us:9.1f} {diff_txt:>11s}")
+    stage_breakdown(ds, frames_in, a.repeats)
+
+
+def stage_breakdown(ds, frames_in, repeats):
+    """us per frame of each stage of IntentFilter.update with the shipped continuous model."""
+    import io
+    import cv2
+    import rospy
+    from bi_intent.features import FACE_MODEL_ARRAY, FACE_POINTS
+    from bi_intent.model_io import load_model
+    from bi_intent.ros.conversions import posterior_to_msg
+    model = load_model(MODELS / "continuous_intention.yaml")
+    objs, T = ds.scene.objects, ds.scene.base_T_camera
+    filt = IntentFilter(model, objs, ds.scene.camera)
+    ex = filt.extractor
+    faces = [[tuple(p[n]) for n in FACE_POINTS] for _, p in frames_in
+             if all(p.get(n) is not None and np.all(np.isfinite(p[n])) for n in FACE_POINTS)]
+    head = ex.head
+    imgs = []
+    for face in faces:
+        pc = (np.asarray(face) - T[:3, 3]) @ T[:3, :3]
+        imgs.append(np.column_stack([head.K[0, 0] * pc[:, 0] / pc[:, 2] + head.K[0, 2],
+                                     head.K[1, 1] * pc[:, 1] / pc[:, 2] + head.K[1, 2]]))
+    pnp_us = per_call_us(lambda im: cv2.solvePnP(FACE_MODEL_ARRAY, im, head.K, None,
+                                                 flags=cv2.SOLVEPNP_SQPNP), imgs, repeats)
+    head_us = per_call_us(lambda face: head.direction(face, T), faces, repeats)
+    filt.reset()
+    feat_us = per_call_us(lambda x: ex.extract(x[0], x[1], T), frames_in, repeats)
+    filt.reset()
+    feats = [ex.extract(t, p, T) for t, p in frames_in]
+    filt.reset()
+    step_us = per_call_us(filt.step, feats, repeats)
+    post_us = per_call_us(filt.posterior, feats, repeats)
+    posts = [filt.posterior(f) for f in feats]
+    stamp, cache, buf = rospy.Time(1, 0), {}, io.BytesIO()
+
+    def message(post):
+        buf.seek(0)
+        buf.truncate()
+        posterior_to_msg(post, stamp, "base_link", cache).serialize(buf)
+    msg_us = per_call_us(message, posts, repeats)
+    filt.reset()
+    upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T), frames_in, repeats)
+    rows = [("solvePnP (SQPNP) alone", pnp_us, len(imgs)),
+            ("head pose around it (projection, checks, Rodrigues)", head_us - pnp_us, len(faces)),
+            ("rest of the features (palm, velocity, angles)", feat_us - head_us * len(faces) / len(frames_in),
+             len(frames_in)),
+            ("step (the filter update proper)", step_us, len(feats)),
+            ("Posterior and per-modality evidence", post_us, len(feats)),
+            ("IntentPosterior message built and serialised", msg_us, len(posts))]
+    print(f"\nwhere one frame's library time goes ({model.name}, {len(objs)} objects, "
+          f"median of {repeats} runs, us per frame; budget 100 us, issue 14)")
+    for what, us, n in rows:
+        print(f"  {what:55s} {us:8.1f}")
+    total = feat_us + step_us + post_us + msg_us
+    print(f"  {'total (features + step + posterior + message)':55s} {total:8.1f}")
+    print(f"  {'IntentFilter.update measured whole (no message)':55s} {upd_us:8.1f}")
 
 
 if __name__ == "__main__":
