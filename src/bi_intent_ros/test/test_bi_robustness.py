@@ -5,7 +5,8 @@ import pytest
 from bi_intent import cli
 from bi_intent.frontend import FeatureCache
 from bi_intent.pipeline import train
-from bi_intent.robustness import TEST_SCALE, VARIANTS, _bn_accuracy, oracle, reach_order, variant_dataset
+from bi_intent.robustness import (TEST_SCALE, VARIANTS, _bn_accuracy, oracle, reach_order, split_test,
+                                  variant_dataset)
 
 BY_NAME = {v.name: v for v in VARIANTS}
 
@@ -19,6 +20,13 @@ def test_the_oracle_is_a_ceiling_of_the_fitted_front_end():
     best, _, params = oracle(ds, cache, test_cache, mods, bn.feature_params)
     assert 0 <= fitted <= best <= 100
     assert set(params) >= {"velocity_window_s", "min_speed"}
+    # the noise floor: an oracle of another test split, scored on this one, is no better
+    half, other = split_test(ds)
+    assert sorted(half.splits["test"] + other) == sorted(ds.splits["test"]) and not set(other) & set(half.splits["test"])
+    hc = FeatureCache(ds.scene, half.split("test"))
+    oc = FeatureCache(ds.scene, [ds.trajectories[i] for i in other])
+    best_h, _, _, floor = oracle(half, cache, hc, mods, bn.feature_params, oc)
+    assert 0 <= floor <= best_h
 
 
 def test_variants_change_what_they_say():

@@ -6,7 +6,9 @@ observed, a test person unlike the train person). On each, with the train split 
   - `bayesian_intention` (the paper's network) with the fixed feature constants (`defaults`);
   - the same network with the front end fitted on the train split (`fitted`, frontend.py);
   - the same network with the front end chosen by looking at the test split (`oracle`: the
-    fitted procedure's candidates, scored on the test split; a ceiling, never a result);
+    fitted procedure's candidates and more, scored on the test split; a ceiling, never a
+    result), and the noise floor of that ceiling: the candidate an oracle picks on a second,
+    independent test split of the same size, scored on the first;
   - `continuous_intention` (ours), fitted on the train split, and on the person variant also
     without its adaptation.
 Every figure is per-frame accuracy on the test split, in percent.
@@ -123,25 +125,48 @@ def _bn_accuracy(ds, train_cache, test_cache, params, modalities):
     return acc, early
 
 
-def oracle(ds, train_cache, test_cache, modalities, params):
-    """The front-end candidates of frontend.fit_front_end, each scored on the TEST split; the
-    best (a ceiling: it looks at the answers)."""
+def oracle_candidates(ds, train_cache, modalities, params):
+    """The front end's candidates the oracle chooses from: every window of
+    frontend.fit_front_end, each with the absolute min_speed grid, the defaults and 1-4 times
+    its at-rest noise (a broader set than the fitted procedure's, never narrower)."""
     fps = 1.0 / np.median(np.concatenate([np.diff(ds.trajectories[i].t) for i in train_cache.ids]))
-    best = None
     windows = window_candidates(fps, default=DEFAULT_FEATURE_PARAMS["velocity_window_s"])
     if "velocity" not in modalities:
         windows = [DEFAULT_FEATURE_PARAMS["velocity_window_s"]]
+    out = []
     for w in windows:
         q = rest_speed_noise(train_cache, train_cache.ids, w)
         speeds = set(MIN_SPEED_GRID) | {DEFAULT_FEATURE_PARAMS["min_speed"]}
         if q is not None:
             speeds |= {round(m * q, 4) for m in REST_MULTIPLES}
-        for ms in sorted(speeds):
-            cand = dict(params, velocity_window_s=w, min_speed=ms)
-            acc, early = _bn_accuracy(ds, train_cache, test_cache, cand, modalities)
-            if best is None or acc > best[0]:
-                best = (acc, early, cand)
-    return best
+        out += [dict(params, velocity_window_s=w, min_speed=ms) for ms in sorted(speeds)]
+    return out
+
+
+def oracle(ds, train_cache, test_cache, modalities, params, other_cache=None):
+    """The candidates (oracle_candidates) each scored on the TEST split; the best (accuracy,
+    early, params): a ceiling, it looks at the answers. With `other_cache` (an independent test
+    split of the same variant and size) also the test accuracy of the candidate that is best on
+    that one: what an oracle scores on test data it did not see, the noise floor of the
+    fitted-oracle gap."""
+    best = other = None
+    for cand in oracle_candidates(ds, train_cache, modalities, params):
+        acc, early = _bn_accuracy(ds, train_cache, test_cache, cand, modalities)
+        if best is None or acc > best[0]:
+            best = (acc, early, cand)
+        if other_cache is not None:
+            acc_other = _bn_accuracy(ds, train_cache, other_cache, cand, modalities)[0]
+            if other is None or acc_other > other[0]:
+                other = (acc_other, acc)
+    return best if other_cache is None else best + (other[1],)
+
+
+def split_test(ds):
+    """ds with its test split halved (alternate ids): (ds with the second half as its test
+    split, the first half's ids)."""
+    ids = sorted(ds.splits["test"])
+    splits = dict(ds.splits, test=ids[1::2])
+    return replace(ds, splits=splits), ids[0::2]
 
 
 def run_model(ds, model, test_cache, adapt=True, halves=False):
@@ -195,11 +220,14 @@ def bench_variant(v, seed=0, per_object=None, say=None):
     from .pipeline import train
     say = say or (lambda m: None)
     t0 = time.monotonic()
-    ds = variant_dataset(v, seed, per_object)
+    # twice the test data, in two halves: the figures on one, the other to choose an oracle on
+    # (the noise floor of the fitted-oracle gap)
+    ds, other_ids = split_test(variant_dataset(v, seed, per_object, test_scale=2 * TEST_SCALE))
     mods = tuple(v.modalities.split(","))
     trains, tests = ds.split("train"), ds.split("test")
     cache = FeatureCache(ds.scene, trains)
     test_cache = FeatureCache(ds.scene, tests)
+    other_cache = FeatureCache(ds.scene, [ds.trajectories[i] for i in other_ids])
     row = {"variant": v.name, "what": v.what, "objects": len(ds.scene.objects), "modalities": list(mods),
            "train_trajectories": len(trains), "test_trajectories": len(tests), "fps": ds.scene.fps}
     defaults = dict(DEFAULT_FEATURE_PARAMS)
@@ -208,8 +236,9 @@ def bench_variant(v, seed=0, per_object=None, say=None):
     row["bn_fitted"], row["bn_fitted_early"] = _bn_accuracy(ds, cache, test_cache, bn.feature_params, mods)
     row["fitted_params"] = _params(bn.feature_params)
     row["fitted_front_end"] = bn.front_end
-    acc, early, cand = oracle(ds, cache, test_cache, mods, bn.feature_params)
+    acc, early, cand, floor = oracle(ds, cache, test_cache, mods, bn.feature_params, other_cache)
     row["bn_oracle"], row["bn_oracle_early"], row["oracle_params"] = acc, early, _params(cand)
+    row["bn_oracle_other_half"] = floor
     ours = train(ds, "continuous_intention", mods, cache=cache)
     row["ours"], row["ours_early"] = run_model(ds, ours, test_cache, adapt=True)
     row["ours_params"] = _params(ours.feature_params)
@@ -229,16 +258,17 @@ def _params(p):
 
 
 def table(rows):
-    out = ["| variant | objects | BN defaults % | BN fitted % | BN oracle % (ceiling) | fitted - oracle | ours % | "
-           "fitted window s / min_speed m/s | oracle window s / min_speed m/s |",
-           "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    out = ["| variant | objects | BN defaults % | BN fitted % | BN oracle % (ceiling) | fitted - oracle | "
+           "other half's oracle - oracle | ours % | fitted window s / min_speed m/s | oracle window s / min_speed m/s |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         ours = f"{r['ours']:.1f}"
         if "ours_no_adapt" in r:
             ours += f" ({r['ours_no_adapt']:.1f} without adaptation)"
         fp, op = r["fitted_params"], r["oracle_params"]
         out.append(f"| {r['what']} | {r['objects']} | {r['bn_defaults']:.1f} | {r['bn_fitted']:.1f} | "
-                   f"{r['bn_oracle']:.1f} | {r['bn_fitted'] - r['bn_oracle']:+.1f} | {ours} | "
+                   f"{r['bn_oracle']:.1f} | {r['bn_fitted'] - r['bn_oracle']:+.1f} | "
+                   f"{r['bn_oracle_other_half'] - r['bn_oracle']:+.1f} | {ours} | "
                    f"{fp['velocity_window_s']:.3f} / {fp['min_speed']:.3f} | "
                    f"{op['velocity_window_s']:.3f} / {op['min_speed']:.3f} |")
     return "\n".join(out)
@@ -269,6 +299,10 @@ def _run(a):
     from bi_cli import write_json
     write_json(a.json, {"seed": a.seed, "variants": rows})
     print(table(rows))
+    close = sum(r["bn_fitted"] - r["bn_oracle"] >= -1.0 for r in rows)
+    floor = sum(r["bn_oracle_other_half"] - r["bn_oracle"] >= -1.0 for r in rows)
+    print(f"fitted within 1 point of the oracle on {close} of {len(rows)} variants; the oracle chosen on "
+          f"the other test half (the same size, unseen by this one) on {floor} of {len(rows)}")
     for r in rows:
         if "adaptation" in r:
             ad = r["adaptation"]
