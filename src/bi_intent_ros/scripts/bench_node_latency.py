@@ -218,6 +218,8 @@ def main(argv=None):
     ap.add_argument("--rates", default="100,300,500,1000,1500,2000,3000",
                     help="comma list of input rates (Hz) for the sustained-rate sweep")
     ap.add_argument("--step", type=float, default=4.0, help="s per sweep rate (default 4)")
+    ap.add_argument("--node-args", default="",
+                    help="extra intent_node arguments, e.g. '_marker_rate:=0.0' (markers every frame)")
     ap.add_argument("--json", default=None, help="write the figures here")
     ap.add_argument("--force", action="store_true", help="overwrite an existing --json")
     ap.add_argument("--echo-node", action="store_true", help=argparse.SUPPRESS)
@@ -258,7 +260,7 @@ def main(argv=None):
 
         graph.start(["rosrun", "bi_intent_ros", "scene_tf_publisher", f"_scene_yaml:={DATA}"])
         graph.start(["rosrun", "bi_intent_ros", "intent_node",
-                     f"_scene_yaml:={DATA / 'scene.yaml'}"])
+                     f"_scene_yaml:={DATA / 'scene.yaml'}"] + a.node_args.split())
         client.wait_connected()
         client.warm_up()
         before = node_stats()
