@@ -156,7 +156,9 @@ def stage_breakdown(ds, frames_in, repeats):
     feats = [ex.extract(t, p, T) for t, p in frames_in]
     filt.reset()
     step_us = per_call_us(filt.step, feats, repeats)
-    post_us = per_call_us(filt.posterior, feats, repeats)
+    # the posterior right after the step on the same frame, as update() does (the step's
+    # scores are reused by the evidence)
+    post_us = per_call_us(lambda f: (filt.step(f), filt.posterior(f)), feats, repeats) - step_us
     posts = [filt.posterior(f) for f in feats]
     stamp, cache, buf = rospy.Time(1, 0), {}, io.BytesIO()
 
@@ -167,8 +169,8 @@ def stage_breakdown(ds, frames_in, repeats):
     msg_us = per_call_us(message, posts, repeats)
     filt.reset()
     upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T), frames_in, repeats)
-    rows = [("solvePnP (SQPNP) alone", pnp_us, len(imgs)),
-            ("head pose around it (projection, checks, Rodrigues)", head_us - pnp_us, len(faces)),
+    rows = [("head pose (projection, solvePnP, Rodrigues), per face seen", head_us, len(faces)),
+            ("  of which solvePnP (SQPNP) alone, the same faces", pnp_us, len(imgs)),
             ("rest of the features (palm, velocity, angles)", feat_us - head_us * len(faces) / len(frames_in),
              len(frames_in)),
             ("step (the filter update proper)", step_us, len(feats)),
