@@ -44,6 +44,7 @@ class FakePlanner:
         self.valid_answer = True
         self.escape_plan = None
         self.calls = []
+        self.warm = []                      # plan's warm_start per call
 
     def _plan(self, start, goal, fails):
         self.calls.append(np.asarray(goal, float))
@@ -52,6 +53,7 @@ class FakePlanner:
         return Plan(True, FakePath(np.vstack([start, goal])), "ok")
 
     def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+        self.warm.append(warm_start)
         return self._plan(start, goal, self.fails)
 
     def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
@@ -344,6 +346,78 @@ def test_a_subtask_dropped_during_the_descent_backs_off_first(source):
     assert r.did(S.BACK_OFF, "arrived", S.IDLE)
     r.tick("banana")
     assert r.state is S.APPROACH
+
+
+# ---------------------------------------------------------------- plans prepared ahead
+class FakePrepared:
+    """PreparedPort holding `waypoints` for one (subtask, goal); records what was asked."""
+
+    def __init__(self, subtask, goal, waypoints):
+        self.subtask, self.goal, self.waypoints = subtask, np.asarray(goal, float), waypoints
+        self.asked = []
+
+    def take(self, subtask, goal, q_now, now):
+        self.asked.append(subtask)
+        if subtask == self.subtask and np.allclose(goal, self.goal):
+            return self.waypoints
+        return None
+
+
+BANANA_PRE = POSES.grasp["banana"][0]
+PREPARED = np.linspace(HOME, BANANA_PRE, 5)
+
+
+def prepared_rig(subtask="banana", goal=BANANA_PRE):
+    r = Rig()
+    r.exe.prepared = FakePrepared(subtask, goal, PREPARED)
+    return r
+
+
+def test_the_approaches_after_a_claim_are_prepared_while_approaching():
+    r = prepared_rig()
+    assert r.exe.preparations(["banana"]) == []            # idle: no claim to react to
+    r.tick()                                               # approaching the milk
+    got = r.exe.preparations(["banana", "unknown", "milk"])
+    assert [s for s, _ in got] == ["banana"] and np.allclose(got[0][1], BANANA_PRE)
+    r.arrive()                                             # descending: a claim backs off first
+    assert r.state is S.DESCEND and r.exe.preparations(["banana"]) == []
+    r2 = in_state(S.YIELD)
+    assert [s for s, _ in r2.exe.preparations(["banana"])] == ["banana"]
+
+
+def test_a_claim_starts_from_the_prepared_plan():
+    r = prepared_rig()
+    r.tick()                                               # the milk, planned from nothing
+    assert r.did(S.IDLE, "subtask", S.APPROACH) and r.planner.warm[-1] is None
+    r.tick("banana")                                       # the person claims the milk
+    assert r.did(S.APPROACH, "dropped", S.IDLE) and r.did(S.IDLE, "prepared", S.APPROACH)
+    assert r.planner.warm[-1] is PREPARED                  # a warm start, for the planner to verify
+    last = [e for e in r.exe.events if e.kind in ("plan", "replan")][-1]
+    assert last.subtask == "banana" and last.detail["prepared"] and \
+        last.detail["trigger"] == "abandon"
+    # what the robot follows is the planner's result, never the prepared waypoints themselves
+    assert r.robot.followed[-1].positions is not PREPARED
+
+
+def test_a_prepared_plan_waits_for_a_claim_and_its_goal():
+    r = prepared_rig()
+    r.tick("banana")                                       # the first subtask: no claim before it
+    assert r.did(S.IDLE, "subtask", S.APPROACH) and r.planner.warm[-1] is None
+    assert r.exe.prepared.asked == []
+    r2 = prepared_rig(goal=POSES.grasp["banana"][1])       # prepared for another goal
+    r2.tick(); r2.tick("banana")
+    assert r2.exe.prepared.asked == ["banana"] and r2.planner.warm[-1] is None
+    assert r2.did(S.IDLE, "subtask", S.APPROACH) and not r2.did(S.IDLE, "prepared", S.APPROACH)
+
+
+def test_a_prepared_plan_that_fails_its_check_is_a_failed_plan():
+    r = prepared_rig()
+    r.tick()
+    r.planner.fails = goal_is(BANANA_PRE)                  # the check from the start fails
+    r.planner.now_fails = lambda g: False
+    r.tick("banana")
+    assert r.did(S.IDLE, "prepared", S.APPROACH) and r.did(S.APPROACH, "plan_failed", S.WAIT_CLEAR)
+    assert np.allclose(r.robot.followed[-1].positions[-1][:5], HOME[:5])   # home, not the banana
 
 
 MOVING = [S.APPROACH, S.DESCEND, S.LIFT, S.BACK_OFF, S.TRANSPORT, S.WAIT_HOME, S.HOMING]

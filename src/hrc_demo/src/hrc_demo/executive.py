@@ -74,6 +74,10 @@ IDLE, APPROACH, DESCEND, LIFT, TRANSPORT, HOME, WAIT = (
 
 HISTORY = 10000    # events and changes of state kept in memory (the newest)
 RETRYING = (State.HOLD, State.ESCAPE, State.WAIT_CLEAR)   # a failed leg, retried
+# heading for an object the person may claim: the approaches of the subtasks still on the
+# robot's side are prepared meanwhile (Executive.preparations; the retrying states when the
+# leg they retry is the approach)
+PREPARING = (State.APPROACH, State.YIELD, State.BACK_UP) + RETRYING
 FREE = (State.IDLE, State.DONE, State.HOMING, State.WAIT_HOME)   # may start a subtask
 LEG_OF = {State.APPROACH: Leg.APPROACH, State.YIELD: Leg.APPROACH, State.BACK_UP: Leg.APPROACH,
           State.DESCEND: Leg.DESCEND, State.BACK_OFF: Leg.LIFT, State.LIFT: Leg.LIFT,
@@ -91,6 +95,8 @@ class Transition:
 
 INPUTS = {
     "subtask": "the task sequence gives a subtask not done yet, not contested",
+    "prepared": "the same right after a claim, with the subtask's approach prepared ahead "
+                "(PreparedPort: planned while the robot was heading for the claimed object)",
     "resume": "the same, and the gripper already holds its object (a restarted executive)",
     "contested": "the subtask given is contested (the person's reach may be for it)",
     "finished": "the task sequence is finished",
@@ -122,6 +128,8 @@ LEG_STATES = MOVING + [S.IDLE]       # where a retried leg that planned goes (_l
 TRANSITIONS = tuple(
     # starting work
     _rows(FREE, "subtask", S.APPROACH, "plan to the pre-grasp")
+    + _rows([S.IDLE], "prepared", S.APPROACH, "the prepared waypoints as the plan's warm start: "
+            "verified from where the robot is against the obstacle of now (else optimised from)")
     + _rows(FREE, "resume", S.TRANSPORT, "carry the held object on to the bowl")
     + _rows([S.IDLE, S.DONE], "contested", S.WAIT_HOME, "away from home: go there, wait")
     + _rows([S.WAIT_HOME], "arrived", S.IDLE, "at home: wait for the intent to settle")
@@ -138,7 +146,8 @@ TRANSITIONS = tuple(
     + _rows([S.BACK_OFF], "arrived", S.IDLE, "at the pre-grasp, empty-handed")
     # task adaptation
     + _rows([S.APPROACH, S.YIELD, S.BACK_UP, S.HOLD, S.ESCAPE, S.WAIT_CLEAR], "dropped", S.IDLE,
-            "abandoned (not during the descent); a next subtask starts in the same tick")
+            "abandoned (not during the descent); a next subtask starts in the same tick, from its "
+            "prepared plan when one is ready")
     + _rows([S.DESCEND, S.HOLD, S.ESCAPE], "dropped", S.BACK_OFF,
             "abandoned during the descent: straight up first")
     # a new obstacle set cutting the motion: replanned from where the robot is
@@ -210,6 +219,14 @@ class PlannerPort(Protocol):
 
     def retime(self, path, dq_now, retreat=False):
         """The same waypoints timed to start at the joint velocity dq_now."""
+
+
+class PreparedPort(Protocol):
+    """Plans made ahead (hrc_demo.prepared.PreparedPlans, filled by the node's preparing
+    thread from Executive.preparations)."""
+
+    def take(self, subtask, goal, q_now, now) -> Optional[np.ndarray]:
+        """Waypoints prepared for `subtask`'s leg to `goal` from near q_now, or None."""
 
 
 class RobotPort(Protocol):
@@ -287,10 +304,13 @@ def contested_in_view(contested, person_absent_for, timeout=CONTESTED_TIMEOUT):
 
 class Executive:
     def __init__(self, planner: PlannerPort, robot: RobotPort, poses: Poses, report=None,
-                 retry_period=0.25, log=None, strict=True):
+                 retry_period=0.25, log=None, strict=True,
+                 prepared: Optional[PreparedPort] = None):
         """`strict`: a transition missing from TRANSITIONS raises IllegalTransition (tests,
-        bench); else it is logged as an "illegal_transition" event and taken (the node)."""
+        bench); else it is logged as an "illegal_transition" event and taken (the node).
+        `prepared`: plans made ahead for the approach after a claim (None: planned then)."""
         self.planner, self.robot, self.poses = planner, robot, poses
+        self.prepared = prepared
         self.report = report or (lambda event, subtask: None)
         self.log = log or (lambda event: None)
         self.retry_period = float(retry_period)
@@ -324,6 +344,16 @@ class Executive:
     @property
     def finished(self):
         return self.state is State.DONE
+
+    def preparations(self, pending):
+        """The plans worth making ahead, as (subtask, goal): while the robot heads for an object
+        the person may claim (PREPARING, the approach leg), the approach of every subtask of
+        `pending` (the task sequence's, in order: the first is the one a claim turns the robot
+        to) it would start; none otherwise."""
+        if self.state not in PREPARING or self.leg is not Leg.APPROACH or not self.subtask:
+            return []
+        return [(s, np.asarray(self.poses.grasp[s][0], float)) for s in pending
+                if s != self.subtask and s in self.poses.grasp and s not in self.closed]
 
     # ------------------------------------------------------------------ inputs
     def set_obstacles(self, obstacles, cause=None, now=0.0):
@@ -363,7 +393,11 @@ class Executive:
                 self._start(now, State.TRANSPORT, "resume")
                 return
             self._emit(now, "started", subtask)
-            self._start(now, State.APPROACH, "subtask")
+            warm = None
+            if self._pending_trigger == "abandon" and self.prepared is not None:
+                warm = self.prepared.take(subtask, self.poses.grasp[subtask][0],
+                                          np.asarray(self.robot.joint_positions(), float), now)
+            self._start(now, State.APPROACH, "subtask" if warm is None else "prepared", warm)
             return
         if self.state is State.IDLE and sequence_finished:
             self._start(now, State.HOMING, "finished")
@@ -442,15 +476,15 @@ class Executive:
             self._enter(State.IDLE, "dropped")
             self.leg = Leg.IDLE          # the motion in progress, if any, goes on
 
-    def _start(self, now, state, on):
+    def _start(self, now, state, on, warm=None):
         """Enter a motion state and plan its leg (a failed plan then moves on to HOLD, ESCAPE
-        or WAIT_CLEAR)."""
+        or WAIT_CLEAR); `warm`: prepared waypoints to start the plan from."""
         if self.subtask:
             self._last_subtask = self.subtask
         self._enter(state, on)
         self.leg = LEG_OF[state]
         self.goal = np.asarray(self._goal_of(self.leg), dtype=float)
-        self._plan_and_go(now, replan=False)
+        self._plan_and_go(now, replan=False, warm=warm)
 
     # ------------------------------------------------------------------ internals
     def _ignore(self):
@@ -493,9 +527,10 @@ class Executive:
             return self._retreat_home()
         return self.poses.home
 
-    def _plan_and_go(self, now, replan, trigger="phase"):
+    def _plan_and_go(self, now, replan, trigger="phase", warm=None):
         """Plan the leg from where the robot is and follow the plan; on failure see
-        _plan_failed. `trigger`: phase (a new leg), obstacle (a cut), retry."""
+        _plan_failed. `trigger`: phase (a new leg), obstacle (a cut), retry; `warm`: prepared
+        waypoints (the planner verifies them from the start, as every warm start)."""
         on = "cut" if trigger == "obstacle" else "retry_ok"   # the input, when the state changes
         if trigger == "phase" and self._pending_trigger is not None:
             trigger, replan = self._pending_trigger, True
@@ -506,7 +541,8 @@ class Executive:
         elif trigger in ("obstacle", "abandon"):
             self._unanswered = None
         start = self.robot.joint_positions()
-        warm = None                                # a replan warm-starts from the rest of its motion
+        prepared = warm is not None
+        # a replan warm-starts from the rest of its motion
         if trigger == "obstacle" and self.path is not None:
             k = int(np.searchsorted(self.path.times, self.robot.elapsed(), side="right"))
             rest = self.path.positions[max(k - 1, 0):]
@@ -532,7 +568,7 @@ class Executive:
         token = self.robot.follow(self.path)
         self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.leg.value,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
-                   trigger=trigger, note=plan.reason, cause=cause, token=token)
+                   trigger=trigger, note=plan.reason, cause=cause, token=token, prepared=prepared)
         return True
 
     def _plan_failed(self, now, plan, trigger, cause, start):

@@ -57,9 +57,34 @@ def _deeper(planning_time):
 START_BLOCKED = (PlanFailure.START_IN_COLLISION_PERSON, PlanFailure.START_IN_COLLISION_STATIC)
 
 
+SCENES_KEPT = 4      # obstacle sets whose check scenes are kept (see _Checker.scene)
+
+
+def _sphere_key(spheres):
+    """A hashable key of a sphere list's values (its identity changes with every copy)."""
+    return tuple((tuple(float(v) for v in c), float(r)) for c, r in spheres)
+
+
 class _Checker:
     def __init__(self, planner):
         self.planner = planner
+        self._scenes = {}           # _sphere_key -> chomp_lite Scene (see scene)
+
+    def scene(self, spheres):
+        """The check scene of this obstacle set (static world plus `spheres`), built once and
+        shared by every check of the reaction to it (enclosing, valid, not_deeper, the line's
+        waypoints): ~1 ms a build, 3-4 builds per obstacle before. The newest SCENES_KEPT sets
+        are kept (the person's spheres and, while an object is carried, their raised copies).
+        chomp_lite's Planner.plan still builds its own (its API takes no scene). Raises
+        ValueError as Planner.build_scene."""
+        key = _sphere_key(spheres)
+        sc = self._scenes.pop(key, None)
+        if sc is None:
+            sc = self.planner.build_scene(list(spheres))
+        self._scenes[key] = sc                      # newest last
+        while len(self._scenes) > SCENES_KEPT:
+            self._scenes.pop(next(iter(self._scenes)))
+        return sc
 
     def enclosing(self, q, spheres):
         """Spheres the configuration q is closer to than the planner's required clearance (the
@@ -71,7 +96,7 @@ class _Checker:
             return []
         need = self.planner.params.min_clearance
         q = np.asarray(q, float)
-        scene = self.planner.build_scene(list(spheres))
+        scene = self.scene(spheres)
         if scene.check(q).person_distance > need:
             return []
         if len(scene.obstacles.spheres) == len(spheres):      # none merged: one pass over the scene
@@ -84,7 +109,7 @@ class _Checker:
         inside) than it is at q_now, within `tolerance` m: it is on its way out."""
         if not spheres or len(Q) < 2:
             return True
-        scene = self.planner.build_scene(spheres)
+        scene = self.scene(spheres)
         d_now = scene.check(np.asarray(q_now, float)).person_distance
         v = scene.verify_path(np.asarray(Q, float), self.planner.params.verify_resolution,
                               (d_now - tolerance, -np.inf, -np.inf))
@@ -157,7 +182,7 @@ class _Checker:
         if len(rest) < 2:
             return True
         try:
-            scene = self.planner.build_scene(spheres)
+            scene = self.scene(spheres)
         except ValueError:
             return False
         res = self.planner.params.verify_resolution
@@ -254,6 +279,7 @@ class ServicePlanner(_Checker):
         self.service = service
         self.local = LibraryPlanner(self.planner, time_limit)
         self._in_process = 0
+        self._prepare_proxy = None  # the preparing thread's (see prepare)
         self.preempt = None         # see valid()
         self.preempted = False
 
@@ -293,7 +319,7 @@ class ServicePlanner(_Checker):
             # the line's waypoints first (~1 ms): one closer to the person than the margin
             # and the line cannot be taken, so the planner need not check it densely (~6 ms)
             try:
-                d = self.planner.build_scene(spheres).check(
+                d = self.scene(spheres).check(
                     np.linspace(line[0], line[1], 8), (margin, np.inf, np.inf)).person_distance
             except ValueError:
                 d = -np.inf
@@ -320,25 +346,15 @@ class ServicePlanner(_Checker):
             # the request has no field for left-out objects nor for a warm start (and a
             # reaction skips the round trip): in-process
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
-        import bi_conversions as conv
-        from bi_msgs.msg import VirtualObstacle
-        ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
-        ob.header.frame_id = "base_link"
-        ob.spheres = conv.sphere_msgs(spheres)
         try:
-            self.proxy.wait_for_service(timeout=0.5)
-        except self.rospy.ROSException:
+            resp = self._request(self.proxy, start, goal, spheres, boxes)
+        except LookupError:
             # no planner node: the same library in this process (checked plans only either way)
             if not getattr(self, "_warned", False):
                 self.rospy.logwarn(f"executive: planner service {self.service} not available: "
                                    "planning in-process with chomp_lite")
                 self._warned = True
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
-        try:
-            resp = self.proxy(joint_names=list(self.planner.joint_names),
-                              start=list(map(float, start)), goal=list(map(float, goal)),
-                              obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
-                              max_planning_time=float(self.time_limit or 0.0))
         except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
             # the service broke mid-call: the same library here (checked plans either way)
             self.rospy.logwarn(f"executive: planner service {self.service}: {exc}: planning "
@@ -348,6 +364,7 @@ class ServicePlanner(_Checker):
             if PlanFailure(resp.code) in START_BLOCKED and spheres:
                 return self.local.plan(start, goal, spheres, ignore, boxes)   # escape
             return _failed(resp)
+        import bi_conversions as conv
         try:
             path = conv.path_from_joint_trajectory(resp.trajectory, self.planner.joint_names,
                                                    f"{self.service} trajectory")
@@ -355,6 +372,48 @@ class ServicePlanner(_Checker):
             self.rospy.logwarn(f"executive: {exc}: planning in-process")
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
         return Plan(True, path, "ok", resp.planning_time, resp.min_clearance)
+
+    def _request(self, proxy, start, goal, spheres, boxes):
+        """One PlanTrajectory call; LookupError when the service is not there (0.5 s wait)."""
+        import bi_conversions as conv
+        from bi_msgs.msg import VirtualObstacle
+        ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
+        ob.header.frame_id = "base_link"
+        ob.spheres = conv.sphere_msgs(spheres)
+        try:
+            proxy.wait_for_service(timeout=0.5)
+        except self.rospy.ROSException as exc:
+            raise LookupError(str(exc)) from None
+        return proxy(joint_names=list(self.planner.joint_names),
+                     start=list(map(float, start)), goal=list(map(float, goal)),
+                     obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
+                     max_planning_time=float(self.time_limit or 0.0))
+
+    def prepare(self, start, goal, spheres):
+        """A plan made ahead (hrc_demo.prepared), through the planner service only: its CPU is
+        the planner node's, not this interpreter's, so a reaction running meanwhile in this
+        process does not share it. The world is the whole tabletop (the request cannot leave
+        the goal's object out), a superset of what the approach's plan leaves in, so the
+        waypoints are a fair start for it; they are only a warm start: the plan that uses them
+        verifies them again (Planner.plan). Returns the waypoints (K, 6), or None (no service,
+        a failed plan, a bad reply). Called from the preparing thread: its own proxy."""
+        if self._prepare_proxy is None:
+            from bi_msgs.srv import PlanTrajectory
+            self._prepare_proxy = self.rospy.ServiceProxy(self.service, PlanTrajectory,
+                                                          persistent=False)
+        try:
+            resp = self._request(self._prepare_proxy, start, goal, spheres, ())
+        except (LookupError, self.rospy.ServiceException, self.rospy.ROSException):
+            return None
+        if not resp.success:
+            return None
+        import bi_conversions as conv
+        try:
+            path = conv.path_from_joint_trajectory(resp.trajectory, self.planner.joint_names,
+                                                   f"{self.service} trajectory")
+        except TrajectoryError:
+            return None
+        return np.asarray(path.positions, float)
 
 
 def _boxes(boxes):
