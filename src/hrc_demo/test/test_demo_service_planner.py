@@ -107,3 +107,50 @@ def test_reaction_plans_take_the_straight_line_only_with_chomps_margin(ports):
     with svc.in_process():
         f = svc.plan(start, poses.grasp["banana"][0], [(pre, 0.15)])
     assert not f.success and "goal in collision" in f.reason
+
+
+def test_a_goal_inside_the_person_fails_before_the_planner(ports, monkeypatch):
+    """The shared scene says so (the library's code); chomp_lite is not asked. A start inside
+    the obstacle is left to the planner (the escape's case)."""
+    from chomp_lite.failures import PlanFailure
+    lib, svc, poses = ports
+    start = milk_approach(lib, poses).positions[10]
+    pre = np.array(tt.pregrasp_pose("banana")[:3, 3])
+    asked = []
+    real = svc.planner.plan
+    monkeypatch.setattr(svc.planner, "plan", lambda *a, **k: asked.append(1) or real(*a, **k))
+    with svc.in_process():
+        f = svc.plan(start, poses.grasp["banana"][0], [(pre, 0.15)], ["banana"])
+    assert not f.success and f.code is PlanFailure.GOAL_IN_COLLISION_PERSON and asked == []
+    assert lib.plan(start, poses.grasp["banana"][0], [(pre, 0.15)], ["banana"]).code is \
+        PlanFailure.GOAL_IN_COLLISION_PERSON                      # the library's answer too
+    around_start = [(tcp_at(lib, start), 0.15)]
+    with svc.in_process():
+        svc.plan(start, poses.grasp["banana"][0], around_start, ["banana"])
+    assert asked                                                  # the planner decided
+
+
+def test_prepared_waypoints_are_taken_only_when_they_pass_from_the_start(ports):
+    """A reaction offered waypoints planned ahead from a nearby start: taken with no iteration
+    when clear ("prepared", the path from this start); near a sphere (closer than CHOMP's
+    margin), not offered: the answer is verified against the sphere all the same."""
+    lib, svc, poses = ports
+    goal = poses.grasp["banana"][0]
+    start = np.asarray(poses.home, float) + 0.05
+    ahead = lib.planner.plan(poses.home, goal, spheres=[], time_limit=2.0)
+    assert ahead.success and len(ahead.trajectory) > 2
+    with svc.in_process():
+        r = svc.plan(start, goal, [((0.0, -0.9, 0.3), 0.05)], ["banana"], prepared=ahead.trajectory)
+    assert r.success and r.reason == "prepared"
+    assert np.allclose(r.path.positions[0], start) and np.allclose(r.path.positions[-1], goal)
+    for k in range(len(ahead.trajectory) // 4, len(ahead.trajectory) * 3 // 4):
+        on_it = [(tcp_at(lib, ahead.trajectory[k]), 0.03)]
+        sc = lib.planner.build_scene(on_it)
+        if sc.check(np.vstack([start, goal])).person_distance > lib.planner.params.min_clearance:
+            break                                       # a sphere on the path, clear of its ends
+    else:
+        pytest.fail("no sphere on the prepared path clear of its ends")
+    with svc.in_process():
+        r2 = svc.plan(start, goal, on_it, ["banana"], prepared=ahead.trajectory)
+    assert r2.success and r2.reason != "prepared"
+    assert lib.valid(r2.path, 0.0, on_it, start)

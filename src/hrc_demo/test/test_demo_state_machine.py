@@ -44,7 +44,7 @@ class FakePlanner:
         self.valid_answer = True
         self.escape_plan = None
         self.calls = []
-        self.warm = []                      # plan's warm_start per call
+        self.warm = []                      # plan's `prepared` per call
 
     def _plan(self, start, goal, fails):
         self.calls.append(np.asarray(goal, float))
@@ -52,11 +52,11 @@ class FakePlanner:
             return Plan(False, reason="goal in collision", code=PlanFailure.GOAL_IN_COLLISION_PERSON)
         return Plan(True, FakePath(np.vstack([start, goal])), "ok")
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
-        self.warm.append(warm_start)
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
+        self.warm.append(prepared)
         return self._plan(start, goal, self.fails)
 
-    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
         return self._plan(start, goal, self.now_fails or self.fails)
 
     def valid(self, path, t_from, spheres, q_now=None):

@@ -202,10 +202,13 @@ class Plan:
 class PlannerPort(Protocol):
     """The executive's planner (hrc_demo.planning: LibraryPlanner, ServicePlanner)."""
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None) -> Plan:
-        """A verified plan; `ignore`: objects left out of the world, `boxes`: extra boxes."""
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None,
+             prepared=None) -> Plan:
+        """A verified plan; `ignore`: objects left out of the world, `boxes`: extra boxes;
+        `prepared`: waypoints planned ahead from near `start` (a candidate, verified as any)."""
 
-    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None) -> Plan:
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None,
+                 prepared=None) -> Plan:
         """The same, in this process (no service round trip): the reactions' plans."""
 
     def valid(self, path, t_from, spheres, q_now=None) -> bool:
@@ -393,11 +396,11 @@ class Executive:
                 self._start(now, State.TRANSPORT, "resume")
                 return
             self._emit(now, "started", subtask)
-            warm = None
+            ahead = None
             if self._pending_trigger == "abandon" and self.prepared is not None:
-                warm = self.prepared.take(subtask, self.poses.grasp[subtask][0],
-                                          np.asarray(self.robot.joint_positions(), float), now)
-            self._start(now, State.APPROACH, "subtask" if warm is None else "prepared", warm)
+                ahead = self.prepared.take(subtask, self.poses.grasp[subtask][0],
+                                           np.asarray(self.robot.joint_positions(), float), now)
+            self._start(now, State.APPROACH, "subtask" if ahead is None else "prepared", ahead)
             return
         if self.state is State.IDLE and sequence_finished:
             self._start(now, State.HOMING, "finished")
@@ -476,15 +479,15 @@ class Executive:
             self._enter(State.IDLE, "dropped")
             self.leg = Leg.IDLE          # the motion in progress, if any, goes on
 
-    def _start(self, now, state, on, warm=None):
+    def _start(self, now, state, on, prepared=None):
         """Enter a motion state and plan its leg (a failed plan then moves on to HOLD, ESCAPE
-        or WAIT_CLEAR); `warm`: prepared waypoints to start the plan from."""
+        or WAIT_CLEAR); `prepared`: waypoints planned ahead for it."""
         if self.subtask:
             self._last_subtask = self.subtask
         self._enter(state, on)
         self.leg = LEG_OF[state]
         self.goal = np.asarray(self._goal_of(self.leg), dtype=float)
-        self._plan_and_go(now, replan=False, warm=warm)
+        self._plan_and_go(now, replan=False, prepared=prepared)
 
     # ------------------------------------------------------------------ internals
     def _ignore(self):
@@ -527,10 +530,11 @@ class Executive:
             return self._retreat_home()
         return self.poses.home
 
-    def _plan_and_go(self, now, replan, trigger="phase", warm=None):
+    def _plan_and_go(self, now, replan, trigger="phase", prepared=None):
         """Plan the leg from where the robot is and follow the plan; on failure see
-        _plan_failed. `trigger`: phase (a new leg), obstacle (a cut), retry; `warm`: prepared
-        waypoints (the planner verifies them from the start, as every warm start)."""
+        _plan_failed. `trigger`: phase (a new leg), obstacle (a cut), retry; `prepared`:
+        waypoints planned ahead, offered to the planner (which verifies them from the start:
+        only a plan it verified is followed)."""
         on = "cut" if trigger == "obstacle" else "retry_ok"   # the input, when the state changes
         if trigger == "phase" and self._pending_trigger is not None:
             trigger, replan = self._pending_trigger, True
@@ -541,8 +545,7 @@ class Executive:
         elif trigger in ("obstacle", "abandon"):
             self._unanswered = None
         start = self.robot.joint_positions()
-        prepared = warm is not None
-        # a replan warm-starts from the rest of its motion
+        warm = None                                # a replan warm-starts from the rest of its motion
         if trigger == "obstacle" and self.path is not None:
             k = int(np.searchsorted(self.path.times, self.robot.elapsed(), side="right"))
             rest = self.path.positions[max(k - 1, 0):]
@@ -550,7 +553,8 @@ class Executive:
         ignore = self._ignore() or ([self._last_subtask] if self.leg is Leg.LIFT else [])
         boxes = self.poses.carry.get(self.subtask, []) \
             if self.leg in (Leg.LIFT, Leg.TRANSPORT) else []
-        plan = self.planner.plan(start, self.goal, self._spheres(), ignore, boxes, warm)
+        plan = self.planner.plan(start, self.goal, self._spheres(), ignore, boxes, warm,
+                                 prepared=prepared)
         if not plan.success:
             self._plan_failed(now, plan, trigger, cause, start)
             return False
@@ -568,7 +572,8 @@ class Executive:
         token = self.robot.follow(self.path)
         self._emit(now, "replan" if replan else "plan", self.subtask, phase=self.leg.value,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
-                   trigger=trigger, note=plan.reason, cause=cause, token=token, prepared=prepared)
+                   trigger=trigger, note=plan.reason, cause=cause, token=token,
+                   prepared=prepared is not None)
         return True
 
     def _plan_failed(self, now, plan, trigger, cause, start):

@@ -229,7 +229,10 @@ class LibraryPlanner(_Checker):
         elif r.code is PlanFailure.TIMEOUT:
             self._patience[key] = min(PATIENCE_MAX, 2.0 * self._patience.get(key, 1.0))
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
+        """`prepared`: waypoints planned ahead (hrc_demo.prepared), a warm start here."""
+        if warm_start is None:
+            warm_start = prepared
         limit, key = self._limit(goal, spheres)
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
                               warm_start=warm_start, time_limit=limit)
@@ -253,9 +256,9 @@ class LibraryPlanner(_Checker):
             return _failed(r)
         return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance, escape=escape)
 
-    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
         """Everything is in this process already."""
-        return self.plan(start, goal, spheres, ignore, boxes, warm_start)
+        return self.plan(start, goal, spheres, ignore, boxes, warm_start, prepared)
 
 
 class ServicePlanner(_Checker):
@@ -298,15 +301,38 @@ class ServicePlanner(_Checker):
         """Plans made inside this `with` block skip the service (blocks may nest)."""
         return self._InProcess(self)
 
-    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
         """In this process, no service round trip (master lookup, connection): for the
         executive's reaction that replaces a blocked plan (Executive._wait_clear)."""
         if warm_start is None:
-            return self._line_first(start, goal, spheres, ignore, boxes)
+            return self._line_first(start, goal, spheres, ignore, boxes, prepared)
         return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
 
-    def _line_first(self, start, goal, spheres, ignore, boxes):
-        """A reaction's plan with no warm start: the straight joint-space line is offered to
+    def _goal_blocked(self, scene, start, goal):
+        """A failed Plan when the goal, and not the start, is inside the person's obstacle, from
+        the reaction's shared scene (the person's distance does not depend on the static
+        objects left out): the demo's claim often finds the next pre-grasp inside the reaching
+        arm's obstacle, and chomp_lite would build a scene of its own to say so. None
+        otherwise (the start's case is the planner's: the escape)."""
+        ends = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
+        low = (0.0, -np.inf, -np.inf)
+        if scene.check(ends, low).person_distance > 0.0:
+            return None
+        if scene.check(ends[:1], low).person_distance <= 0.0:
+            return None
+        v = scene.check(ends[1:], low)
+        return Plan(False, reason=f"goal in collision: {v.link} is inside the person's obstacle "
+                    f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m)",
+                    code=PlanFailure.GOAL_IN_COLLISION_PERSON)
+
+    def _line_first(self, start, goal, spheres, ignore, boxes, prepared=None):
+        """A reaction's plan with no warm start. A goal inside the person's obstacle fails at
+        once (_goal_blocked). Waypoints prepared ahead (`prepared`, from another start: they are
+        moved onto this one) come first, offered to chomp_lite as a warm start when their
+        waypoints clear the person by collision_clearance (~1 ms to find out): it returns them
+        with no iteration when they pass the dense check against the obstacle of now, else
+        optimises from them. Without them, or when they are too close to the person or fail:
+        the straight joint-space line is offered to
         chomp_lite as one (it returns it with no iteration when it passes the dense check);
         taken only when it also clears the person by collision_clearance (the distance within
         which CHOMP's obstacle cost pushes: no less margin from the person than CHOMP aims for;
@@ -315,6 +341,29 @@ class ServicePlanner(_Checker):
         accepted closer to the person than that or the start is in collision."""
         line = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
         margin = self.planner.params.collision_clearance
+        t_first = 0.0
+        if spheres:
+            try:
+                blocked = self._goal_blocked(self.scene(spheres), start, goal)
+            except ValueError:
+                blocked = None                  # the planner names the bad sphere
+            if blocked is not None:
+                return blocked
+        if prepared is not None:
+            W = np.vstack([line[0], np.asarray(prepared, float)[1:-1], line[1]])
+            try:
+                d = (self.scene(spheres).check(W, (margin, np.inf, np.inf)).person_distance
+                     if spheres else np.inf)
+            except ValueError:
+                d = -np.inf
+            if d >= margin:
+                r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
+                                      exclude_static=tuple(ignore), warm_start=W,
+                                      time_limit=self.time_limit)
+                if r.success:
+                    return Plan(True, _path_of(r), "prepared" if r.iterations == 0 else "ok",
+                                r.planning_time, r.min_clearance)
+                t_first = r.planning_time
         if spheres:
             # the line's waypoints first (~1 ms): one closer to the person than the margin
             # and the line cannot be taken, so the planner need not check it densely (~6 ms)
@@ -324,10 +373,13 @@ class ServicePlanner(_Checker):
             except ValueError:
                 d = -np.inf
             if d < margin:
-                return self.local.plan(start, goal, spheres, ignore, boxes, None)
+                out = self.local.plan(start, goal, spheres, ignore, boxes, None)
+                out.planning_time += t_first
+                return out
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
                               exclude_static=tuple(ignore), warm_start=line,
                               time_limit=self.time_limit)
+        r.planning_time += t_first
         straight = r.success and r.iterations == 0
         if r.success and (not straight
                           or r.person_clearance >= margin):
@@ -339,9 +391,11 @@ class ServicePlanner(_Checker):
         out.planning_time += r.planning_time
         return out
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
         if self._in_process and warm_start is None:
-            return self._line_first(start, goal, spheres, ignore, boxes)
+            return self._line_first(start, goal, spheres, ignore, boxes, prepared)
+        if warm_start is None:
+            warm_start = prepared
         if ignore or warm_start is not None or self._in_process:
             # the request has no field for left-out objects nor for a warm start (and a
             # reaction skips the round trip): in-process

@@ -24,10 +24,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-MAX_START_OFFSET = 0.25   # rad, any joint: the robot this far from the plan's start: not taken
+# choices, not measured optima: the approach moves its fastest joint ~1 rad/s at the working
+# pace, so a plan is planned again after ~0.1 s of motion and unusable after ~0.3 s; the
+# refresh costs the planner node one plan (~20-40 ms of CPU) per turn at most
+MAX_START_OFFSET = 0.3    # rad, any joint: the robot this far from the plan's start: not taken
 MAX_AGE = 1.0             # s
-REFRESH_OFFSET = 0.08     # rad: planned again beyond this (~50 ms of a working-pace approach)
-REFRESH_AGE = 0.3         # s
+REFRESH_OFFSET = 0.1      # rad: planned again beyond this
+REFRESH_AGE = 0.4         # s
 
 
 @dataclass(frozen=True)
