@@ -128,8 +128,9 @@ LEG_STATES = MOVING + [S.IDLE]       # where a retried leg that planned goes (_l
 TRANSITIONS = tuple(
     # starting work
     _rows(FREE, "subtask", S.APPROACH, "plan to the pre-grasp")
-    + _rows([S.IDLE], "prepared", S.APPROACH, "the prepared waypoints as the plan's warm start: "
-            "verified from where the robot is against the obstacle of now (else optimised from)")
+    + _rows([S.IDLE], "prepared", S.APPROACH, "plan to the pre-grasp, the prepared waypoints "
+            "offered first: taken when they pass the dense check from where the robot is against "
+            "the obstacle of now, else planned as without them")
     + _rows(FREE, "resume", S.TRANSPORT, "carry the held object on to the bowl")
     + _rows([S.IDLE, S.DONE], "contested", S.WAIT_HOME, "away from home: go there, wait")
     + _rows([S.WAIT_HOME], "arrived", S.IDLE, "at home: wait for the intent to settle")
