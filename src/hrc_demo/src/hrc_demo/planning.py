@@ -57,9 +57,34 @@ def _deeper(planning_time):
 START_BLOCKED = (PlanFailure.START_IN_COLLISION_PERSON, PlanFailure.START_IN_COLLISION_STATIC)
 
 
+SCENES_KEPT = 4      # obstacle sets whose check scenes are kept (see _Checker.scene)
+
+
+def _sphere_key(spheres):
+    """A hashable key of a sphere list's values (its identity changes with every copy)."""
+    return tuple((tuple(float(v) for v in c), float(r)) for c, r in spheres)
+
+
 class _Checker:
     def __init__(self, planner):
         self.planner = planner
+        self._scenes = {}           # _sphere_key -> chomp_lite Scene (see scene)
+
+    def scene(self, spheres):
+        """The check scene of this obstacle set (static world plus `spheres`), built once and
+        shared by every check of the reaction to it (enclosing, valid, not_deeper, the line's
+        waypoints): ~1 ms a build, 3-4 builds per obstacle before. The newest SCENES_KEPT sets
+        are kept (the person's spheres and, while an object is carried, their raised copies).
+        chomp_lite's Planner.plan still builds its own (its API takes no scene). Raises
+        ValueError as Planner.build_scene."""
+        key = _sphere_key(spheres)
+        sc = self._scenes.pop(key, None)
+        if sc is None:
+            sc = self.planner.build_scene(list(spheres))
+        self._scenes[key] = sc                      # newest last
+        while len(self._scenes) > SCENES_KEPT:
+            self._scenes.pop(next(iter(self._scenes)))
+        return sc
 
     def enclosing(self, q, spheres):
         """Spheres the configuration q is closer to than the planner's required clearance (the
@@ -71,7 +96,7 @@ class _Checker:
             return []
         need = self.planner.params.min_clearance
         q = np.asarray(q, float)
-        scene = self.planner.build_scene(list(spheres))
+        scene = self.scene(spheres)
         if scene.check(q).person_distance > need:
             return []
         if len(scene.obstacles.spheres) == len(spheres):      # none merged: one pass over the scene
@@ -84,7 +109,7 @@ class _Checker:
         inside) than it is at q_now, within `tolerance` m: it is on its way out."""
         if not spheres or len(Q) < 2:
             return True
-        scene = self.planner.build_scene(spheres)
+        scene = self.scene(spheres)
         d_now = scene.check(np.asarray(q_now, float)).person_distance
         v = scene.verify_path(np.asarray(Q, float), self.planner.params.verify_resolution,
                               (d_now - tolerance, -np.inf, -np.inf))
@@ -157,7 +182,7 @@ class _Checker:
         if len(rest) < 2:
             return True
         try:
-            scene = self.planner.build_scene(spheres)
+            scene = self.scene(spheres)
         except ValueError:
             return False
         res = self.planner.params.verify_resolution
@@ -204,7 +229,10 @@ class LibraryPlanner(_Checker):
         elif r.code is PlanFailure.TIMEOUT:
             self._patience[key] = min(PATIENCE_MAX, 2.0 * self._patience.get(key, 1.0))
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
+        """`prepared`: waypoints planned ahead (hrc_demo.prepared), a warm start here."""
+        if warm_start is None:
+            warm_start = prepared
         limit, key = self._limit(goal, spheres)
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes, exclude_static=tuple(ignore),
                               warm_start=warm_start, time_limit=limit)
@@ -228,9 +256,9 @@ class LibraryPlanner(_Checker):
             return _failed(r)
         return Plan(True, _path_of(r), reason, r.planning_time, r.min_clearance, escape=escape)
 
-    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
         """Everything is in this process already."""
-        return self.plan(start, goal, spheres, ignore, boxes, warm_start)
+        return self.plan(start, goal, spheres, ignore, boxes, warm_start, prepared)
 
 
 class ServicePlanner(_Checker):
@@ -254,6 +282,7 @@ class ServicePlanner(_Checker):
         self.service = service
         self.local = LibraryPlanner(self.planner, time_limit)
         self._in_process = 0
+        self._prepare_proxy = None  # the preparing thread's (see prepare)
         self.preempt = None         # see valid()
         self.preempted = False
 
@@ -272,15 +301,38 @@ class ServicePlanner(_Checker):
         """Plans made inside this `with` block skip the service (blocks may nest)."""
         return self._InProcess(self)
 
-    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
         """In this process, no service round trip (master lookup, connection): for the
         executive's reaction that replaces a blocked plan (Executive._wait_clear)."""
         if warm_start is None:
-            return self._line_first(start, goal, spheres, ignore, boxes)
+            return self._line_first(start, goal, spheres, ignore, boxes, prepared)
         return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
 
-    def _line_first(self, start, goal, spheres, ignore, boxes):
-        """A reaction's plan with no warm start: the straight joint-space line is offered to
+    def _goal_blocked(self, scene, start, goal):
+        """A failed Plan when the goal, and not the start, is inside the person's obstacle, from
+        the reaction's shared scene (the person's distance does not depend on the static
+        objects left out): the demo's claim often finds the next pre-grasp inside the reaching
+        arm's obstacle, and chomp_lite would build a scene of its own to say so. None
+        otherwise (the start's case is the planner's: the escape)."""
+        ends = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
+        low = (0.0, -np.inf, -np.inf)
+        if scene.check(ends, low).person_distance > 0.0:
+            return None
+        if scene.check(ends[:1], low).person_distance <= 0.0:
+            return None
+        v = scene.check(ends[1:], low)
+        return Plan(False, reason=f"goal in collision: {v.link} is inside the person's obstacle "
+                    f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m)",
+                    code=PlanFailure.GOAL_IN_COLLISION_PERSON)
+
+    def _line_first(self, start, goal, spheres, ignore, boxes, prepared=None):
+        """A reaction's plan with no warm start. A goal inside the person's obstacle fails at
+        once (_goal_blocked). Waypoints prepared ahead (`prepared`, from another start: they are
+        moved onto this one) come first, offered to chomp_lite as a warm start when their
+        waypoints clear the person by collision_clearance (~1 ms to find out): it returns them
+        with no iteration when they pass the dense check against the obstacle of now, else
+        optimises from them. Without them, or when they are too close to the person or fail:
+        the straight joint-space line is offered to
         chomp_lite as one (it returns it with no iteration when it passes the dense check);
         taken only when it also clears the person by collision_clearance (the distance within
         which CHOMP's obstacle cost pushes: no less margin from the person than CHOMP aims for;
@@ -289,19 +341,45 @@ class ServicePlanner(_Checker):
         accepted closer to the person than that or the start is in collision."""
         line = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
         margin = self.planner.params.collision_clearance
+        t_first = 0.0
+        if spheres:
+            try:
+                blocked = self._goal_blocked(self.scene(spheres), start, goal)
+            except ValueError:
+                blocked = None                  # the planner names the bad sphere
+            if blocked is not None:
+                return blocked
+        if prepared is not None:
+            W = np.vstack([line[0], np.asarray(prepared, float)[1:-1], line[1]])
+            try:
+                d = (self.scene(spheres).check(W, (margin, np.inf, np.inf)).person_distance
+                     if spheres else np.inf)
+            except ValueError:
+                d = -np.inf
+            if d >= margin:
+                r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
+                                      exclude_static=tuple(ignore), warm_start=W,
+                                      time_limit=self.time_limit)
+                if r.success:
+                    return Plan(True, _path_of(r), "prepared" if r.iterations == 0 else "ok",
+                                r.planning_time, r.min_clearance)
+                t_first = r.planning_time
         if spheres:
             # the line's waypoints first (~1 ms): one closer to the person than the margin
             # and the line cannot be taken, so the planner need not check it densely (~6 ms)
             try:
-                d = self.planner.build_scene(spheres).check(
+                d = self.scene(spheres).check(
                     np.linspace(line[0], line[1], 8), (margin, np.inf, np.inf)).person_distance
             except ValueError:
                 d = -np.inf
             if d < margin:
-                return self.local.plan(start, goal, spheres, ignore, boxes, None)
+                out = self.local.plan(start, goal, spheres, ignore, boxes, None)
+                out.planning_time += t_first
+                return out
         r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
                               exclude_static=tuple(ignore), warm_start=line,
                               time_limit=self.time_limit)
+        r.planning_time += t_first
         straight = r.success and r.iterations == 0
         if r.success and (not straight
                           or r.person_clearance >= margin):
@@ -313,32 +391,24 @@ class ServicePlanner(_Checker):
         out.planning_time += r.planning_time
         return out
 
-    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None):
+    def plan(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
         if self._in_process and warm_start is None:
-            return self._line_first(start, goal, spheres, ignore, boxes)
+            return self._line_first(start, goal, spheres, ignore, boxes, prepared)
+        if warm_start is None:
+            warm_start = prepared
         if ignore or warm_start is not None or self._in_process:
             # the request has no field for left-out objects nor for a warm start (and a
             # reaction skips the round trip): in-process
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
-        import bi_conversions as conv
-        from bi_msgs.msg import VirtualObstacle
-        ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
-        ob.header.frame_id = "base_link"
-        ob.spheres = conv.sphere_msgs(spheres)
         try:
-            self.proxy.wait_for_service(timeout=0.5)
-        except self.rospy.ROSException:
+            resp = self._request(self.proxy, start, goal, spheres, boxes)
+        except LookupError:
             # no planner node: the same library in this process (checked plans only either way)
             if not getattr(self, "_warned", False):
                 self.rospy.logwarn(f"executive: planner service {self.service} not available: "
                                    "planning in-process with chomp_lite")
                 self._warned = True
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
-        try:
-            resp = self.proxy(joint_names=list(self.planner.joint_names),
-                              start=list(map(float, start)), goal=list(map(float, goal)),
-                              obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
-                              max_planning_time=float(self.time_limit or 0.0))
         except (self.rospy.ServiceException, self.rospy.ROSException) as exc:
             # the service broke mid-call: the same library here (checked plans either way)
             self.rospy.logwarn(f"executive: planner service {self.service}: {exc}: planning "
@@ -348,6 +418,7 @@ class ServicePlanner(_Checker):
             if PlanFailure(resp.code) in START_BLOCKED and spheres:
                 return self.local.plan(start, goal, spheres, ignore, boxes)   # escape
             return _failed(resp)
+        import bi_conversions as conv
         try:
             path = conv.path_from_joint_trajectory(resp.trajectory, self.planner.joint_names,
                                                    f"{self.service} trajectory")
@@ -355,6 +426,48 @@ class ServicePlanner(_Checker):
             self.rospy.logwarn(f"executive: {exc}: planning in-process")
             return self.local.plan(start, goal, spheres, ignore, boxes, warm_start)
         return Plan(True, path, "ok", resp.planning_time, resp.min_clearance)
+
+    def _request(self, proxy, start, goal, spheres, boxes):
+        """One PlanTrajectory call; LookupError when the service is not there (0.5 s wait)."""
+        import bi_conversions as conv
+        from bi_msgs.msg import VirtualObstacle
+        ob = VirtualObstacle(kind=VirtualObstacle.KIND_ELLIPSOID if spheres else VirtualObstacle.KIND_NONE)
+        ob.header.frame_id = "base_link"
+        ob.spheres = conv.sphere_msgs(spheres)
+        try:
+            proxy.wait_for_service(timeout=0.5)
+        except self.rospy.ROSException as exc:
+            raise LookupError(str(exc)) from None
+        return proxy(joint_names=list(self.planner.joint_names),
+                     start=list(map(float, start)), goal=list(map(float, goal)),
+                     obstacles=[ob] if spheres else [], boxes=_boxes(boxes),
+                     max_planning_time=float(self.time_limit or 0.0))
+
+    def prepare(self, start, goal, spheres):
+        """A plan made ahead (hrc_demo.prepared), through the planner service only: its CPU is
+        the planner node's, not this interpreter's, so a reaction running meanwhile in this
+        process does not share it. The world is the whole tabletop (the request cannot leave
+        the goal's object out), a superset of what the approach's plan leaves in, so the
+        waypoints are a fair start for it; they are only a warm start: the plan that uses them
+        verifies them again (Planner.plan). Returns the waypoints (K, 6), or None (no service,
+        a failed plan, a bad reply). Called from the preparing thread: its own proxy."""
+        if self._prepare_proxy is None:
+            from bi_msgs.srv import PlanTrajectory
+            self._prepare_proxy = self.rospy.ServiceProxy(self.service, PlanTrajectory,
+                                                          persistent=False)
+        try:
+            resp = self._request(self._prepare_proxy, start, goal, spheres, ())
+        except (LookupError, self.rospy.ServiceException, self.rospy.ROSException):
+            return None
+        if not resp.success:
+            return None
+        import bi_conversions as conv
+        try:
+            path = conv.path_from_joint_trajectory(resp.trajectory, self.planner.joint_names,
+                                                   f"{self.service} trajectory")
+        except TrajectoryError:
+            return None
+        return np.asarray(path.positions, float)
 
 
 def _boxes(boxes):
