@@ -66,6 +66,17 @@ def test_orphaned_claims_come_back_only_after_the_person_is_gone():
     assert orphaned_subtasks(["banana", "milk"], ["milk"], person_absent_for=5.0) == ["banana"]
 
 
+def test_work_order_is_the_sequence_s_unless_a_claim_was_orphaned():
+    from hrc_demo.executive import CONTESTED_TIMEOUT, ORPHAN_TIMEOUT, work_order
+    # the person in view: the sequence's subtask, its contested ones
+    assert work_order("cereal", False, ["banana"], ["cereal"], [], 0.2) == ("cereal", False, ["cereal"])
+    # finished, the person gone long enough: the untouched claim comes back to the robot
+    assert work_order("", True, ["banana", "milk"], [], ["milk"], ORPHAN_TIMEOUT + 1) == ("banana", False, [])
+    # finished, the person only just out of view: nothing yet, and nothing contested after a while
+    assert work_order("", True, ["banana"], ["banana"], [], ORPHAN_TIMEOUT - 1) == ("", True, [])
+    assert work_order("milk", False, [], ["milk"], [], CONTESTED_TIMEOUT - 0.5)[2] == ["milk"]
+
+
 def test_a_restarted_executive_carries_on_with_the_held_object(world):
     sim, planner, poses = world
     sim.reset(poses.home)

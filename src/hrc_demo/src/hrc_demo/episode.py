@@ -37,7 +37,7 @@ from ur5_virtual_obstacle.policy import KIND_HAND_SPHERE as obst_policy_hand_kin
 from ur5_virtual_obstacle.policy import KIND_NONE, ObstaclePolicy
 from ur5_virtual_obstacle.tasks import DEFAULT_SEQUENCE, TaskSequence
 
-from hrc_demo.executive import DESCEND, Executive, contested_in_view, orphaned_subtasks
+from hrc_demo.executive import DESCEND, Executive, work_order
 from hrc_demo.scenario import reach_start
 
 POLICIES = ("bi", "reactive", "oblivious", "bi_hand")
@@ -345,14 +345,12 @@ def run_episode(policy, person, dataset, model, sim, planner, poses, max_time=60
             exe_wall = time.perf_counter()
             tasks.on_robot_holding(sim.gripper_object)
             exe.set_obstacles(spheres, cause=t, now=now)
-            subtask, finished = tasks.current, tasks.finished
-            if finished:            # the same rule as the executive node (person left mid-reach)
-                orphans = orphaned_subtasks(tasks.taken_by_person, sim.moved_by_person,
-                                            t - last_person)
-                if orphans:
-                    subtask, finished = orphans[0], False
-            contested = (contested_in_view(tasks.contested, t - last_person)
-                         if policy in ("bi", "bi_hand") and start is not None else [])
+            # the executive node's rules (hrc_demo.executive.work_order); only the intent
+            # policies contest, and only once the person has started
+            subtask, finished, contested = work_order(
+                tasks.current, tasks.finished, tasks.taken_by_person,
+                tasks.contested if policy in ("bi", "bi_hand") and start is not None else [],
+                sim.moved_by_person, t - last_person)
             exe.tick(now, subtask, finished, contested)
             if latency is not None:
                 due = now + time.perf_counter() - exe_wall if measured else t + latency

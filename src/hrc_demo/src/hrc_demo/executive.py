@@ -28,7 +28,7 @@ posterior is how a robot ends up doing what the person does).
 from collections import deque
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Optional, Protocol, Sequence
+from typing import Optional, Protocol
 
 import numpy as np
 
@@ -304,6 +304,18 @@ def contested_in_view(contested, person_absent_for, timeout=CONTESTED_TIMEOUT):
     (the set only moves with posteriors: once the person is gone it would stay frozen; a frame
     or two without keypoints must not lift it)."""
     return list(contested) if person_absent_for <= timeout else []
+
+
+def work_order(current, finished, taken_by_person, contested, moved_by_person, person_absent_for):
+    """What the executive ticks with, from the task sequence's state (TaskState, or the bench's
+    TaskSequence) and what the robot side knows: (subtask, finished, contested). The one home of
+    the orphan and contested rules for the executive node and hrc-bench."""
+    subtask, finished = current, finished
+    if finished:
+        orphans = orphaned_subtasks(taken_by_person, moved_by_person, person_absent_for)
+        if orphans:
+            subtask, finished = orphans[0], False
+    return subtask, finished, contested_in_view(contested, person_absent_for)
 
 
 class Executive:
