@@ -35,6 +35,33 @@ def test_head_direction_recovers_the_face_axis(method, direction):
     assert math.degrees(math.acos(min(1.0, float(np.dot(d, want))))) < 0.01
 
 
+def _pnp_direction_matrix_form(face, T, K):
+    """The head direction through solvePnP written with matrices (cv2.Rodrigues), the form the
+    plain-float code of HeadPose.direction replaces."""
+    import cv2
+    pc = (np.asarray(face, float) - T[:3, 3]) @ T[:3, :3]
+    img = np.column_stack([K[0, 0] * pc[:, 0] / pc[:, 2] + K[0, 2], K[1, 1] * pc[:, 1] / pc[:, 2] + K[1, 2]])
+    ok, rvec, _ = cv2.solvePnP(FACE_MODEL_ARRAY, img, K, None, flags=cv2.SOLVEPNP_SQPNP)
+    R, _ = cv2.Rodrigues(rvec)
+    d = T[:3, :3] @ R[:, 2]
+    return d / np.linalg.norm(d)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_head_pnp_plain_floats_match_the_matrix_form(seed):
+    rng = np.random.default_rng(seed)
+    hp = HeadPose(SCENE.camera, "pnp")
+    for _ in range(20):
+        direction = (-1.0, rng.uniform(-0.6, 0.6), rng.uniform(-0.8, 0.3))
+        pts = face_points(direction, nose=(rng.uniform(0.9, 1.2), rng.uniform(-0.3, 0.3), rng.uniform(0.45, 0.75)))
+        face = [tuple(pts[n] + rng.normal(0, 0.002, 3)) for n in FACE_POINTS]
+        d = hp.direction(face, SCENE.base_T_camera)
+        want = _pnp_direction_matrix_form(face, SCENE.base_T_camera, hp.K)
+        np.testing.assert_allclose(d, want, atol=1e-9)
+    behind = [tuple(SCENE.base_T_camera[:3, 3] - (pts[n] - SCENE.base_T_camera[:3, 3])) for n in FACE_POINTS]
+    assert hp.direction(behind, SCENE.base_T_camera) is None          # behind the camera
+
+
 def test_head_pnp_uses_pixels_only():
     """PnP sees the points through the camera: sliding every point along its camera ray (depth
     error) leaves the solvePnP direction unchanged while the 3-D fit moves."""

@@ -119,6 +119,7 @@ class HeadPose:
         self.method = method
         if camera is not None:
             self.K = np.array([[camera["fx"], 0, camera["cx"]], [0, camera["fy"], camera["cy"]], [0, 0, 1.0]])
+            self._intrinsics = (float(camera["fx"]), float(camera["cx"]), float(camera["fy"]), float(camera["cy"]))
         elif method == "pnp":
             raise ValueError("head_method 'pnp' needs camera intrinsics (scene.yaml 'camera')")
         self._img = np.zeros((len(FACE_POINTS), 2))
@@ -128,32 +129,48 @@ class HeadPose:
         return self.method != "fit" and self.camera is not None and base_T_camera is not None
 
     def direction(self, face, base_T_camera=None):
-        """face: list of 6 (x,y,z) base-frame tuples in FACE_POINTS order -> unit 3-tuple or None."""
-        pts = self._pts
-        pts[:] = face
-        span = pts.max(axis=0) - pts.min(axis=0)
-        if span[0] * span[0] + span[1] * span[1] + span[2] * span[2] < 1e-4:   # < 1 cm: not a face
+        """face: list of 6 (x,y,z) base-frame tuples in FACE_POINTS order -> unit 3-tuple or None.
+        The solvePnP path is written in plain floats around the call (six points: numpy's
+        per-call overhead cost more than the arithmetic, ~40-55 us of a ~250 us frame);
+        test_bi_features checks it against the matrix form."""
+        xs, ys, zs = [p[0] for p in face], [p[1] for p in face], [p[2] for p in face]
+        sx, sy, sz = max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs)
+        if sx * sx + sy * sy + sz * sz < 1e-4:       # < 1 cm: not a face
             return None
         if self.uses_pnp(base_T_camera):
-            # camera frame: p_c = R^T (p_b - t); recomputed per call (the caller may reuse its array)
-            R_bc = base_T_camera[:3, :3]
-            pc = (pts - base_T_camera[:3, 3]) @ R_bc
-            if np.any(pc[:, 2] <= 1e-6):
-                return None
+            (r00, r01, r02, tx), (r10, r11, r12, ty), (r20, r21, r22, tz) = base_T_camera[:3].tolist()
+            fx, cx, fy, cy = self._intrinsics
             img = self._img
-            img[:, 0] = self.K[0, 0] * pc[:, 0] / pc[:, 2] + self.K[0, 2]
-            img[:, 1] = self.K[1, 1] * pc[:, 1] / pc[:, 2] + self.K[1, 2]
+            for k, (x, y, z) in enumerate(face):
+                # camera frame: p_c = R^T (p_b - t)
+                dx, dy, dz = x - tx, y - ty, z - tz
+                zc = r02 * dx + r12 * dy + r22 * dz
+                if zc <= 1e-6:
+                    return None
+                img[k, 0] = fx * (r00 * dx + r10 * dy + r20 * dz) / zc + cx
+                img[k, 1] = fy * (r01 * dx + r11 * dy + r21 * dz) / zc + cy
             try:
                 ok, rvec, _ = cv2.solvePnP(FACE_MODEL_ARRAY, img, self.K, None, flags=cv2.SOLVEPNP_SQPNP)
             except cv2.error:
                 return None
             if not ok:
                 return None
-            R, _ = cv2.Rodrigues(rvec)
-            d = base_T_camera[:3, :3] @ R[:, 2]
+            # the model's z axis in the camera frame (Rodrigues' formula applied to e_z), then
+            # in the base frame
+            ax, ay, az = float(rvec[0, 0]), float(rvec[1, 0]), float(rvec[2, 0])
+            th = math.sqrt(ax * ax + ay * ay + az * az)
+            if th < 1e-12:
+                cz = (0.0, 0.0, 1.0)
+            else:
+                kx, ky, kz = ax / th, ay / th, az / th
+                c, sn = math.cos(th), math.sin(th)
+                cz = ((1 - c) * kz * kx + sn * ky, (1 - c) * kz * ky - sn * kx, c + (1 - c) * kz * kz)
+            d = (r00 * cz[0] + r01 * cz[1] + r02 * cz[2], r10 * cz[0] + r11 * cz[1] + r12 * cz[2],
+                 r20 * cz[0] + r21 * cz[1] + r22 * cz[2])
         else:
-            R = kabsch_rotation(FACE_MODEL_ARRAY, pts)
-            d = R[:, 2]
+            pts = self._pts
+            pts[:] = face
+            d = kabsch_rotation(FACE_MODEL_ARRAY, pts)[:, 2]
         n = math.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         if not n > 0 or n != n:
             return None
