@@ -179,7 +179,7 @@ def test_adaptive_check_leaves_out_only_samples_proven_clear(robot):
     th = (0.03, 0.01, 0.002)
     left_out = checked_beyond_waypoints = 0
     for W in random_paths(rng, 10):
-        Q, env, slf = scene._certify(W, 0.01, th)
+        Q, env, slf, _ = scene._certify(W, 0.01, th)
         assert len(Q) == len(robot.dense_path(W, 0.01))
         if np.any(~env):
             v = scene.check(Q[~env], th)

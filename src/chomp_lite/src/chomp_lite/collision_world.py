@@ -420,15 +420,17 @@ class Scene:
         return best, arg, calls
 
     def check(self, Q, thresholds=(-np.inf, -np.inf, -np.inf), tolerance=REPORT_TOLERANCE,
-              Q_self=None, self_pairs=None):
+              Q_self=None, self_pairs=None, _known=None):
         """Exact-within-``tolerance`` FCL minima over configurations Q (N, dof), per group
         (person, static, self). A group's search stops at the first distance found below its
         threshold (the reported minimum is then an upper bound: enough to reject). ``Q_self``:
         other configurations for the self-collision part (default Q); ``self_pairs``: only
-        these self pair indices are searched there (the others are known to be clear)."""
+        these self pair indices are searched there (the others are known to be clear).
+        ``_known``: (T, env lower bounds, refined, T of Q_self, self lower bounds) already
+        computed for Q and Q_self with this check's cutoffs (``_certify``'s)."""
         Q = np.atleast_2d(np.asarray(Q, float))
         r = self.robot
-        T = r.kin.body_transforms(Q)
+        T = r.kin.body_transforms(Q) if _known is None else _known[0]
         tp, ts, tself = thresholds
         cutoff = max(t for t in (tp, ts, 0.0) if np.isfinite(t)) + REFINE_CUTOFF
         O = len(self.env_obj)
@@ -441,7 +443,9 @@ class Scene:
                 placed[p] = n
 
         calls, out = 0, {}
-        if O:
+        if _known is not None:
+            lb, refined = _known[1].copy(), _known[2].copy()
+        elif O:
             lb, refined = self.env_bounds(T, cutoff)
         else:
             lb, refined = np.full((len(Q), P, 0), np.inf), np.ones((len(Q), P, 0), bool)
@@ -491,10 +495,13 @@ class Scene:
             p, o = divmod(rest, O)
             link, obst = r.prim_link[p], self.obstacles.items[o].name
         if Q_self is not None:
-            T = r.kin.body_transforms(np.atleast_2d(np.asarray(Q_self, float)))
+            T = r.kin.body_transforms(np.atleast_2d(np.asarray(Q_self, float))) if _known is None else _known[3]
             placed.clear()
         spairs = np.arange(len(r.self_prim_pairs)) if self_pairs is None else np.asarray(self_pairs, int)
-        slb = self.self_bounds(T, max(tself, 0.0) + REFINE_CUTOFF, spairs)
+        if _known is not None and self_pairs is None:
+            slb = _known[4].copy()
+        else:
+            slb = self.self_bounds(T, max(tself, 0.0) + REFINE_CUTOFF, spairs)
         npairs = slb.shape[1]
 
         def self_exact(f):
@@ -526,13 +533,17 @@ class Scene:
         traj = np.asarray(traj, float)
         if not adaptive or len(traj) < 2 or not all(np.isfinite(thresholds)):
             return self.check(self.robot.dense_path(traj, resolution), thresholds, tolerance)
-        Q, env, slf = self._certify(traj, resolution, thresholds)
-        return self.check(Q[env], thresholds, tolerance, Q_self=Q[slf])
+        Q, env, slf, known = self._certify(traj, resolution, thresholds)
+        # the checked samples' transforms and bounds were computed by _certify: reused
+        T, lb, refined, T_self, slb = known
+        return self.check(Q[env], thresholds, tolerance, Q_self=Q[slf],
+                          _known=(T[env], lb[env], refined[env], T[slf], slb[slf]))
 
     def _certify(self, traj, resolution, thresholds):
         """(dense samples Q (N, dof), bool (N,) samples that need the FCL check against the
-        obstacles, the same for the self pairs): the waypoints and both ends of every pair of
-        neighbouring samples that the bounds could not prove clear."""
+        obstacles, the same for the self pairs, (body transforms, env_bounds' lower bounds
+        and refined flags, self_bounds) (N, ...), valid at those samples): the waypoints and
+        both ends of every pair of neighbouring samples that the bounds could not prove clear."""
         r = self.robot
         tp, ts, tself = thresholds
         T0 = r.kin.body_transforms(traj)
@@ -561,9 +572,16 @@ class Scene:
                 elif what == "reach":
                     val = r.reach(nodes(new, "T"))
                 elif what == "env":
-                    val = self.env_bounds(nodes(new, "T"), cutoff)[0] - thr
+                    lb, refined = self.env_bounds(nodes(new, "T"), cutoff)
+                    val = lb - thr
+                    raw = cache.setdefault("env_raw", [np.empty((N,) + lb.shape[1:]),
+                                                       np.zeros((N,) + lb.shape[1:], bool)])
+                    raw[0][new], raw[1][new] = lb, refined
                 else:
-                    val = self.self_bounds(nodes(new, "T"), max(tself, 0.0) + REFINE_CUTOFF) - tself
+                    raw = self.self_bounds(nodes(new, "T"), max(tself, 0.0) + REFINE_CUTOFF)
+                    val = raw - tself
+                    keep = cache.setdefault("self_raw", np.empty((N,) + raw.shape[1:]))
+                    keep[new] = raw
                 if store[1] is None:
                     store[1] = np.empty((N,) + val.shape[1:])
                 store[1][new] = val
@@ -582,6 +600,7 @@ class Scene:
         def env_need(lo, hi):
             if not len(self.env_obj):
                 return np.zeros(len(lo))
+            nodes(np.concatenate([lo, hi]), "env")          # both ends in one batch
             Dp = r.primitive_motion(terms(lo, hi).sum(axis=-1))                     # (M, P)
             return need(Dp, (nodes(lo, "env") + nodes(hi, "env")).min(axis=2))
 
@@ -602,6 +621,7 @@ class Scene:
         def self_need(lo, hi):
             if not len(r.self_prim_pairs):
                 return np.zeros(len(lo))
+            nodes(np.concatenate([lo, hi]), "self")
             Dr = r.self_pair_motion(terms(lo, hi))                                  # (M, pairs)
             ma, mb = nodes(lo, "self"), nodes(hi, "self")
             # the capsules are loose at the housings' flat ends, which sit close by design:
@@ -632,7 +652,17 @@ class Scene:
                 j = np.arange(k.sum()) - np.repeat(np.cumsum(k) - k, k)
                 lo, hi = lo[rep] + (j * L[rep]) // k[rep], lo[rep] + ((j + 1) * L[rep]) // k[rep]
             out.append(checked)
-        return Q, out[0], out[1]
+        env, slf = out
+        O, P = len(self.env_obj), len(r.prim_obj)
+        if "env_raw" in cache:
+            lb, refined = cache["env_raw"]
+        else:                            # no obstacles: empty bounds
+            lb, refined = np.full((N, P, O), np.inf), np.ones((N, P, O), bool)
+        slb = cache.get("self_raw")
+        if slb is None:
+            slb = np.full((N, len(r.self_prim_pairs)), np.inf)
+        T = cache["T"][1]
+        return Q, env, slf, (T, lb, refined, T, slb)
 
     def spheres_within(self, q, threshold):
         """Indices (into ``obstacles.spheres``) of the sphere obstacles the arm at q is at most

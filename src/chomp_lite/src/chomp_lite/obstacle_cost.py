@@ -19,6 +19,7 @@ import numpy as np
 from .geometry import segment_distance
 
 SELF_EPS = 0.03        # m, hinge width of the self-collision term
+PREFILTER_SLACK = 1e-6   # m, added to the primitives' prefilter (rounding of its distances)
 
 
 def hinge(d, eps):
@@ -51,22 +52,54 @@ class ObstacleCost:
         self.self_weight = float(self_weight)
         self.radius = robot.spheres.radius
         self.cap_rho = 0.5 * np.linalg.norm(robot.cap_b - robot.cap_a, axis=1) + robot.cap_r
-        self.sphere_mask = scene.pair_mask[robot.spheres.prim]             # (S, O) pairs checked
+        # each primitive's body spheres, contiguous: prim_spheres[prim_first[p]:][:prim_count[p]]
+        self.prim_spheres = np.argsort(robot.spheres.prim, kind="stable")
+        self.prim_count = np.bincount(robot.spheres.prim, minlength=len(robot.prim_body))
+        self.prim_first = np.cumsum(self.prim_count) - self.prim_count
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
     def _env_terms(self, T, X=None):
         """Flagged (waypoint, body sphere, obstacle) triples: waypoint n, obstacle o, sphere
-        (M, 1), its distance above offset (M, 1) and gradient (M, 1, 3)."""
+        (M, 1), its distance above offset (M, 1) and gradient (M, 1, 3).
+
+        Primitives first: a body sphere is no nearer an obstacle than its primitive's bounding
+        sphere (centre distance minus ``prim_rho``), so only the spheres of (waypoint,
+        primitive, obstacle) triples whose bound is inside the hinge get their own distance."""
         r = self.robot
         if X is None:
             X = r.sphere_centers(T)
-        d, _ = self.obstacles.point_distance(X, grad=False)                   # (N, S, O)
-        d = d - self.radius[None, :, None] - self.offsets
-        d = np.where(self.sphere_mask[None], d, np.inf)
-        n, s, o = np.nonzero(d < self.eps)
-        dd, g = self.obstacles.pair_distance(X[n, s][:, None, :], o, grad=True)
-        return n, o, s[:, None], dd - self.radius[s][:, None] - self.offsets[o][:, None], g
+        Pc = self.kin.points(T, r.prim_body, r.prim_center)                 # (N, P, 3)
+        d, _ = self.obstacles.point_distance(Pc, grad=False)                # (N, P, O)
+        lb = d - r.prim_rho[None, :, None] - self.offsets
+        # PREFILTER_SLACK: the matrix-product distances round to ~1e-8 m
+        n, p, o = np.nonzero((lb < self.eps + PREFILTER_SLACK) & self.scene.pair_mask[None])
+        cnt = self.prim_count[p]
+        rep = np.repeat(np.arange(len(n)), cnt)
+        within = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        s = self.prim_spheres[self.prim_first[p][rep] + within]
+        n, o = n[rep], o[rep]
+        # the candidates' distances, and gradients only for those inside the hinge; sphere
+        # obstacles inline (most candidates: the person's spheres), boxes through pair_distance
+        obs = self.obstacles
+        x = X[n, s]
+        dd = np.empty(len(n))
+        g = np.empty((len(n), 3))
+        sm = o < len(obs.spheres)
+        if np.any(sm):
+            v = x[sm] - obs.sc[o[sm]]
+            nv = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2 + v[:, 2] ** 2)
+            dd[sm] = nv - obs.sr[o[sm]]
+        if not np.all(sm):
+            bm = ~sm
+            db, gb = obs.pair_distance(x[bm][:, None, :], o[bm], grad=True)
+            dd[bm], g[bm] = db[:, 0], gb[:, 0]
+        dd = dd - self.radius[s] - self.offsets[o]
+        keep = dd < self.eps
+        if np.any(sm):
+            ks = keep[sm]
+            g[np.flatnonzero(sm)[ks]] = v[ks] / np.maximum(nv[ks], 1e-12)[:, None]
+        return n[keep], o[keep], s[keep][:, None], dd[keep][:, None], g[keep][:, None, :]
 
     def _self_terms(self, T):
         """Flagged (sample, pair) self terms: distances above offset and closest points."""
