@@ -65,13 +65,14 @@ def via_inits(kin, q0, q1, spheres, n, margin=0.12, ik_iterations=60):
 
 def sampled_via_inits(q0, q1, n, cost, rng, lower, upper, count=3, samples=24, spread=1.0):
     """[(label, interior)] of the ``count`` lowest-cost two-segment paths through random via
-    configurations around the middle of the path (``cost``: chomp's obstacle callable)."""
+    configurations around the middle of the path (``cost``: the ObstacleCost, scored by its
+    ``value``)."""
     qm = 0.5 * (q0 + q1)
     Q = np.clip(qm + rng.uniform(-spread, spread, (samples, len(qm))), lower, upper)
     scored = []
     for qv in Q:
         xi = via_path(q0, qv, q1, n)
-        c, _, slack = cost(np.vstack([q0, xi, q1]))
+        c, slack = cost.value(np.vstack([q0, xi, q1]))
         scored.append((-min(slack, 0.0), c, xi))
     scored.sort(key=lambda t: (t[0], t[1]))
     return [("sampled", xi) for _, _, xi in scored[:count]]

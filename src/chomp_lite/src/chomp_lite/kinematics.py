@@ -169,8 +169,10 @@ class Kinematics:
 
     def jacobian(self, q, link, point=(0.0, 0.0, 0.0)):
         """6 x dof geometric Jacobian (linear rows of the point, then angular) of a link."""
-        q = np.asarray(q, float)
-        T = self.body_transforms(q)
+        return self._jacobian_at(self.body_transforms(np.asarray(q, float)), link, point)
+
+    def _jacobian_at(self, T, link, point=(0.0, 0.0, 0.0)):
+        """``jacobian`` from the body transforms T of the configurations."""
         b = self.link_body[link]
         local = (self.link_offset[link] @ np.r_[np.asarray(point, float), 1.0])[:3]
         x = self.points(T, np.array([b]), local[None])
@@ -194,16 +196,17 @@ class Kinematics:
         done = np.zeros(len(q), bool)
         for _ in range(iterations):
             live = np.flatnonzero(~done)
-            T = self.link_pose(q[live], link)
+            Tb = self.body_transforms(q[live])               # once for the pose and the Jacobian
+            T = Tb[:, self.link_body[link]] @ self.link_offset[link]
             dp = targets[live, :3, 3] - T[:, :3, 3]
             dw = np.array([rotation_log(g[:3, :3] @ t[:3, :3].T) for g, t in zip(targets[live], T)])
             err = np.concatenate([dp, dw.reshape(-1, 3)], axis=1)
             conv = np.linalg.norm(err, axis=1) < tol
             done[live[conv]] = True
-            live, err = live[~conv], err[~conv]
+            live, err, Tb = live[~conv], err[~conv], Tb[~conv]
             if not len(live):
                 break
-            J = self.jacobian(q[live], link)                                   # (L, 6, dof)
+            J = self._jacobian_at(Tb, link)                                    # (L, 6, dof)
             JJ = J @ np.swapaxes(J, 1, 2) + damping * np.eye(6)
             dq = (np.swapaxes(J, 1, 2) @ np.linalg.solve(JJ, err[..., None]))[..., 0]
             q[live] = q[live] + np.clip(dq, -0.3, 0.3)

@@ -19,7 +19,20 @@ import numpy as np
 from .geometry import segment_distance
 
 SELF_EPS = 0.03        # m, hinge width of the self-collision term
-PREFILTER_SLACK = 1e-6   # m, added to the primitives' prefilter (rounding of its distances)
+PREFILTER_SLACK = 1e-6   # m, added to the clusters' prefilter (rounding of its distances)
+CLUSTER_SIZE = 3         # body spheres per cluster of the prefilter
+
+
+def sphere_clusters(spheres, size=CLUSTER_SIZE):
+    """The body spheres' indices in groups of at most ``size`` consecutive spheres of one
+    primitive (a long link's spheres are on its axis in order: a group is a short stretch of
+    it, whose bounding sphere is much tighter than the whole link's)."""
+    groups = []
+    for p in np.unique(spheres.prim):
+        idx = np.flatnonzero(spheres.prim == p)
+        k = int(np.ceil(len(idx) / size))
+        groups += [g for g in np.array_split(idx, k)]
+    return groups
 
 
 def hinge(d, eps):
@@ -52,10 +65,18 @@ class ObstacleCost:
         self.self_weight = float(self_weight)
         self.radius = robot.spheres.radius
         self.cap_rho = 0.5 * np.linalg.norm(robot.cap_b - robot.cap_a, axis=1) + robot.cap_r
-        # each primitive's body spheres, contiguous: prim_spheres[prim_first[p]:][:prim_count[p]]
-        self.prim_spheres = np.argsort(robot.spheres.prim, kind="stable")
-        self.prim_count = np.bincount(robot.spheres.prim, minlength=len(robot.prim_body))
-        self.prim_first = np.cumsum(self.prim_count) - self.prim_count
+        # the body spheres in clusters (clu_spheres[clu_first[c]:][:clu_count[c]]) with
+        # their bodies, bounding spheres (centre in the body frame, radius) and checked pairs
+        groups = sphere_clusters(robot.spheres)
+        self.clu_spheres = np.concatenate(groups)
+        self.clu_count = np.array([len(g) for g in groups])
+        self.clu_first = np.cumsum(self.clu_count) - self.clu_count
+        sp = robot.spheres
+        self.clu_body = np.array([sp.body[g[0]] for g in groups])
+        self.clu_center = np.array([sp.local[g].mean(axis=0) for g in groups])
+        self.clu_rho = np.array([(np.linalg.norm(sp.local[g] - c, axis=1) + sp.radius[g]).max()
+                                 for g, c in zip(groups, self.clu_center)])
+        self.clu_mask = scene.pair_mask[[sp.prim[g[0]] for g in groups]]     # (C, O)
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
@@ -63,43 +84,45 @@ class ObstacleCost:
         """Flagged (waypoint, body sphere, obstacle) triples: waypoint n, obstacle o, sphere
         (M, 1), its distance above offset (M, 1) and gradient (M, 1, 3).
 
-        Primitives first: a body sphere is no nearer an obstacle than its primitive's bounding
-        sphere (centre distance minus ``prim_rho``), so only the spheres of (waypoint,
-        primitive, obstacle) triples whose bound is inside the hinge get their own distance."""
-        r = self.robot
+        Clusters first: a body sphere is no nearer an obstacle than its cluster's bounding
+        sphere (centre distance minus the cluster's radius), so only the spheres of
+        (waypoint, cluster, obstacle) triples whose bound is inside the hinge get their own
+        distance. Sphere obstacles and boxes are taken in two blocks; either way the triples
+        of one (waypoint, sphere) come in increasing obstacle order, as the sums expect."""
         if X is None:
-            X = r.sphere_centers(T)
-        Pc = self.kin.points(T, r.prim_body, r.prim_center)                 # (N, P, 3)
-        d, _ = self.obstacles.point_distance(Pc, grad=False)                # (N, P, O)
-        lb = d - r.prim_rho[None, :, None] - self.offsets
+            X = self.robot.sphere_centers(T)
+        obs = self.obstacles
+        ns = len(obs.spheres)
+        Cc = self.kin.points(T, self.clu_body, self.clu_center)           # (N, C, 3)
+        d, _ = obs.point_distance(Cc, grad=False)                          # (N, C, O)
         # PREFILTER_SLACK: the matrix-product distances round to ~1e-8 m
-        n, p, o = np.nonzero((lb < self.eps + PREFILTER_SLACK) & self.scene.pair_mask[None])
-        cnt = self.prim_count[p]
+        near = (d - self.clu_rho[None, :, None] - self.offsets < self.eps + PREFILTER_SLACK) & self.clu_mask[None]
+        out = [self._block_terms(X, near[..., :ns], 0, True), self._block_terms(X, near[..., ns:], ns, False)]
+        return tuple(np.concatenate([a[k] for a in out]) for k in range(5))
+
+    def _block_terms(self, X, near, first, spheres):
+        """_env_terms of one block of obstacles (the sphere ones, or the boxes from ``first``)."""
+        n, c, o = np.nonzero(near)
+        o = o + first
+        cnt = self.clu_count[c]
         rep = np.repeat(np.arange(len(n)), cnt)
         within = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-        s = self.prim_spheres[self.prim_first[p][rep] + within]
+        s = self.clu_spheres[self.clu_first[c][rep] + within]
         n, o = n[rep], o[rep]
-        # the candidates' distances, and gradients only for those inside the hinge; sphere
-        # obstacles inline (most candidates: the person's spheres), boxes through pair_distance
         obs = self.obstacles
         x = X[n, s]
-        dd = np.empty(len(n))
-        g = np.empty((len(n), 3))
-        sm = o < len(obs.spheres)
-        if np.any(sm):
-            v = x[sm] - obs.sc[o[sm]]
+        if spheres:
+            v = x - obs.sc[o]
             nv = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2 + v[:, 2] ** 2)
-            dd[sm] = nv - obs.sr[o[sm]]
-        if not np.all(sm):
-            bm = ~sm
-            db, gb = obs.pair_distance(x[bm][:, None, :], o[bm], grad=True)
-            dd[bm], g[bm] = db[:, 0], gb[:, 0]
-        dd = dd - self.radius[s] - self.offsets[o]
-        keep = dd < self.eps
-        if np.any(sm):
-            ks = keep[sm]
-            g[np.flatnonzero(sm)[ks]] = v[ks] / np.maximum(nv[ks], 1e-12)[:, None]
-        return n[keep], o[keep], s[keep][:, None], dd[keep][:, None], g[keep][:, None, :]
+            dd = nv - obs.sr[o] - self.radius[s] - self.offsets[o]
+            keep = dd < self.eps
+            g = v[keep] / np.maximum(nv[keep], 1e-12)[:, None]
+        else:
+            dd, g = obs.pair_distance(x[:, None, :], o, grad=True)
+            dd = dd[:, 0] - self.radius[s] - self.offsets[o]
+            keep = dd < self.eps
+            g = g[keep, 0]
+        return n[keep], o[keep], s[keep][:, None], dd[keep][:, None], g[:, None, :]
 
     def _self_terms(self, T):
         """Flagged (sample, pair) self terms: distances above offset and closest points."""
@@ -141,6 +164,14 @@ class ObstacleCost:
         self.floor_self = min(slf, 0.0) - 1e-9
 
     def __call__(self, full):
+        return self._evaluate(full, True)
+
+    def value(self, full):
+        """(cost, slack) of ``__call__``, without the gradient (scoring initial paths)."""
+        cost, _, slack = self._evaluate(full, False)
+        return cost, slack
+
+    def _evaluate(self, full, grad):
         K = len(full)
         n_int = K - 2
         dt = 1.0 / (n_int + 1)
@@ -148,7 +179,7 @@ class ObstacleCost:
         Ti = T[1:-1]
         S = len(self.radius)
         cost_u = np.zeros((n_int, S))
-        grad_u = np.zeros((n_int, S, 3))
+        grad_u = np.zeros((n_int, S, 3)) if grad else None
         slack = np.inf
         X = self.robot.sphere_centers(T)
         n, o, sph, dd, g = self._env_terms(Ti, X[1:-1])
@@ -158,11 +189,12 @@ class ObstacleCost:
             flat = (n[:, None] * S + sph).ravel()
             size = n_int * S
             cost_u += np.bincount(flat, c.ravel(), size).reshape(n_int, S)
-            gw = (dc[..., None] * g).reshape(-1, 3)
-            for ax in range(3):
-                grad_u[..., ax] += np.bincount(flat, gw[:, ax], size).reshape(n_int, S)
+            if grad:
+                gw = (dc[..., None] * g).reshape(-1, 3)
+                for ax in range(3):
+                    grad_u[..., ax] += np.bincount(flat, gw[:, ax], size).reshape(n_int, S)
             slack = (dd.min(axis=1) - self.floor_env[o]).min()
-        self_grad = np.zeros((n_int, self.kin.dof))
+        self_grad = np.zeros((n_int, self.kin.dof)) if grad else None
         self_cost = 0.0
         st = self._self_terms(Ti)
         if st is not None and len(st[0]):
@@ -170,16 +202,17 @@ class ObstacleCost:
             cs, dcs = hinge(ds, SELF_EPS)
             live = dcs != 0
             if np.any(live):
-                r = self.robot
-                ns, k, c1, c2, dcs = ns[live], k[live], c1[live], c2[live], dcs[live]
-                u = c1 - c2
-                u = u / np.maximum(np.linalg.norm(u, axis=-1), 1e-12)[:, None] * (self.self_weight * dcs)[:, None]
-                i, j = r.self_prim_pairs[k].T
-                Ji = self.kin.point_jacobians_at(Ti[ns], r.prim_body[i], c1)
-                Jj = self.kin.point_jacobians_at(Ti[ns], r.prim_body[j], c2)
-                g = (u[:, None, :] @ (Ji - Jj))[:, 0]
-                for j in range(self.kin.dof):
-                    self_grad[:, j] += np.bincount(ns, g[:, j] * dt, n_int)
+                if grad:
+                    r = self.robot
+                    ns, k, c1, c2, dcs = ns[live], k[live], c1[live], c2[live], dcs[live]
+                    u = c1 - c2
+                    u = u / np.maximum(np.linalg.norm(u, axis=-1), 1e-12)[:, None] * (self.self_weight * dcs)[:, None]
+                    i, j = r.self_prim_pairs[k].T
+                    Ji = self.kin.point_jacobians_at(Ti[ns], r.prim_body[i], c1)
+                    Jj = self.kin.point_jacobians_at(Ti[ns], r.prim_body[j], c2)
+                    g = (u[:, None, :] @ (Ji - Jj))[:, 0]
+                    for j in range(self.kin.dof):
+                        self_grad[:, j] += np.bincount(ns, g[:, j] * dt, n_int)
                 self_cost = float(self.self_weight * cs.sum() * dt)
             slack = min(slack, ds.min() - self.floor_self)
         active_sph = np.nonzero((cost_u > 0).any(axis=0))[0]
@@ -187,12 +220,16 @@ class ObstacleCost:
             return self_cost, self_grad, float(min(slack, self.eps))
         Xa = X[:, active_sph]
         xd = (Xa[2:] - Xa[:-2]) / (2 * dt)
-        xdd = (Xa[2:] - 2 * Xa[1:-1] + Xa[:-2]) / (dt * dt)
         speed = np.linalg.norm(xd, axis=-1)
         moving = speed > 1e-6
         sp = np.where(moving, speed, 1.0)
+        cu = cost_u[:, active_sph]
+        cost = float((cu * sp).sum() * dt) + self_cost
+        if not grad:
+            return cost, None, float(min(slack, self.eps))
+        xdd = (Xa[2:] - 2 * Xa[1:-1] + Xa[:-2]) / (dt * dt)
         xh = xd / sp[..., None]
-        gu, cu = grad_u[:, active_sph], cost_u[:, active_sph]
+        gu = grad_u[:, active_sph]
         proj_g = gu - xh * (xh * gu).sum(-1, keepdims=True)
         kappa = (xdd - xh * (xh * xdd).sum(-1, keepdims=True)) / (sp * sp)[..., None]
         # a sphere standing still (start == goal region) gets the plain gradient
@@ -200,5 +237,4 @@ class ObstacleCost:
         J = self.kin.point_jacobians(Ti, self.robot.spheres.body[active_sph], X[1:-1, active_sph])
         ns_, na_ = force.shape[:2]
         grad = (force.reshape(ns_, 1, 3 * na_) @ J.reshape(ns_, 3 * na_, -1))[:, 0] * dt + self_grad
-        cost = float((cu * sp).sum() * dt) + self_cost
         return cost, grad, float(min(slack, self.eps))

@@ -167,7 +167,7 @@ class Planner:
             scored = []
             for i, (label, xi) in enumerate(([] if first else [("straight", base)]) + via_inits(
                     self.kin, q0, q1, scene.obstacles.spheres, n, ik_iterations=VIA_IK_ITERATIONS)):
-                c, _, slack = cost(np.vstack([q0, xi, q1]))
+                c, slack = cost.value(np.vstack([q0, xi, q1]))     # no gradient needed
                 scored.append((-min(slack, 0.0), c, i, label, xi))
             for _, _, _, label, xi in sorted(scored, key=lambda t: t[:3]):
                 yield label, xi, {}
