@@ -21,7 +21,7 @@ straight_horizon: 0.0                 # ... fewer when at its pace it would need
 sampled_fallback: 3                   # sampled via paths after those
 num_waypoints: 24
 min_clearance: 0.03                   # m, FCL distance to the person's spheres for success
-static_clearance: 0.01                # m, to the table, objects and boxes
+static_clearance: 0.02                # m, to the table, objects and boxes (issue 13: 2 cm)
 self_clearance: 0.002                 # m, between arm links
 verify_resolution: 0.01               # m, max arm-point motion between verified samples
 velocity_scaling: 0.5                 # of the URDF velocity limits

@@ -184,15 +184,16 @@ class ObstacleCost:
         X = self.robot.sphere_centers(T)
         n, o, sph, dd, g = self._env_terms(Ti, X[1:-1])
         if len(n):
-            c, dc = hinge(np.where(np.isfinite(dd), dd, 1e9), self.eps)   # padding: no cost
+            c, dc = hinge(dd, self.eps)
             # scatter-add by bincount (np.add.at is slow): flat index waypoint * S + sphere
             flat = (n[:, None] * S + sph).ravel()
             size = n_int * S
-            cost_u += np.bincount(flat, c.ravel(), size).reshape(n_int, S)
+            cost_u = np.bincount(flat, c.ravel(), size).reshape(n_int, S)
             if grad:
-                gw = (dc[..., None] * g).reshape(-1, 3)
-                for ax in range(3):
-                    grad_u[..., ax] += np.bincount(flat, gw[:, ax], size).reshape(n_int, S)
+                # the three components in one bincount: index (waypoint * S + sphere) * 3 + axis
+                gw = (dc[..., None] * g).reshape(-1)
+                grad_u = np.bincount((flat[:, None] * 3 + np.arange(3)).reshape(-1), gw,
+                                     3 * size).reshape(n_int, S, 3)
             slack = (dd.min(axis=1) - self.floor_env[o]).min()
         self_grad = np.zeros((n_int, self.kin.dof)) if grad else None
         self_cost = 0.0

@@ -35,7 +35,7 @@ class ChompParameters:
     # --- chomp_lite
     num_waypoints: int = 24                   # interior waypoints (ends fixed)
     min_clearance: float = 0.03               # m, required FCL distance to the person's spheres
-    static_clearance: float = 0.01            # m, required FCL distance to table/objects/boxes
+    static_clearance: float = 0.02            # m, required FCL distance to table/objects/boxes
     self_clearance: float = 0.002             # m, required FCL distance between arm links
     optimizer_margin: float = 0.005           # m, sphere-model clearance target above the above
     verify_resolution: float = 0.01           # m, max motion of any arm point between verified samples
