@@ -16,7 +16,7 @@ the capsule distance and its plain gradient at the closest points.
 
 import numpy as np
 
-from .geometry import segment_distance
+from .geometry import _box_sdf_local, segment_distance
 
 SELF_EPS = 0.03        # m, hinge width of the self-collision term
 PREFILTER_SLACK = 1e-6   # m, added to the clusters' prefilter (rounding of its distances)
@@ -118,10 +118,18 @@ class ObstacleCost:
             keep = dd < self.eps
             g = v[keep] / np.maximum(nv[keep], 1e-12)[:, None]
         else:
-            dd, g = obs.pair_distance(x[:, None, :], o, grad=True)
-            dd = dd[:, 0] - self.radius[s] - self.offsets[o]
+            # box by box (few boxes, many points): one 3x3 rotation per box, not per point
+            dd = np.empty(len(o))
+            g = np.empty((len(o), 3))
+            ns = len(obs.spheres)
+            for b in np.unique(o):
+                m = np.flatnonzero(o == b)
+                R = obs.bR[b - ns]
+                db, gl = _box_sdf_local((x[m] - obs.bc[b - ns]) @ R, obs.bh[b - ns], True)
+                dd[m], g[m] = db, gl @ R.T
+            dd = dd - self.radius[s] - self.offsets[o]
             keep = dd < self.eps
-            g = g[keep, 0]
+            g = g[keep]
         return n[keep], o[keep], s[keep][:, None], dd[keep][:, None], g[:, None, :]
 
     def _self_terms(self, T):
