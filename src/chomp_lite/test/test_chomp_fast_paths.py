@@ -7,7 +7,8 @@ import pytest
 from chomp_lite.collision_world import RobotCollision, Scene
 from chomp_lite.geometry import BoxObstacle, ObstacleSet, SphereObstacle
 from chomp_lite.kinematics import Kinematics
-from chomp_lite.obstacle_cost import CLUSTER_SIZE, ObstacleCost, sphere_clusters
+from chomp_lite.body_spheres import CLUSTER_SIZE, sphere_clusters
+from chomp_lite.obstacle_cost import ObstacleCost
 
 
 @pytest.fixture(scope="module")

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+CLUSTER_SIZE = 3         # body spheres per cluster (the obstacle cost's prefilter)
+
 
 @dataclass
 class BodySpheres:
@@ -72,3 +74,15 @@ def build_body_spheres(kin, spacing=1.0):
         link += [ln] * len(r)
         prim_idx += [i] * len(r)
     return BodySpheres(np.array(body), link, np.array(prim_idx), np.vstack(local), np.concatenate(radius))
+
+
+def sphere_clusters(spheres, size=CLUSTER_SIZE):
+    """The body spheres' indices in groups of at most ``size`` consecutive spheres of one
+    primitive (a long link's spheres are on its axis in order: a group is a short stretch of
+    it, whose bounding sphere is much tighter than the whole link's)."""
+    groups = []
+    for p in np.unique(spheres.prim):
+        idx = np.flatnonzero(spheres.prim == p)
+        k = int(np.ceil(len(idx) / size))
+        groups += list(np.array_split(idx, k))
+    return groups

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import fcl
 import numpy as np
 
-from .body_spheres import build_body_spheres, robot_primitives
+from .body_spheres import build_body_spheres, robot_primitives, sphere_clusters
 from .geometry import BoxObstacle, ObstacleSet, SphereObstacle, segment_distance
 
 # Body pairs (see kinematics: 0 base, 1 shoulder, 2 upper arm, 3 forearm, 4 wrist 1,
@@ -123,6 +123,18 @@ class RobotCollision:
         self.prim_sph, self.prim_sph_mask = _padded(groups)
         self.prim_rho = np.array([(np.linalg.norm(sp.local[g] - self.prim_center[i], axis=1)
                                    + sp.radius[g]).max() for i, g in enumerate(groups)])
+        # the body spheres in clusters of a few along a primitive (clu_spheres[clu_first[c]:]
+        # [:clu_count[c]]), with their bodies, primitives and bounding spheres (centre in the
+        # body frame, radius): the obstacle cost's prefilter
+        clusters = sphere_clusters(sp)
+        self.clu_spheres = np.concatenate(clusters)
+        self.clu_count = np.array([len(g) for g in clusters])
+        self.clu_first = np.cumsum(self.clu_count) - self.clu_count
+        self.clu_body = np.array([sp.body[g[0]] for g in clusters])
+        self.clu_prim = np.array([sp.prim[g[0]] for g in clusters])
+        self.clu_center = np.array([sp.local[g].mean(axis=0) for g in clusters])
+        self.clu_rho = np.array([(np.linalg.norm(sp.local[g] - m, axis=1) + sp.radius[g]).max()
+                                 for g, m in zip(clusters, self.clu_center)])
         pairs = {tuple(sorted(p)) for p in self_pairs}
         self.self_prim_pairs = np.array(
             [(i, j) for i in range(P) for j in range(i + 1, P)

@@ -20,19 +20,6 @@ from .geometry import _box_sdf_local, segment_distance
 
 SELF_EPS = 0.03        # m, hinge width of the self-collision term
 PREFILTER_SLACK = 1e-6   # m, added to the clusters' prefilter (rounding of its distances)
-CLUSTER_SIZE = 3         # body spheres per cluster of the prefilter
-
-
-def sphere_clusters(spheres, size=CLUSTER_SIZE):
-    """The body spheres' indices in groups of at most ``size`` consecutive spheres of one
-    primitive (a long link's spheres are on its axis in order: a group is a short stretch of
-    it, whose bounding sphere is much tighter than the whole link's)."""
-    groups = []
-    for p in np.unique(spheres.prim):
-        idx = np.flatnonzero(spheres.prim == p)
-        k = int(np.ceil(len(idx) / size))
-        groups += [g for g in np.array_split(idx, k)]
-    return groups
 
 
 def hinge(d, eps):
@@ -65,18 +52,7 @@ class ObstacleCost:
         self.self_weight = float(self_weight)
         self.radius = robot.spheres.radius
         self.cap_rho = 0.5 * np.linalg.norm(robot.cap_b - robot.cap_a, axis=1) + robot.cap_r
-        # the body spheres in clusters (clu_spheres[clu_first[c]:][:clu_count[c]]) with
-        # their bodies, bounding spheres (centre in the body frame, radius) and checked pairs
-        groups = sphere_clusters(robot.spheres)
-        self.clu_spheres = np.concatenate(groups)
-        self.clu_count = np.array([len(g) for g in groups])
-        self.clu_first = np.cumsum(self.clu_count) - self.clu_count
-        sp = robot.spheres
-        self.clu_body = np.array([sp.body[g[0]] for g in groups])
-        self.clu_center = np.array([sp.local[g].mean(axis=0) for g in groups])
-        self.clu_rho = np.array([(np.linalg.norm(sp.local[g] - c, axis=1) + sp.radius[g]).max()
-                                 for g, c in zip(groups, self.clu_center)])
-        self.clu_mask = scene.pair_mask[[sp.prim[g[0]] for g in groups]]     # (C, O)
+        self.clu_mask = scene.pair_mask[robot.clu_prim]                     # (C, O) pairs checked
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
@@ -93,10 +69,11 @@ class ObstacleCost:
             X = self.robot.sphere_centers(T)
         obs = self.obstacles
         ns = len(obs.spheres)
-        Cc = self.kin.points(T, self.clu_body, self.clu_center)           # (N, C, 3)
+        r = self.robot
+        Cc = self.kin.points(T, r.clu_body, r.clu_center)                  # (N, C, 3)
         d, _ = obs.point_distance(Cc, grad=False)                          # (N, C, O)
         # PREFILTER_SLACK: the matrix-product distances round to ~1e-8 m
-        near = (d - self.clu_rho[None, :, None] - self.offsets < self.eps + PREFILTER_SLACK) & self.clu_mask[None]
+        near = (d - r.clu_rho[None, :, None] - self.offsets < self.eps + PREFILTER_SLACK) & self.clu_mask[None]
         out = [self._block_terms(X, near[..., :ns], 0, True), self._block_terms(X, near[..., ns:], ns, False)]
         return tuple(np.concatenate([a[k] for a in out]) for k in range(5))
 
@@ -104,10 +81,11 @@ class ObstacleCost:
         """_env_terms of one block of obstacles (the sphere ones, or the boxes from ``first``)."""
         n, c, o = np.nonzero(near)
         o = o + first
-        cnt = self.clu_count[c]
+        r = self.robot
+        cnt = r.clu_count[c]
         rep = np.repeat(np.arange(len(n)), cnt)
         within = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-        s = self.clu_spheres[self.clu_first[c][rep] + within]
+        s = r.clu_spheres[r.clu_first[c][rep] + within]
         n, o = n[rep], o[rep]
         obs = self.obstacles
         x = X[n, s]
