@@ -16,9 +16,10 @@ the capsule distance and its plain gradient at the closest points.
 
 import numpy as np
 
-from .geometry import segment_distance
+from .geometry import _box_sdf_local, segment_distance
 
 SELF_EPS = 0.03        # m, hinge width of the self-collision term
+PREFILTER_SLACK = 1e-6   # m, added to the clusters' prefilter (rounding of its distances)
 
 
 def hinge(d, eps):
@@ -51,22 +52,63 @@ class ObstacleCost:
         self.self_weight = float(self_weight)
         self.radius = robot.spheres.radius
         self.cap_rho = 0.5 * np.linalg.norm(robot.cap_b - robot.cap_a, axis=1) + robot.cap_r
-        self.sphere_mask = scene.pair_mask[robot.spheres.prim]             # (S, O) pairs checked
+        self.clu_mask = scene.pair_mask[robot.clu_prim]                     # (C, O) pairs checked
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
     def _env_terms(self, T, X=None):
         """Flagged (waypoint, body sphere, obstacle) triples: waypoint n, obstacle o, sphere
-        (M, 1), its distance above offset (M, 1) and gradient (M, 1, 3)."""
-        r = self.robot
+        (M, 1), its distance above offset (M, 1) and gradient (M, 1, 3).
+
+        Clusters first: a body sphere is no nearer an obstacle than its cluster's bounding
+        sphere (centre distance minus the cluster's radius), so only the spheres of
+        (waypoint, cluster, obstacle) triples whose bound is inside the hinge get their own
+        distance. Sphere obstacles and boxes are taken in two blocks; either way the triples
+        of one (waypoint, sphere) come in increasing obstacle order, as the sums expect."""
         if X is None:
-            X = r.sphere_centers(T)
-        d, _ = self.obstacles.point_distance(X, grad=False)                   # (N, S, O)
-        d = d - self.radius[None, :, None] - self.offsets
-        d = np.where(self.sphere_mask[None], d, np.inf)
-        n, s, o = np.nonzero(d < self.eps)
-        dd, g = self.obstacles.pair_distance(X[n, s][:, None, :], o, grad=True)
-        return n, o, s[:, None], dd - self.radius[s][:, None] - self.offsets[o][:, None], g
+            X = self.robot.sphere_centers(T)
+        obs = self.obstacles
+        ns = len(obs.spheres)
+        r = self.robot
+        Cc = self.kin.points(T, r.clu_body, r.clu_center)                  # (N, C, 3)
+        d, _ = obs.point_distance(Cc, grad=False)                          # (N, C, O)
+        # PREFILTER_SLACK: the matrix-product distances round to ~1e-8 m
+        near = (d - r.clu_rho[None, :, None] - self.offsets < self.eps + PREFILTER_SLACK) & self.clu_mask[None]
+        out = [self._block_terms(X, near[..., :ns], 0, True), self._block_terms(X, near[..., ns:], ns, False)]
+        return tuple(np.concatenate([a[k] for a in out]) for k in range(5))
+
+    def _block_terms(self, X, near, first, spheres):
+        """_env_terms of one block of obstacles (the sphere ones, or the boxes from ``first``)."""
+        n, c, o = np.nonzero(near)
+        o = o + first
+        r = self.robot
+        cnt = r.clu_count[c]
+        rep = np.repeat(np.arange(len(n)), cnt)
+        within = np.arange(len(rep)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        s = r.clu_spheres[r.clu_first[c][rep] + within]
+        n, o = n[rep], o[rep]
+        obs = self.obstacles
+        x = X[n, s]
+        if spheres:
+            v = x - obs.sc[o]
+            nv = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2 + v[:, 2] ** 2)
+            dd = nv - obs.sr[o] - self.radius[s] - self.offsets[o]
+            keep = dd < self.eps
+            g = v[keep] / np.maximum(nv[keep], 1e-12)[:, None]
+        else:
+            # box by box (few boxes, many points): one 3x3 rotation per box, not per point
+            dd = np.empty(len(o))
+            g = np.empty((len(o), 3))
+            ns = len(obs.spheres)
+            for b in np.unique(o):
+                m = np.flatnonzero(o == b)
+                R = obs.bR[b - ns]
+                db, gl = _box_sdf_local((x[m] - obs.bc[b - ns]) @ R, obs.bh[b - ns], True)
+                dd[m], g[m] = db, gl @ R.T
+            dd = dd - self.radius[s] - self.offsets[o]
+            keep = dd < self.eps
+            g = g[keep]
+        return n[keep], o[keep], s[keep][:, None], dd[keep][:, None], g[:, None, :]
 
     def _self_terms(self, T):
         """Flagged (sample, pair) self terms: distances above offset and closest points."""
@@ -108,6 +150,14 @@ class ObstacleCost:
         self.floor_self = min(slf, 0.0) - 1e-9
 
     def __call__(self, full):
+        return self._evaluate(full, True)
+
+    def value(self, full):
+        """(cost, slack) of ``__call__``, without the gradient (scoring initial paths)."""
+        cost, _, slack = self._evaluate(full, False)
+        return cost, slack
+
+    def _evaluate(self, full, grad):
         K = len(full)
         n_int = K - 2
         dt = 1.0 / (n_int + 1)
@@ -115,21 +165,23 @@ class ObstacleCost:
         Ti = T[1:-1]
         S = len(self.radius)
         cost_u = np.zeros((n_int, S))
-        grad_u = np.zeros((n_int, S, 3))
+        grad_u = np.zeros((n_int, S, 3)) if grad else None
         slack = np.inf
         X = self.robot.sphere_centers(T)
         n, o, sph, dd, g = self._env_terms(Ti, X[1:-1])
         if len(n):
-            c, dc = hinge(np.where(np.isfinite(dd), dd, 1e9), self.eps)   # padding: no cost
+            c, dc = hinge(dd, self.eps)
             # scatter-add by bincount (np.add.at is slow): flat index waypoint * S + sphere
             flat = (n[:, None] * S + sph).ravel()
             size = n_int * S
-            cost_u += np.bincount(flat, c.ravel(), size).reshape(n_int, S)
-            gw = (dc[..., None] * g).reshape(-1, 3)
-            for ax in range(3):
-                grad_u[..., ax] += np.bincount(flat, gw[:, ax], size).reshape(n_int, S)
+            cost_u = np.bincount(flat, c.ravel(), size).reshape(n_int, S)
+            if grad:
+                # the three components in one bincount: index (waypoint * S + sphere) * 3 + axis
+                gw = (dc[..., None] * g).reshape(-1)
+                grad_u = np.bincount((flat[:, None] * 3 + np.arange(3)).reshape(-1), gw,
+                                     3 * size).reshape(n_int, S, 3)
             slack = (dd.min(axis=1) - self.floor_env[o]).min()
-        self_grad = np.zeros((n_int, self.kin.dof))
+        self_grad = np.zeros((n_int, self.kin.dof)) if grad else None
         self_cost = 0.0
         st = self._self_terms(Ti)
         if st is not None and len(st[0]):
@@ -137,16 +189,17 @@ class ObstacleCost:
             cs, dcs = hinge(ds, SELF_EPS)
             live = dcs != 0
             if np.any(live):
-                r = self.robot
-                ns, k, c1, c2, dcs = ns[live], k[live], c1[live], c2[live], dcs[live]
-                u = c1 - c2
-                u = u / np.maximum(np.linalg.norm(u, axis=-1), 1e-12)[:, None] * (self.self_weight * dcs)[:, None]
-                i, j = r.self_prim_pairs[k].T
-                Ji = self.kin.point_jacobians_at(Ti[ns], r.prim_body[i], c1)
-                Jj = self.kin.point_jacobians_at(Ti[ns], r.prim_body[j], c2)
-                g = (u[:, None, :] @ (Ji - Jj))[:, 0]
-                for j in range(self.kin.dof):
-                    self_grad[:, j] += np.bincount(ns, g[:, j] * dt, n_int)
+                if grad:
+                    r = self.robot
+                    ns, k, c1, c2, dcs = ns[live], k[live], c1[live], c2[live], dcs[live]
+                    u = c1 - c2
+                    u = u / np.maximum(np.linalg.norm(u, axis=-1), 1e-12)[:, None] * (self.self_weight * dcs)[:, None]
+                    i, j = r.self_prim_pairs[k].T
+                    Ji = self.kin.point_jacobians_at(Ti[ns], r.prim_body[i], c1)
+                    Jj = self.kin.point_jacobians_at(Ti[ns], r.prim_body[j], c2)
+                    g = (u[:, None, :] @ (Ji - Jj))[:, 0]
+                    for j in range(self.kin.dof):
+                        self_grad[:, j] += np.bincount(ns, g[:, j] * dt, n_int)
                 self_cost = float(self.self_weight * cs.sum() * dt)
             slack = min(slack, ds.min() - self.floor_self)
         active_sph = np.nonzero((cost_u > 0).any(axis=0))[0]
@@ -154,12 +207,16 @@ class ObstacleCost:
             return self_cost, self_grad, float(min(slack, self.eps))
         Xa = X[:, active_sph]
         xd = (Xa[2:] - Xa[:-2]) / (2 * dt)
-        xdd = (Xa[2:] - 2 * Xa[1:-1] + Xa[:-2]) / (dt * dt)
         speed = np.linalg.norm(xd, axis=-1)
         moving = speed > 1e-6
         sp = np.where(moving, speed, 1.0)
+        cu = cost_u[:, active_sph]
+        cost = float((cu * sp).sum() * dt) + self_cost
+        if not grad:
+            return cost, None, float(min(slack, self.eps))
+        xdd = (Xa[2:] - 2 * Xa[1:-1] + Xa[:-2]) / (dt * dt)
         xh = xd / sp[..., None]
-        gu, cu = grad_u[:, active_sph], cost_u[:, active_sph]
+        gu = grad_u[:, active_sph]
         proj_g = gu - xh * (xh * gu).sum(-1, keepdims=True)
         kappa = (xdd - xh * (xh * xdd).sum(-1, keepdims=True)) / (sp * sp)[..., None]
         # a sphere standing still (start == goal region) gets the plain gradient
@@ -167,5 +224,4 @@ class ObstacleCost:
         J = self.kin.point_jacobians(Ti, self.robot.spheres.body[active_sph], X[1:-1, active_sph])
         ns_, na_ = force.shape[:2]
         grad = (force.reshape(ns_, 1, 3 * na_) @ J.reshape(ns_, 3 * na_, -1))[:, 0] * dt + self_grad
-        cost = float((cu * sp).sum() * dt) + self_cost
         return cost, grad, float(min(slack, self.eps))
