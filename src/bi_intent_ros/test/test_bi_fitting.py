@@ -342,3 +342,20 @@ def test_evaluate_adapts_person_by_person(small, monkeypatch):
     resets.clear()
     evaluate(ds, methods=["continuous_intention"], adapt=False)
     assert resets == []
+
+
+def test_a_frame_with_nothing_observed_holds_the_posterior(ours, small):
+    from bi_intent.continuous import filter_scores
+    bound = BoundContinuous(ours, small.scene.objects, adapt=False)
+    post = [0.7, 0.2, 0.1]
+    lost = Frame(1.0)                       # the wrist lost, no face, no hand: nothing observed
+    assert bound.step(post, lost) == post
+    seen = Frame(1.0)
+    seen.wrist = tuple(np.asarray(small.scene.objects[2].position) + [0.0, 0.0, 0.1])
+    assert bound.step(post, seen) != post   # a frame with evidence moves it
+    # the batched filter of the cross-validation follows the same rule
+    S = [np.array([[0.0, 2.0, 0.0], [0.5, 0.5, 0.5], [0.5, 0.5, 0.5]])]
+    p = filter_scores(S, 1.0, 0.2)[0]
+    np.testing.assert_allclose(p[1], p[0])
+    np.testing.assert_allclose(p[2], p[0])
+    assert p[0].argmax() == 1

@@ -20,7 +20,10 @@ Nothing is indexed by object identity: any number of objects, objects never seen
 The score s_i = w . x_i is a conditional logit (softmax over the objects) fitted by L-BFGS on the
 labelled train frames (L2 penalty). The posterior is an HMM filter with a sticky transition:
     post_t ~ ((1 - eps) post_{t-1} + eps / n) * exp(lam * s_t),
-so an intent switch is followed; lam (tempering for frame-to-frame correlated evidence), eps, the
+so an intent switch is followed. A frame whose scores are the same for every object (nothing
+observed: the wrist lost, out of view) carries no evidence and leaves the posterior as it was
+(no_evidence): mixed toward uniform at every such frame, a chosen eps of 0.2 turned a
+half-second dropout into a uniform posterior. lam (tempering for frame-to-frame correlated evidence), eps, the
 velocity window and the grasp-point model (a constant offset, or a step toward a fitted person
 point: GraspModel) are chosen by grouped cross-validation on the train split (held-out per-frame
 accuracy minus EARLY_WEIGHT x the early fraction, ties by the mean log-probability of the true
@@ -557,17 +560,24 @@ class BoundContinuous:
         m = self.model
         if self.n <= SMALL_N:
             sc = self.scores_one(frame)
-            top = max(sc)
-            k, e = 1.0 - m.eps, m.eps / self.n
-            q = [(k * p + e) * math.exp(m.lam * (x - top)) for p, x in zip(post, sc)]
-            z = sum(q)
-            out = [x / z for x in q] if z > 0 else [1.0 / self.n] * self.n
+            if no_evidence(sc):
+                out = list(post)
+            else:
+                top = max(sc)
+                k, e = 1.0 - m.eps, m.eps / self.n
+                q = [(k * p + e) * math.exp(m.lam * (x - top)) for p, x in zip(post, sc)]
+                z = sum(q)
+                out = [x / z for x in q] if z > 0 else [1.0 / self.n] * self.n
         else:
-            s = self.scores([frame])[0] * m.lam
-            prior = (1.0 - m.eps) * np.asarray(post, float) + m.eps / self.n
-            q = prior * np.exp(s - s.max())
-            z = q.sum()
-            out = q / z if z > 0 else np.full(self.n, 1.0 / self.n)
+            s = self.scores([frame])[0]
+            if no_evidence(s):
+                out = np.array(post, float)
+            else:
+                s = s * m.lam
+                prior = (1.0 - m.eps) * np.asarray(post, float) + m.eps / self.n
+                q = prior * np.exp(s - s.max())
+                z = q.sum()
+                out = q / z if z > 0 else np.full(self.n, 1.0 / self.n)
         if self.adapt:
             self._observe(frame, out)
         return out
@@ -655,8 +665,17 @@ def _training_set(Xs, ys, rng):
     return X, y
 
 
+NO_EVIDENCE = 1e-12   # scores within this of each other on every object: the frame is not evidence
+
+
+def no_evidence(scores):
+    """True when a frame's scores do not tell the objects apart (nothing was observed)."""
+    return max(scores) - min(scores) <= NO_EVIDENCE
+
+
 def filter_scores(S, lam, eps):
-    """Batched HMM filter: S list of (F, n) scores -> list of (F, n) posteriors."""
+    """Batched HMM filter: S list of (F, n) scores -> list of (F, n) posteriors (the same rule
+    as BoundContinuous.step: a frame with no evidence holds the posterior)."""
     out = []
     if not S:
         return out
@@ -665,12 +684,13 @@ def filter_scores(S, lam, eps):
     L = np.zeros((B, F, n))
     for b, s in enumerate(S):
         L[b, :len(s)] = s
+    hold = (L.max(axis=2) - L.min(axis=2) <= NO_EVIDENCE)[..., None]      # (B, F, 1)
     L = np.exp(lam * (L - L.max(axis=2, keepdims=True)))
     post = np.full((B, n), 1.0 / n)
     hist = np.empty((B, F, n))
     for k in range(F):
         q = ((1.0 - eps) * post + eps / n) * L[:, k]
-        post = q / q.sum(axis=1, keepdims=True)
+        post = np.where(hold[:, k], post, q / q.sum(axis=1, keepdims=True))
         hist[:, k] = post
     return [hist[b, :len(s)] for b, s in enumerate(S)]
 
