@@ -17,7 +17,8 @@ def test_the_oracle_is_a_ceiling_of_the_fitted_front_end():
     cache, test_cache = FeatureCache(ds.scene, ds.split("train")), FeatureCache(ds.scene, ds.split("test"))
     bn = train(ds, "bayesian_intention", mods, cache=cache)
     fitted, _ = _bn_accuracy(ds, cache, test_cache, bn.feature_params, mods)
-    best, _, params = oracle(ds, cache, test_cache, mods, bn.feature_params)
+    best, _, params, no_floor = oracle(ds, cache, test_cache, mods, bn.feature_params)
+    assert no_floor is None
     assert 0 <= fitted <= best <= 100
     assert set(params) >= {"velocity_window_s", "min_speed"}
     # the noise floor: an oracle of another test split, scored on this one, is no better

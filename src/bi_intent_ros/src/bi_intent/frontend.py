@@ -192,7 +192,6 @@ class FrontEndFit:
     default_cv_accuracy: float = None               # % of the defaults, same folds
     candidates: int = 0
     warnings: list = field(default_factory=list)
-    scores: list = field(default_factory=list)      # per candidate (window s, min_speed, cv %, cv log P)
 
     def summary(self):
         out = {"fitted": self.fitted, "fps": self.fps, "grouping": self.grouping, "folds": self.folds,
@@ -385,7 +384,6 @@ def fit_front_end(ds, modalities, method="bayesian_intention", progress=None, ca
             coded = [_with_min_speed(p, ms) for p in parents]
             acc, lp = cv_score(fitter(modalities), coded, folds, k)
             fit.candidates += 1
-            fit.scores.append((w, ms, acc, lp))
             cand = dict(params, velocity_window_s=w, min_speed=ms)
             if abs(w - defaults["velocity_window_s"]) < 1e-6 and ms == defaults["min_speed"]:
                 fit.default_cv_accuracy = acc

@@ -110,19 +110,23 @@ def reach_order(ids):
     return sorted(ids, key=lambda i: (i.rsplit("_", 1)[-1], i))
 
 
-def _bn_accuracy(ds, train_cache, test_cache, params, modalities):
-    """Train the network on the train split with `params`, its recursion on the test split:
-    (accuracy %, early fraction median)."""
+def _bn_accuracy(ds, train_cache, test_caches, params, modalities):
+    """Train the network on the train split with `params` (once), its recursion on each test
+    split: (accuracy %, early fraction median), or a list of them when `test_caches` is a list."""
     index = {o.name: i for i, o in enumerate(ds.scene.objects)}
     p0 = dict(params, min_speed=0.0)
-    tr = [_with_min_speed(_parents(train_cache.frames(i, p0), ds.trajectories[i].target, index),
-                          params["min_speed"]) for i in train_cache.ids]
-    te = [_with_min_speed(_parents(test_cache.frames(i, p0), ds.trajectories[i].target, index),
-                          params["min_speed"]) for i in test_cache.ids]
+
+    def coded(cache):
+        return [_with_min_speed(_parents(cache.frames(i, p0), ds.trajectories[i].target, index),
+                                params["min_speed"]) for i in cache.ids]
     names = [o.name for o in ds.scene.objects]
-    bound = DiscreteBN.fit_codes("bayesian_intention", modalities, names, tr).bind(ds.scene.objects)
-    acc, _, early = score_posteriors(filter_codes(bound, te), [y for _, y in te])
-    return acc, early
+    bound = DiscreteBN.fit_codes("bayesian_intention", modalities, names, coded(train_cache)).bind(ds.scene.objects)
+    out = []
+    for cache in (test_caches if isinstance(test_caches, list) else [test_caches]):
+        te = coded(cache)
+        acc, _, early = score_posteriors(filter_codes(bound, te), [y for _, y in te])
+        out.append((acc, early))
+    return out if isinstance(test_caches, list) else out[0]
 
 
 def oracle_candidates(ds, train_cache, modalities, params):
@@ -144,21 +148,21 @@ def oracle_candidates(ds, train_cache, modalities, params):
 
 
 def oracle(ds, train_cache, test_cache, modalities, params, other_cache=None):
-    """The candidates (oracle_candidates) each scored on the TEST split; the best (accuracy,
-    early, params): a ceiling, it looks at the answers. With `other_cache` (an independent test
-    split of the same variant and size) also the test accuracy of the candidate that is best on
-    that one: what an oracle scores on test data it did not see, the noise floor of the
-    fitted-oracle gap."""
+    """The candidates (oracle_candidates) each scored on the TEST split: (accuracy, early,
+    params) of the best, a ceiling (it looks at the answers), and the noise floor of that
+    ceiling, or None without `other_cache` (an independent test split of the same variant and
+    size): the test accuracy of the candidate that is best on that one, what an oracle scores
+    on test data it did not see."""
     best = other = None
+    caches = [test_cache] + ([other_cache] if other_cache is not None else [])
     for cand in oracle_candidates(ds, train_cache, modalities, params):
-        acc, early = _bn_accuracy(ds, train_cache, test_cache, cand, modalities)
+        scored = _bn_accuracy(ds, train_cache, caches, cand, modalities)
+        (acc, early) = scored[0]
         if best is None or acc > best[0]:
             best = (acc, early, cand)
-        if other_cache is not None:
-            acc_other = _bn_accuracy(ds, train_cache, other_cache, cand, modalities)[0]
-            if other is None or acc_other > other[0]:
-                other = (acc_other, acc)
-    return best if other_cache is None else best + (other[1],)
+        if other_cache is not None and (other is None or scored[1][0] > other[0]):
+            other = (scored[1][0], acc)
+    return best + (other[1] if other is not None else None,)
 
 
 def split_test(ds):
