@@ -135,7 +135,7 @@ def format_feature_params(p):
     import math
     return (f"velocity_window_s {p['velocity_window_s']:.4f}, min_speed {p['min_speed']:.3f} m/s, "
             f"gamma_h {math.degrees(p['gamma_h']):.1f} deg, gamma_v {math.degrees(p['gamma_v']):.1f} deg, "
-            f"long_window_s {p['long_window_s']:.3f}")
+            f"long_window_s {p['long_window_s']:.3f}, home_rest_m {p.get('home_rest_m', 0.0):.3f}")
 
 
 # ----------------------------------------------------------------------------- evaluate
@@ -160,7 +160,7 @@ def _eval_args(p):
 
 def _eval_run(a):
     from .models import parse_modalities
-    from .pipeline import evaluate
+    from .pipeline import STREAM_RETURN_S, evaluate
     _refuse_existing(a.json, a.force, "results file")
     if a.plots:
         _refuse_existing(a.plots, a.force, "plots directory")
@@ -184,6 +184,9 @@ def _eval_run(a):
     print(format_table(result))
     for name, m in result["methods"].items():
         print(f"{name} feature parameters: {format_feature_params(m['feature_params'])}")
+    print("as a live stream (the test takes back to back through one filter, a "
+          f"{STREAM_RETURN_S:g} s return between them; not Table I): " +
+          ", ".join(f"{name} {m['stream_accuracy']:.2f} %" for name, m in result["methods"].items()))
     for name, why in result.get("skipped", {}).items():
         print(f"skipped {name}: {why}")
     print(f"wrote {a.json}")

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .features import DEFAULT_FEATURE_PARAMS, FeatureExtractor, check_feature_params
+from .features import DEFAULT_FEATURE_PARAMS, STILL_RADIUS_M, FeatureExtractor, check_feature_params
 
 WINDOW_TIMES_S = (1 / 30, 2 / 30, 3 / 30, 4 / 30, 6 / 30, 8 / 30)   # the 30 FPS camera's 1-8 frames
 MIN_SPEED_GRID = (0.05, 0.1, 0.15, 0.2, 0.25, 0.35, 0.5)
@@ -82,10 +82,11 @@ class FeatureCache:
                                 for t, p in zip(tr.t, self.points[tr.id])]
 
     def frames(self, traj_id, params=None):
-        """Frames of one trajectory under `params` (velocity window, min_speed, long window and
-        palm thresholds; the head settings of the cache)."""
+        """Frames of one trajectory under `params` (velocity window, min_speed, long window, home
+        rest and palm thresholds; the head settings of the cache)."""
         p = check_feature_params(dict(self.base_params, **(params or {})))
-        key = (traj_id, p["velocity_window_s"], p["min_speed"], p["long_window_s"], p["gamma_h"], p["gamma_v"])
+        key = (traj_id, p["velocity_window_s"], p["min_speed"], p["long_window_s"], p["gamma_h"], p["gamma_v"],
+               p["home_rest_m"])
         hit = self._velocity.get(key)
         if hit is not None:
             return hit
@@ -109,7 +110,6 @@ class FeatureCache:
                                                                 "min_speed": 0.0})])
 
 
-STILL_RADIUS_M = 0.02      # a wrist within this of where it started (or ends) counts as still
 MIN_REST_FRAMES = 10
 
 

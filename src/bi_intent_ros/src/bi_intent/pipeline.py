@@ -4,7 +4,7 @@ import time
 import numpy as np
 from bi_geometry import apply_transform
 
-from .dataset import KEYPOINT_NAMES
+from .dataset import HAND_POINTS, KEYPOINT_NAMES
 from .features import FeatureExtractor, DEFAULT_FEATURE_PARAMS
 from .filter import IntentFilter
 from .metrics import early_fraction, score
@@ -111,7 +111,8 @@ def _train_continuous(ds, mods, feature_params, fixed_features, cache, say):
         raise ValueError(f"{CONTINUOUS}: the train split has {len(ids)} trajectory; at least 2 are needed")
     k = max(k, 2)
     model, report = fit_continuous(ds.scene, cache, ids, {i: ds.trajectories[i].target for i in ids},
-                                   mods, [fold_of[i] for i in ids], k, windows, base, progress=say)
+                                   mods, [fold_of[i] for i in ids], k, windows, base, progress=say,
+                                   fit_home=feature_params is None and not fixed_features)
     report.update({"grouping": grouping, "folds": k})
     return model
 
@@ -141,6 +142,58 @@ def run_memoryless(model, scene, frames):
     names = [o.name for o in scene.objects]
     uni = [1.0 / len(names)] * len(names)
     return [names[int(np.argmax(bound.step(uni, f)))] for f in frames]
+
+
+STREAM_RETURN_S = 0.8     # s, the hand's way back between two takes in the stream replay
+
+
+def _return_frames(last, first, dt, seconds=STREAM_RETURN_S):
+    """Base-frame keypoints of the hand going back (minimum jerk) from `last` (the end of one
+    take) to the wrist of `first` (the next take's first frame with the wrist seen): the hand
+    points move with the wrist, the face stays as it was. Nothing without a wrist on both sides."""
+    a = last.get("wrist")
+    b = first.get("wrist") if first else None
+    if a is None or b is None or not dt > 0:
+        return []
+    n = max(1, int(round(seconds / dt)))
+    out = []
+    for k in range(1, n + 1):
+        s = k / n
+        s = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+        off = (b - a) * s
+        out.append({name: (None if p is None else (p + off if name in HAND_POINTS else p))
+                    for name, p in last.items()})
+    return out
+
+
+def run_stream(model, ds, tests, filt):
+    """Diagnostic, not Table I: the test takes replayed back to back through one filter, as a
+    live node sees them (no reset between reaches; the hand goes back, unlabelled, from where a
+    take ended to where the next begins; the person adaptation starts afresh at a new person).
+    Returns (labelled frames' true targets, predictions)."""
+    y_true, y_pred = [], []
+    t_end, last = 0.0, None
+    filt.reset_person()
+    for i, tr in enumerate(tests):
+        pts = base_points(ds.scene, tr)
+        if i and person_of(ds, tr) != person_of(ds, tests[i - 1]):
+            filt.reset_person()
+            last = None
+        dt = float(np.median(np.diff(tr.t))) if len(tr.t) > 1 else 1.0 / 30.0
+        if last is not None:
+            for p in _return_frames(last, next((p for p in pts if p["wrist"] is not None), None), dt):
+                t_end += dt
+                filt.update(t_end, p, ds.scene.base_T_camera)
+        t0 = t_end + dt - float(tr.t[0])
+        for t, p, y in zip(tr.t, pts, tr.target):
+            post = filt.update(float(t) + t0, p, ds.scene.base_T_camera)
+            if y:
+                y_true.append(y)
+                y_pred.append(post.predicted)
+        t_end = float(tr.t[-1]) + t0
+        seen = [p for p in pts if p["wrist"] is not None]
+        last = seen[-1] if seen else last
+    return y_true, y_pred
 
 
 def person_of(ds, tr):
@@ -215,6 +268,8 @@ def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_pa
             runs.setdefault(name, {})[tr.id] = probs
         say(f"scored {name} on {len(tests)} test trajectories")
         s = score(y_true, y_pred, labels)
+        st = score(*run_stream(model, ds, tests, IntentFilter(model, ds.scene.objects, ds.scene.camera,
+                                                               adapt=adapt)), labels)
         sm = score(y_true, y_mem, labels)
         result["methods"][name] = {
             "modalities": list(mods), "accuracy": s["accuracy"], "precision": s["precision"], "f1": s["f1"],
@@ -223,6 +278,8 @@ def evaluate(ds, modalities=MODALITIES, progress=None, train_ds=None, feature_pa
             "early_fraction_median": float(np.median(early)),
             # diagnostic, not Table I: each frame's likelihood alone (no recursion)
             "per_frame_accuracy": sm["accuracy"], "per_frame_f1": sm["f1"],
+            # diagnostic, not Table I: the test takes back to back through one filter (run_stream)
+            "stream_accuracy": st["accuracy"],
             "feature_params": dict(model.feature_params),
         }
         if getattr(model, "front_end", None):
