@@ -1,6 +1,6 @@
 format: bi-intent-model
 version: 1
-checksum: 627bfc444701cd4790b66c88e297caf73fe3cbbc2d76417c55ea6937d4bdb63c
+checksum: bc81c50dff1bab5282726645c8d2290e0d70c4f2d8fb55e7c17b96f74021d4eb
 model:
   kind: discrete_bn
   name: bayesian_intention
@@ -8,7 +8,7 @@ model:
   objects: [milk, banana, cereal]
   alpha: 1.0
   feature_params: {gamma_h: 0.4363323129985824, gamma_v: 1.6580627893946132, velocity_window_s: 0.13333200000000023, min_speed: 0.05,
-    long_window_s: 0.4, home_rest_m: 0.0, hand: right, head_method: auto}
+    long_window_s: 0.4, hand: right, head_method: auto}
   counts_shape: [3, 3, 3, 3]
   counts: [15.113237958618633, 4.999783807023446, 10.999567614046892, 124.73703121731538, 22.24987471510184, 12.911208791396897,
     46.376980774588176, 1.4935253039256935, 0.24676265196284675, 7.788461795318022, 4.907795491574511, 1.9538977457872553,

@@ -1,6 +1,6 @@
 format: bi-intent-model
 version: 1
-checksum: 826b80c60617427578e8bd0f1896985670321550a0d85aa00c7bb9abdf7b9a1b
+checksum: 7d10a5ca750abc64c1a65adae184745a280ce7965f9adbca7918e3e250119533
 model:
   kind: switching
   name: switching_intention
@@ -39,4 +39,4 @@ model:
   weights: {head: 0.35, hand: 0.35, velocity: 0.5}
   epsilon: 0.35
   feature_params: {gamma_h: 0.8726646259971648, gamma_v: 2.2689280275926285, velocity_window_s: 0.13333333333333333, min_speed: 0.25,
-    long_window_s: 0.4, home_rest_m: 0.0, hand: right, head_method: auto}
+    long_window_s: 0.4, hand: right, head_method: auto}

@@ -338,7 +338,8 @@ def test_evaluate_adapts_person_by_person(small, monkeypatch):
     resets = []
     monkeypatch.setattr(IntentFilter, "reset_person", lambda self: resets.append(self.model.name))
     evaluate(ds, methods=["continuous_intention"])
-    assert resets == ["continuous_intention"]                 # once: where the person changes
+    # where the person changes: once in the Table I replay, once in the live-stream replay
+    assert resets == ["continuous_intention"] * 2
     resets.clear()
     evaluate(ds, methods=["continuous_intention"], adapt=False)
     assert resets == []

@@ -1,12 +1,18 @@
 """Where a reach starts in a live stream (FeatureExtractor's `moved`): at the rest the hand last
-left, or at once at a home rest away from every object; home_rest_m fitted on the train rests."""
+left; and the paper's network, which has no transition, starting again from the prior when the
+hand leaves the rest where a reach ended."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from bi_intent.continuous import HOME_MARGIN, HOME_MIN_REACHES, home_rest_distance
-from bi_intent.features import LEAVE_RADIUS_M, FeatureExtractor, check_feature_params
-from bi_intent.features import Frame
+from bi_intent.features import LEAVE_RADIUS_M, FeatureExtractor
+from bi_intent.dataset import load_dataset
+from bi_intent.filter import IntentFilter
 from bi_intent.generator import default_scene
+from bi_intent.pipeline import train
+
+DEFAULT_DATA = Path(__file__).resolve().parents[1] / "data" / "mrl1_default"
 
 SCENE = default_scene()
 FPS = 30.0
@@ -17,8 +23,9 @@ HOME = OBJ[0] + np.array([0.45, 0.0, 0.1])    # 45 cm from the first object
 class Stream:
     """Wrist samples through one extractor, time running on (no reset between reaches)."""
 
-    def __init__(self, **params):
-        self.ex = FeatureExtractor(SCENE.objects, None, **params)
+    def __init__(self, extractor=None, on_frame=None, **params):
+        self.ex = extractor or FeatureExtractor(SCENE.objects, None, **params)
+        self.on_frame = on_frame or (lambda f: f)      # called as each frame is made
         self.t = 0.0
 
     def rest(self, at, seconds, rng=None, sd=0.0):
@@ -35,7 +42,7 @@ class Stream:
 
     def _at(self, w):
         self.t += 1.0 / FPS
-        return self.ex.extract(self.t, {"wrist": w})
+        return self.on_frame(self.ex.extract(self.t, {"wrist": w}))
 
 
 def test_the_next_reach_is_measured_from_the_rest_the_hand_left():
@@ -62,42 +69,58 @@ def test_a_noisy_sample_at_a_rest_does_not_restart_the_reach():
     assert jump.moved > 0.3 and min(f.moved for f in after) > 0.3
 
 
-def test_a_home_rest_starts_the_next_reach_at_once_and_a_rest_at_an_object_does_not():
-    far = Stream(home_rest_m=0.2)
-    far.rest(HOME, 0.5)
-    far.move(HOME, OBJ[0], 0.8)
-    at_obj = far.rest(OBJ[0], 0.5)
-    assert at_obj[-1].moved > 0.3                           # at an object: still the reach's end
-    far.move(OBJ[0], HOME, 0.8)
-    back = far.rest(HOME, 0.5)
-    assert back[-1].moved == 0.0                            # home: the next reach starts here
-    off = Stream()                                          # home_rest_m 0 (the default): off
-    off.rest(HOME, 0.5)
-    off.move(HOME, OBJ[0], 0.8)
-    off.rest(OBJ[0], 0.5)
-    off.move(OBJ[0], HOME, 0.8)
-    assert off.rest(HOME, 0.5)[-1].moved > 0.3
+def test_reaches_ended_counts_the_rests_left_after_a_reach_only():
+    s = Stream()
+    s.rest(HOME, 0.5)
+    s.move(HOME, HOME + np.array([0.0, 0.06, 0.0]), 0.3)      # a shift of 6 cm: no reach
+    s.rest(HOME + np.array([0.0, 0.06, 0.0]), 0.5)
+    s.move(HOME + np.array([0.0, 0.06, 0.0]), OBJ[0], 0.8)
+    assert s.ex.reaches_ended == 0                            # left two rests, no reach before either
+    s.rest(OBJ[0], 0.5)
+    s.move(OBJ[0], HOME, 0.8)
+    assert s.ex.reaches_ended == 1
 
 
-def test_home_rest_distance_from_the_train_rests():
-    positions = {o.name: np.asarray(o.position, float) for o in SCENE.objects}
-    names = list(positions)
-    rng = np.random.default_rng(0)
-    frames, labels, dists = [], [], []
-    for k in range(10):
-        name = names[k % len(names)]
-        off = rng.normal(0.0, 0.03, 3)
-        f = Frame(0.0)
-        f.wrist = tuple(positions[name] + off)
-        frames.append([f])
-        labels.append([name])
-        dists.append(np.linalg.norm(off))
-    assert home_rest_distance(frames, labels, positions) == pytest.approx(HOME_MARGIN * np.percentile(dists, 95))
-    few = HOME_MIN_REACHES - 1
-    assert home_rest_distance(frames[:few], labels[:few], positions) == 0.0
+def test_the_paper_network_starts_again_from_the_prior_when_a_reach_is_over():
+    """In a live stream the paper's network (prior = previous posterior, no transition) would
+    keep the first reach's target for ever; IntentFilter restarts it when the hand leaves the
+    object it reached, and not before (at the object it holds the posterior)."""
+    bn = train(load_dataset(DEFAULT_DATA), "bayesian_intention", ("velocity",),
+               fixed_features=True)
+    filt = IntentFilter(bn, SCENE.objects, None)
+    s = Stream(filt.extractor, lambda f: np.asarray(filt.step(f), float))   # posteriors
+    s.rest(HOME, 0.5)
+    s.move(HOME, OBJ[0], 0.8)
+    at_obj = s.rest(OBJ[0], 0.5)
+    assert int(np.argmax(at_obj[-1])) == 0 and at_obj[-1].max() > 0.99
+    before = filt.extractor.reaches_ended
+    leaving = s.move(OBJ[0], OBJ[2], 0.8)
+    assert filt.extractor.reaches_ended == before + 1
+    assert int(np.argmax(leaving[-1])) == 2 and leaving[-1].max() > 0.9   # the second reach is followed
+    # without the restart the first reach's certainty carries over: the second is missed
+    stuck = IntentFilter(bn, SCENE.objects, None)
+
+    def no_restart(f):
+        stuck.post = stuck.bound.step(stuck.post, f)
+        return np.asarray(stuck.post, float)
+    s = Stream(stuck.extractor, no_restart)
+    s.rest(HOME, 0.5)
+    s.move(HOME, OBJ[0], 0.8)
+    s.rest(OBJ[0], 0.5)
+    assert int(np.argmax(s.move(OBJ[0], OBJ[2], 0.8)[-1])) != 2
 
 
-def test_home_rest_m_is_checked():
-    assert check_feature_params({})["home_rest_m"] == 0.0
-    with pytest.raises(ValueError, match="home_rest_m"):
-        check_feature_params({"home_rest_m": -0.1})
+def test_the_stream_replay_scores_every_labelled_frame_and_shows_the_restart(monkeypatch):
+    from bi_intent.models import BoundDiscreteBN
+    from bi_intent.pipeline import run_stream, test_order
+    ds = load_dataset(DEFAULT_DATA)
+    bn = train(ds, "bayesian_intention", ("velocity",), fixed_features=True)
+    tests = test_order(ds)
+
+    def accuracy():
+        y, p = run_stream(bn, ds, tests, IntentFilter(bn, ds.scene.objects, ds.scene.camera))
+        assert len(y) == sum(1 for tr in tests for t in tr.target if t)
+        return np.mean([a == b for a, b in zip(y, p)])
+    with_restart = accuracy()
+    monkeypatch.setattr(BoundDiscreteBN, "RESTART_AFTER_REACH", False)
+    assert with_restart > accuracy() + 0.1

@@ -135,7 +135,7 @@ def format_feature_params(p):
     import math
     return (f"velocity_window_s {p['velocity_window_s']:.4f}, min_speed {p['min_speed']:.3f} m/s, "
             f"gamma_h {math.degrees(p['gamma_h']):.1f} deg, gamma_v {math.degrees(p['gamma_v']):.1f} deg, "
-            f"long_window_s {p['long_window_s']:.3f}, home_rest_m {p.get('home_rest_m', 0.0):.3f}")
+            f"long_window_s {p['long_window_s']:.3f}")
 
 
 # ----------------------------------------------------------------------------- evaluate

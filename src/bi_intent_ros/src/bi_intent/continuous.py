@@ -380,20 +380,6 @@ def rest_points(frames_by_traj, labels_by_traj, positions, affordances):
     return out
 
 
-HOME_MARGIN = 1.5          # a home rest is this many times farther from every object than
-HOME_MIN_REACHES = 4       # ... the train reaches' q95 rest distance to their object (at least these)
-
-
-def home_rest_distance(frames_by_traj, labels_by_traj, positions):
-    """The feature front end's home_rest_m from the train reaches: HOME_MARGIN x the 95th
-    percentile of the distance from each reach's rest to its object's position (a rest farther
-    than that from every object is a home, where the next reach starts). 0 (off) with fewer than
-    HOME_MIN_REACHES reaches."""
-    d = [float(np.linalg.norm(np.asarray(w) - o)) for w, o, _ in
-         rest_points(frames_by_traj, labels_by_traj, positions, {n: 0 for n in positions})]
-    return float(HOME_MARGIN * np.percentile(d, 95)) if len(d) >= HOME_MIN_REACHES else 0.0
-
-
 def peak_speeds(frames_by_traj):
     out = [max((f.speed for f in fr if f.velocity is not None), default=math.nan) for fr in frames_by_traj]
     out = [s for s in out if math.isfinite(s)]
@@ -721,13 +707,12 @@ def score_filtered(posts, ys):
 
 
 def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, base_params, progress=None,
-                   name=METHOD, seed=0, fit_home=True):
+                   name=METHOD, seed=0):
     """Fit on the train trajectories `ids` of a FeatureCache: for each candidate velocity window
     and grasp-point model (GraspModel, constant or radial), grouped K-fold out-of-fold scores
     choose lam and eps; per window the radial model replaces the constant one only when it is
     clearly better over the folds (clearly_better), and the best window wins; the logit is then
-    refitted on every train trajectory. `fit_home`: fit the front end's home_rest_m on the train
-    rests (home_rest_distance) rather than keep base_params'. Returns (model, report dict)."""
+    refitted on every train trajectory. Returns (model, report dict)."""
     say = progress or (lambda m: None)
     modalities = parse_modalities(modalities)
     index = {o.name: i for i, o in enumerate(scene.objects)}
@@ -738,10 +723,6 @@ def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, bas
     from .frontend import rest_speed_noise
     best = None
     report = {"windows": {}}
-    if fit_home:
-        first = [cache.frames(i, dict(base_params, min_speed=0.0)) for i in ids]
-        base_params = dict(base_params, home_rest_m=home_rest_distance(first, [labels[i] for i in ids], positions))
-        report["home_rest_m"] = base_params["home_rest_m"]
     affs = {o.name: AFFORDANCES.index(o.affordance) for o in scene.objects}
     for w in windows:
         params = dict(base_params, velocity_window_s=w, min_speed=0.0)

@@ -17,9 +17,8 @@
   `long_window_s` seconds and the largest distance the wrist has been from the reach's start:
   where it last rested (REST_TIME_S within STILL_RADIUS_M) before it left, or its first sample
   since the reset. A live stream holds reach after reach with no reset between them, so the
-  start moves to each rest the hand leaves, as each recorded trajectory starts at a rest; and a
-  rest at least `home_rest_m` from every object (0: off; fitted by continuous_intention on the
-  train rests) starts the next reach at once: the hand is back home, not at a target.
+  start moves to each rest the hand leaves, as each recorded trajectory starts at a rest
+  (`reaches_ended` counts the rests left after a reach of at least REACH_MIN_M).
 A missing or NaN keypoint makes its modality unobserved for that frame.
 """
 import math
@@ -50,7 +49,6 @@ DEFAULT_FEATURE_PARAMS = {
     "velocity_window_s": 4.0 / 30.0,  # s of wrist samples per velocity (4 frames at 30 FPS)
     "min_speed": 0.25,               # m/s; ~3 sd of the at-rest speed noise at 1.2 m (LIBRARY.md)
     "long_window_s": 0.4,            # s, displacement window of the reach-so-far features
-    "home_rest_m": 0.0,              # m: a rest this far from every object starts a reach (0: off)
     "hand": "right",                 # working hand (sign of the palm-normal cross product)
     "head_method": "auto",           # auto (pnp with intrinsics, else fit), pnp, fit
 }
@@ -59,6 +57,7 @@ DEFAULT_FEATURE_PARAMS = {
 STILL_RADIUS_M = 0.02   # wrist samples within this of each other count as still
 REST_TIME_S = 0.2       # still this long: the hand rests there (a reach starts where it leaves)
 LEAVE_RADIUS_M = 2 * STILL_RADIUS_M   # ... and it has left when this far from the rest (not one noisy sample)
+REACH_MIN_M = 0.1       # a rest the hand came to from at least this far ended a reach
 
 LEGACY_FPS = 30.0   # model files of version 1 give velocity_window in frames of the 30 FPS camera
 
@@ -84,8 +83,7 @@ def check_feature_params(params):
     p["gamma_h"], p["gamma_v"] = float(p["gamma_h"]), float(p["gamma_v"])
     if not 0 < p["gamma_h"] < p["gamma_v"] < math.pi:
         raise ValueError(f"need 0 < gamma_h < gamma_v < pi, got {p['gamma_h']}, {p['gamma_v']}")
-    for key, lo, hi in (("velocity_window_s", 1e-3, 2.0), ("long_window_s", 1e-3, 5.0), ("min_speed", 0.0, 10.0),
-                         ("home_rest_m", 0.0, 10.0)):
+    for key, lo, hi in (("velocity_window_s", 1e-3, 2.0), ("long_window_s", 1e-3, 5.0), ("min_speed", 0.0, 10.0)):
         try:
             p[key] = float(p[key])
         except (TypeError, ValueError):
@@ -234,7 +232,6 @@ class FeatureExtractor:
         self.gamma_h, self.gamma_v = p["gamma_h"], p["gamma_v"]
         self.window, self.min_speed = p["velocity_window_s"], p["min_speed"]
         self.long_window = p["long_window_s"]
-        self.home_rest = p["home_rest_m"]
         self.palm_sign = 1.0 if p["hand"] == "right" else -1.0
         self.head = HeadPose(camera, p["head_method"])
         self.set_objects(objects)
@@ -251,6 +248,7 @@ class FeatureExtractor:
         self._moved = 0.0
         self._still = deque()          # (t, wrist) of the last REST_TIME_S
         self._rest = None              # where the hand rests now (mean of _still), until it leaves
+        self.reaches_ended = 0         # rests left after a reach since the reset (IntentFilter watches it)
 
     def hand_state(self, gamma):
         return 0 if gamma < self.gamma_h else (1 if gamma < self.gamma_v else 2)
@@ -362,16 +360,13 @@ class FeatureExtractor:
         if t - still[0][0] >= FULL_WINDOW * REST_TIME_S and all(
                 (p[0] - wx) ** 2 + (p[1] - wy) ** 2 + (p[2] - wz) ** 2 <= r2 for _, p in still):
             n = len(still)
-            self._rest = rest = (sum(p[0] for _, p in still) / n, sum(p[1] for _, p in still) / n,
-                                 sum(p[2] for _, p in still) / n)
-            if self.home_rest > 0:
-                h2 = self.home_rest * self.home_rest
-                if all((o[0] - rest[0]) ** 2 + (o[1] - rest[1]) ** 2 + (o[2] - rest[2]) ** 2 >= h2
-                       for o in self.positions):
-                    self._first, self._moved = rest, 0.0      # home: the next reach starts here
+            self._rest = (sum(p[0] for _, p in still) / n, sum(p[1] for _, p in still) / n,
+                          sum(p[2] for _, p in still) / n)
         elif self._rest is not None:
             rx, ry, rz = self._rest
             if (wx - rx) ** 2 + (wy - ry) ** 2 + (wz - rz) ** 2 > LEAVE_RADIUS_M * LEAVE_RADIUS_M:
+                if self._moved >= REACH_MIN_M:
+                    self.reaches_ended += 1
                 self._first, self._moved, self._rest = self._rest, 0.0, None   # the hand left its rest
 
 

@@ -115,6 +115,7 @@ class IntentFilter:
         learnt of the person: see reset_person)."""
         self.post = [1.0 / self.n] * self.n
         self.extractor.reset()
+        self._reaches_ended = 0
         if hasattr(self.bound, "reset_reach"):
             self.bound.reset_reach()
 
@@ -145,12 +146,25 @@ class IntentFilter:
     def step(self, frame):
         """The posterior update proper: prior (model transition of the last posterior) times the
         frame's likelihood, normalised. Returns the probabilities (list or ndarray)."""
+        self._reach_check()
         self.post = self.bound.step(self.post, frame)
         return self.post
+
+    def _reach_check(self):
+        """A model without a transition (the paper's network: prior = previous posterior) never
+        lets go of a target, so in a live stream it starts again from the uniform prior when the
+        hand leaves the rest where a reach ended (FeatureExtractor.reaches_ended), as each
+        recorded trial starts from the prior."""
+        h = self.extractor.reaches_ended
+        if h != self._reaches_ended:
+            self._reaches_ended = h
+            if getattr(self.bound, "RESTART_AFTER_REACH", False):
+                self.post = [1.0 / self.n] * self.n
 
     def update(self, t, points_base, base_T_camera=None):
         """One camera frame: keypoints in the base frame (None/NaN = unobserved) -> Posterior."""
         frame = self.extractor.extract(t, points_base, base_T_camera)
+        self._reach_check()
         self.post = self.bound.step(self.post, frame)
         return self.posterior(frame)
 

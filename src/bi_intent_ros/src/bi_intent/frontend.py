@@ -82,11 +82,10 @@ class FeatureCache:
                                 for t, p in zip(tr.t, self.points[tr.id])]
 
     def frames(self, traj_id, params=None):
-        """Frames of one trajectory under `params` (velocity window, min_speed, long window, home
-        rest and palm thresholds; the head settings of the cache)."""
+        """Frames of one trajectory under `params` (velocity window, min_speed, long window and
+        palm thresholds; the head settings of the cache)."""
         p = check_feature_params(dict(self.base_params, **(params or {})))
-        key = (traj_id, p["velocity_window_s"], p["min_speed"], p["long_window_s"], p["gamma_h"], p["gamma_v"],
-               p["home_rest_m"])
+        key = (traj_id, p["velocity_window_s"], p["min_speed"], p["long_window_s"], p["gamma_h"], p["gamma_v"])
         hit = self._velocity.get(key)
         if hit is not None:
             return hit

@@ -176,6 +176,7 @@ class DiscreteBN:
 
 class BoundDiscreteBN:
     """DiscreteBN restricted to a scene's objects, with every likelihood precomputed."""
+    RESTART_AFTER_REACH = True   # no transition: IntentFilter restarts it when a reach is over
 
     def __init__(self, model, objects):
         names = [o.name for o in objects]

@@ -111,8 +111,7 @@ def _train_continuous(ds, mods, feature_params, fixed_features, cache, say):
         raise ValueError(f"{CONTINUOUS}: the train split has {len(ids)} trajectory; at least 2 are needed")
     k = max(k, 2)
     model, report = fit_continuous(ds.scene, cache, ids, {i: ds.trajectories[i].target for i in ids},
-                                   mods, [fold_of[i] for i in ids], k, windows, base, progress=say,
-                                   fit_home=feature_params is None and not fixed_features)
+                                   mods, [fold_of[i] for i in ids], k, windows, base, progress=say)
     report.update({"grouping": grouping, "folds": k})
     return model
 
@@ -169,15 +168,16 @@ def _return_frames(last, first, dt, seconds=STREAM_RETURN_S):
 def run_stream(model, ds, tests, filt):
     """Diagnostic, not Table I: the test takes replayed back to back through one filter, as a
     live node sees them (no reset between reaches; the hand goes back, unlabelled, from where a
-    take ended to where the next begins; the person adaptation starts afresh at a new person).
+    take ended to where the next begins; the person adaptation, when on, starts afresh at a new
+    person).
     Returns (labelled frames' true targets, predictions)."""
     y_true, y_pred = [], []
     t_end, last = 0.0, None
-    filt.reset_person()
     for i, tr in enumerate(tests):
         pts = base_points(ds.scene, tr)
         if i and person_of(ds, tr) != person_of(ds, tests[i - 1]):
-            filt.reset_person()
+            if filt.adapt:
+                filt.reset_person()
             last = None
         dt = float(np.median(np.diff(tr.t))) if len(tr.t) > 1 else 1.0 / 30.0
         if last is not None:
