@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from bi_intent.dataset import FACE_POINTS
-from bi_intent.features import FACE_MODEL_ARRAY, FeatureExtractor, HeadPose, angles_to
+from bi_intent.features import FACE_MODEL_ARRAY, FeatureExtractor, Frame, HeadPose, angles_to
 from bi_intent.generator import default_scene
 from bi_geometry import quaternion_xyzw_to_matrix as quat_xyzw_to_matrix
 
@@ -247,3 +247,48 @@ def test_update_survives_odd_input():
     post = filt.update(2.0, good, None)                                     # no transform: 3-D fit
     ev = {e.modality: e for e in post.evidence}
     assert ev["head"].observed and ev["hand_orientation"].observed
+
+
+def _same_frame(a, b):
+    for name in Frame.__slots__:
+        x, y = getattr(a, name), getattr(b, name)
+        if isinstance(x, (tuple, list)) or isinstance(y, (tuple, list)):
+            np.testing.assert_allclose(np.asarray(x, float), np.asarray(y, float), atol=1e-9, err_msg=name)
+        elif isinstance(x, float):
+            assert x == pytest.approx(y, abs=1e-9, nan_ok=True), name
+        else:
+            assert x == y, name
+
+
+def test_camera_frame_keypoints_give_the_base_frame_features():
+    """extract(..., base_T_points=T) on camera-frame keypoints (the node's path: only the points
+    read are moved, in floats) equals extract on the same keypoints moved to the base frame
+    first, frame by frame over a test trajectory with its dropouts, and with odd points."""
+    from pathlib import Path
+    from bi_conversions import transform_points
+    from bi_intent.dataset import load_dataset
+    ds = load_dataset(Path(__file__).resolve().parents[1] / "data" / "mrl1_default")
+    T = ds.scene.base_T_camera
+    for camera in (ds.scene.camera, None):          # solvePnP and the 3-D fit
+        a = FeatureExtractor(ds.scene.objects, camera)
+        b = FeatureExtractor(ds.scene.objects, camera)
+        tr = ds.split("test")[0]
+        frames = list(tr.frames())
+        frames[3] = dict(frames[3], chin=None, wrist=np.array([np.nan, 0.0, 0.0]))
+        frames[4] = dict(frames[4], nose=[1.0, 2.0], index_mcp="x")
+        seen = 0
+        for t, cam in zip(tr.t, frames):
+            base = transform_points({n: p if _finite3(p) else None for n, p in cam.items()}, T)
+            base.update({n: p for n, p in cam.items() if not _finite3(p)})   # odd ones as given
+            fa = a.extract(float(t), base, T if camera else None)
+            fb = b.extract(float(t), cam, T if camera else None, base_T_points=T)
+            _same_frame(fa, fb)
+            seen += fa.head_ok
+        assert seen > len(frames) // 2
+
+
+def _finite3(p):
+    try:
+        return p is not None and len(p) == 3 and bool(np.all(np.isfinite(np.asarray(p, float))))
+    except (TypeError, ValueError):
+        return False

@@ -102,6 +102,21 @@ def _valid(p):
     return (x, y, z)
 
 
+def _rows(T):
+    """The first three rows of a 4 x 4 as nested float lists."""
+    return np.asarray(T, dtype=float)[:3].tolist()
+
+
+def _moved(p, rows):
+    """A keypoint (as _valid) moved by the 3 x 4 `rows`, or None when missing/NaN."""
+    p = _valid(p)
+    if p is None or rows is None:
+        return p
+    (a, b, c, tx), (d, e, f, ty), (g, h, i, tz) = rows
+    x, y, z = p
+    return (a * x + b * y + c * z + tx, d * x + e * y + f * z + ty, g * x + h * y + i * z + tz)
+
+
 def kabsch_rotation(model, points):
     """Rotation R minimising |R model_c - points_c| (both (k,3), centred internally)."""
     a = model - model.mean(axis=0)
@@ -128,27 +143,29 @@ class HeadPose:
     def uses_pnp(self, base_T_camera):
         return self.method != "fit" and self.camera is not None and base_T_camera is not None
 
-    def direction(self, face, base_T_camera=None):
+    def direction(self, face, base_T_camera=None, face_camera=None):
         """face: list of 6 (x,y,z) base-frame tuples in FACE_POINTS order -> unit 3-tuple or None.
-        The solvePnP path is written in plain floats around the call (six points: numpy's
-        per-call overhead cost more than the arithmetic, ~40-55 us of a ~250 us frame);
-        test_bi_features checks it against the matrix form."""
+        `face_camera`: the same points in the camera frame when the caller has them (the node
+        receives them so), which saves moving them back for solvePnP. The solvePnP path is
+        written in plain floats around the call (six points: numpy's per-call overhead cost
+        more than the arithmetic); test_bi_features checks it against the matrix form."""
         xs, ys, zs = [p[0] for p in face], [p[1] for p in face], [p[2] for p in face]
         sx, sy, sz = max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs)
         if sx * sx + sy * sy + sz * sz < 1e-4:       # < 1 cm: not a face
             return None
         if self.uses_pnp(base_T_camera):
-            (r00, r01, r02, tx), (r10, r11, r12, ty), (r20, r21, r22, tz) = base_T_camera[:3].tolist()
+            (r00, r01, r02, tx), (r10, r11, r12, ty), (r20, r21, r22, tz) = _rows(base_T_camera)
             fx, cx, fy, cy = self._intrinsics
             img = self._img
-            for k, (x, y, z) in enumerate(face):
-                # camera frame: p_c = R^T (p_b - t)
-                dx, dy, dz = x - tx, y - ty, z - tz
-                zc = r02 * dx + r12 * dy + r22 * dz
+            if face_camera is None:       # camera frame: p_c = R^T (p_b - t)
+                face_camera = [(r00 * (x - tx) + r10 * (y - ty) + r20 * (z - tz),
+                                r01 * (x - tx) + r11 * (y - ty) + r21 * (z - tz),
+                                r02 * (x - tx) + r12 * (y - ty) + r22 * (z - tz)) for x, y, z in face]
+            for k, (xc, yc, zc) in enumerate(face_camera):
                 if zc <= 1e-6:
                     return None
-                img[k, 0] = fx * (r00 * dx + r10 * dy + r20 * dz) / zc + cx
-                img[k, 1] = fy * (r01 * dx + r11 * dy + r21 * dz) / zc + cy
+                img[k, 0] = fx * xc / zc + cx
+                img[k, 1] = fy * yc / zc + cy
             try:
                 ok, rvec, _ = cv2.solvePnP(FACE_MODEL_ARRAY, img, self.K, None, flags=cv2.SOLVEPNP_SQPNP)
             except cv2.error:
@@ -242,9 +259,13 @@ class FeatureExtractor:
     def hand_state(self, gamma):
         return 0 if gamma < self.gamma_h else (1 if gamma < self.gamma_v else 2)
 
-    def extract(self, t, points_base, base_T_camera=None):
+    def extract(self, t, points_base, base_T_camera=None, base_T_points=None):
+        """One frame's features from {name: xyz or None} keypoints in the base frame, or, with
+        `base_T_points` (4 x 4), in the frame it moves to the base (the node's camera frame: only
+        the keypoints read here are moved, in plain floats)."""
         f = Frame(t)
         get = points_base.get
+        rows = None if base_T_points is None else _rows(base_T_points)
         # head
         face = []
         for name in FACE_POINTS:
@@ -256,16 +277,21 @@ class FeatureExtractor:
         if not f.head_reason and self.head.method == "pnp" and base_T_camera is None:
             f.head_reason = "no base_T_camera for solvePnP"
         if not f.head_reason:
-            d = self.head.direction(face, base_T_camera)
+            face_camera = None
+            if rows is not None:
+                if base_T_points is base_T_camera:
+                    face_camera = face
+                face = [_moved(p, rows) for p in face]
+            d = self.head.direction(face, base_T_camera, face_camera)
             if d is None:
                 f.head_reason = "head pose failed"
             else:
                 f.head_ok, f.head_dir, f.nose = True, d, face[0]
                 f.theta = angles_to(face[0], d, self.positions, self.positions_np)
         # hand orientation
-        w = _valid(get("wrist"))
-        i = _valid(get("index_mcp"))
-        k = _valid(get("pinky_mcp"))
+        w = _moved(get("wrist"), rows)
+        i = _moved(get("index_mcp"), rows)
+        k = _moved(get("pinky_mcp"), rows)
         f.wrist = w
         if w is None or i is None or k is None:
             f.hand_reason = "wrist missing" if w is None else ("index_mcp missing" if i is None else "pinky_mcp missing")

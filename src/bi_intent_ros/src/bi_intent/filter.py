@@ -139,8 +139,8 @@ class IntentFilter:
         share = 1.0 - fresh / self.n
         self.post = [share * old[x] / kept_mass if x in old else 1.0 / self.n for x in self.names]
 
-    def features(self, t, points_base, base_T_camera=None):
-        return self.extractor.extract(t, points_base, base_T_camera)
+    def features(self, t, points_base, base_T_camera=None, base_T_points=None):
+        return self.extractor.extract(t, points_base, base_T_camera, base_T_points)
 
     def step(self, frame):
         """The posterior update proper: prior (model transition of the last posterior) times the
@@ -148,9 +148,11 @@ class IntentFilter:
         self.post = self.bound.step(self.post, frame)
         return self.post
 
-    def update(self, t, points_base, base_T_camera=None):
-        """One camera frame: keypoints in the base frame (None/NaN = unobserved) -> Posterior."""
-        frame = self.extractor.extract(t, points_base, base_T_camera)
+    def update(self, t, points_base, base_T_camera=None, base_T_points=None):
+        """One camera frame: keypoints in the base frame (None/NaN = unobserved) -> Posterior.
+        With `base_T_points` the keypoints are in the frame that 4 x 4 moves to the base (the
+        node passes them in the camera frame, as they arrive)."""
+        frame = self.extractor.extract(t, points_base, base_T_camera, base_T_points)
         self.post = self.bound.step(self.post, frame)
         return self.posterior(frame)
 

@@ -28,7 +28,6 @@ from typing import Optional
 
 import numpy as np
 
-from .conversions import transform_points
 
 
 @dataclass
@@ -155,10 +154,10 @@ class IntentPipeline:
             self.reset()
         self.person_id = person_id
         self.last_stamp = stamp
-        points_base = transform_points(points_camera, base_T_camera)
         try:
             pnp_T = base_T_camera if (self.camera is not None and frame_id == self.camera_frame) else None
-            posterior = self.filter.update(stamp, points_base, pnp_T)
+            # the filter moves the keypoints it reads to the base frame itself
+            posterior = self.filter.update(stamp, points_camera, pnp_T, base_T_points=base_T_camera)
         except Exception as e:  # the node never dies on a message; the reason is reported
             self.counts[FILTER_ERROR] += 1
             return StepResult(None, f"{FILTER_ERROR}: {type(e).__name__}: {e}")
