@@ -77,6 +77,51 @@ def test_transform_points_matches_matrix_product_and_keeps_none():
     assert np.allclose(out["nose"], (T @ np.array([0.1, 0.2, 0.3, 1.0]))[:3])
 
 
+def _wire(msg):
+    import io
+    buf = io.BytesIO()
+    msg.serialize(buf)
+    return buf.getvalue()
+
+
+def test_reused_posterior_message_serialises_as_a_fresh_one():
+    """posterior_to_msg with `reuse` refills one message: every frame's bytes are those of a
+    message built anew, through an object-set change and frames with modalities unobserved."""
+    filt = IntentFilter(F.diagonal_model(), F.objects())
+    reuse, seen = {}, set()
+    for k in range(12):
+        if k == 6:
+            filt.set_objects(F.objects()[:2])
+        pts = F.person_points("milk", k)
+        if k % 4 == 3:
+            pts = dict(pts, nose=None, wrist=None)
+        post = filt.update(k / 30.0, pts)
+        stamp = rospy.Time(3, k)
+        fresh = C.posterior_to_msg(post, stamp, "base_link")
+        again = C.posterior_to_msg(post, stamp, "base_link", reuse)
+        assert _wire(again) == _wire(fresh)
+        seen.add(id(again))
+        seen.add(tuple(e.observed for e in again.evidence))
+    assert len([x for x in seen if isinstance(x, int)]) == 1       # one message, refilled
+    assert len([x for x in seen if isinstance(x, tuple)]) > 1      # unobserved frames were among them
+
+
+def test_matrix_cache_rebuilds_only_on_a_new_transform():
+    cache = C.MatrixCache()
+    T1 = make_transform((0.1, 0.2, 0.3), (0.0, 0.0, math.sin(0.2), math.cos(0.2)))
+    tf = C.transform_stamped(T1, "base_link", "camera", rospy.Time(1))
+    a = cache(tf)
+    np.testing.assert_allclose(a, T1, atol=1e-12)
+    assert cache(C.transform_stamped(T1, "base_link", "camera", rospy.Time(2))) is a
+    with pytest.raises(ValueError):
+        a[0, 3] = 5.0                                               # shared: read-only
+    T2 = make_transform((0.1, 0.2, 0.31), (0.0, 0.0, math.sin(0.2), math.cos(0.2)))
+    b = cache(C.transform_stamped(T2, "base_link", "camera", rospy.Time(3)))
+    assert b is not a
+    np.testing.assert_allclose(b, T2, atol=1e-12)
+    np.testing.assert_allclose(cache(tf.transform), T1, atol=1e-12)
+
+
 def test_scene_objects_round_trip_and_frame_change():
     objs = F.objects()
     msg = C.scene_objects_to_msg(objs, "base_link", rospy.Time(2))

@@ -167,13 +167,19 @@ class IntentFilter:
 
     def evidence(self, f):
         liks = self.bound.modality_likelihoods(f)
-        uni = np.full(self.n, 1.0 / self.n)
+        uni = None
+        wrist = np.array(f.wrist) if f.wrist is not None else None
         out = []
         for m in MODALITIES:
             if m not in self.bound.modalities:
                 continue
             lik = liks.get(m)
-            lik = uni if lik is None else np.asarray(lik, float)
+            if lik is None:
+                if uni is None:
+                    uni = np.full(self.n, 1.0 / self.n)
+                lik = uni
+            else:
+                lik = np.asarray(lik, float)
             if m == "head":
                 out.append(Evidence(EVIDENCE_NAMES[m], f.head_ok, f.head_reason,
                                     np.asarray(f.theta if f.head_ok else [], float), math.nan, "", lik,
@@ -182,11 +188,9 @@ class IntentFilter:
             elif m == "hand":
                 out.append(Evidence(EVIDENCE_NAMES[m], f.hand_ok, f.hand_reason, np.zeros(0), f.gamma,
                                     HAND_STATES[f.state] if f.hand_ok else "", lik,
-                                    np.array(f.normal) if f.hand_ok else None,
-                                    np.array(f.wrist) if f.wrist is not None else None))
+                                    np.array(f.normal) if f.hand_ok else None, wrist))
             else:
                 out.append(Evidence(EVIDENCE_NAMES[m], f.vel_ok, f.vel_reason,
                                     np.asarray(f.beta if f.vel_ok else [], float), math.nan, "", lik,
-                                    np.array(f.velocity) if f.velocity is not None else None,
-                                    np.array(f.wrist) if f.wrist is not None else None))
+                                    np.array(f.velocity) if f.velocity is not None else None, wrist))
         return out

@@ -50,6 +50,26 @@ def pose_to_matrix(pose):
     return T
 
 
+class MatrixCache:
+    """transform_to_matrix of tf2 lookups that mostly return the same transform (a fixed
+    camera): the 4 x 4 is rebuilt only when the transform's values change, so the caller gets
+    the same array object back; treat it as read-only."""
+
+    def __init__(self):
+        self._key = None
+        self._T = None
+
+    def __call__(self, tf):
+        t = tf.transform if isinstance(tf, TransformStamped) else tf
+        a, r = t.translation, t.rotation
+        key = (a.x, a.y, a.z, r.x, r.y, r.z, r.w)
+        if key != self._key:
+            T = transform_to_matrix(t)
+            T.flags.writeable = False
+            self._key, self._T = key, T
+        return self._T
+
+
 # --- keypoints ---------------------------------------------------------------------------
 
 def keypoints_from_msg(msg):
@@ -123,37 +143,46 @@ def _floats(values):
     if values is None:
         return []
     if isinstance(values, np.ndarray):
-        return values.astype(float).tolist()
+        return values.tolist() if values.dtype == np.float64 else values.astype(float).tolist()
     return [float(v) for v in values]
 
 
 def posterior_to_msg(posterior, stamp, frame_id, reuse=None):
     """Library Posterior -> bi_msgs/IntentPosterior (stamp = the keypoints' stamp).
 
-    `reuse`: a dict the caller keeps between frames; the hypothesis messages are then built once
-    per object set and only their probabilities set each frame (at 1000 objects that halves the
-    cost). Only for a message that is serialised before the next call (rospy's synchronous
-    publish)."""
-    msg = IntentPosterior()
+    `reuse`: a dict the caller keeps between frames; the message, its hypotheses and its
+    evidence messages are then built once (per object set, per modality list) and refilled
+    each frame (at 1000 objects that halves the cost, at 3 it saves the message constructors).
+    The same message object comes back every call: only for a message that is serialised before
+    the next call (rospy's synchronous publish)."""
+    probs = np.asarray(posterior.probabilities, float).tolist()
+    if reuse is None:
+        msg = IntentPosterior()
+        msg.hypotheses = [IntentHypothesis(n, p) for n, p in zip(posterior.names, probs)]
+        msg.evidence = [ModalityEvidence() for _ in posterior.evidence]
+    else:
+        msg = reuse.get("msg")
+        if msg is None:
+            msg = reuse["msg"] = IntentPosterior()
+        if reuse.get("names") != posterior.names:
+            reuse["names"] = list(posterior.names)
+            msg.hypotheses = [IntentHypothesis(n, 0.0) for n in posterior.names]
+        for h, p in zip(msg.hypotheses, probs):
+            h.probability = p
+        if len(msg.evidence) != len(posterior.evidence):
+            msg.evidence = [ModalityEvidence() for _ in posterior.evidence]
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.model = posterior.model
-    probs = np.asarray(posterior.probabilities, float).tolist()
-    if reuse is None:
-        msg.hypotheses = [IntentHypothesis(n, p) for n, p in zip(posterior.names, probs)]
-    else:
-        if reuse.get("names") != posterior.names:
-            reuse["names"] = list(posterior.names)
-            reuse["hypotheses"] = [IntentHypothesis(n, 0.0) for n in posterior.names]
-        msg.hypotheses = reuse["hypotheses"]
-        for h, p in zip(msg.hypotheses, probs):
-            h.probability = p
     msg.predicted_target = posterior.predicted
     msg.predicted_probability = float(posterior.predicted_probability)
     msg.entropy = float(posterior.entropy_bits)
-    for ev in posterior.evidence:
-        msg.evidence.append(ModalityEvidence(
-            modality=ev.modality, observed=bool(ev.observed), reason=ev.reason or "",
-            angles=_floats(ev.angles), palm_angle=float(ev.palm_angle),
-            hand_state=ev.hand_state or "", likelihood=_floats(ev.likelihood)))
+    for m, ev in zip(msg.evidence, posterior.evidence):
+        m.modality = ev.modality
+        m.observed = bool(ev.observed)
+        m.reason = ev.reason or ""
+        m.angles = _floats(ev.angles)
+        m.palm_angle = float(ev.palm_angle)
+        m.hand_state = ev.hand_state or ""
+        m.likelihood = _floats(ev.likelihood)
     return msg
