@@ -2,17 +2,21 @@
 """Microseconds per posterior update for 3, 30, 300 and 1000 objects, beside a straightforward
 reference implementation measured in the same run on the same frames.
 
-    bin/ws-env python src/bi_intent_ros/scripts/bench_update.py [--repeats N]
+    bin/ws-env python src/bi_intent_ros/scripts/bench_update.py [--repeats N] [--pnp-alternatives]
 
 - `step`: IntentFilter.step(frame), the posterior update proper (transition, likelihood lookup,
   product, normalisation) on precomputed features; the 10 us budget (DESIGN.md) is for this.
 - `update`: IntentFilter.update(t, keypoints, base_T_camera), a whole camera frame: features
   (solvePnP head pose, palm normal, velocity, the angles to every object), the step, and the
   Posterior with its Evidence.
-- the stage table (the shipped `continuous_intention`, 3 objects): where one camera frame's
-  library time goes - solvePnP alone, the head pose around it, the rest of the features, the
-  step, the Posterior with its per-modality evidence, and the bi_msgs/IntentPosterior built and
-  serialised as intent_node publishes it - against the 100 us budget of issue 14.
+- the stage table (per model of `--stage-models`: the node's default model and the shipped
+  `continuous_intention`, 3 objects): where one keypoints message's library time goes on the
+  node's path - the PersonKeypoints bytes decoded to points, solvePnP alone, the head pose
+  around it, the rest of the features, the step, the Posterior with its per-modality evidence,
+  and the bi_msgs/IntentPosterior built and serialised as intent_node publishes it - against
+  the 100 us budget of issue 14.
+- `--pnp-alternatives`: solvePnP variants (EPnP, SQPnP then LM, warm starts from the previous
+  frame's pose) timed beside SQPnP, with the angle of their head direction to SQPnP's.
 - `reference`: the same posterior update written plainly with numpy from the model's tables
   (for the BN: the smoothed joint table marginalised per call; for ours: arrays built and exp
   taken per call); its result is checked against `step` (max |diff|).
@@ -84,6 +88,10 @@ def per_call_us(fn, items, repeats):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--stage-models", default="default.yaml,continuous_intention.yaml",
+                    help="models/ files for the stage table (default: the node's default, ours)")
+    ap.add_argument("--pnp-alternatives", action="store_true",
+                    help="also time solvePnP variants (warm starts, refinement) against SQPnP")
     a = ap.parse_args(argv)
     ds = load_dataset(DATA)
     sw = train(ds, "switching_intention")
@@ -124,40 +132,54 @@ def main(argv=None):
             worst = max(worst, float(np.abs(p_lib - p_ref).max()))
         ref_txt, diff_txt, ratio = f"{ref_us:10.2f}", f"{worst:11.1e}", f"{ref_us / step_us:8.1f}"
         print(f"{model.name:22s} {n:7d} {step_us:9.2f} {ref_txt:>10s} {ratio:>8s} {upd_us:9.1f} {diff_txt:>11s}")
-    stage_breakdown(ds, frames_in, a.repeats)
+    for model_file in a.stage_models.split(","):
+        stage_breakdown(ds, model_file.strip(), a.repeats)
+    if a.pnp_alternatives:
+        pnp_alternatives(ds, a.repeats)
 
 
-def stage_breakdown(ds, frames_in, repeats):
-    """us per frame of each stage of IntentFilter.update with the shipped continuous model."""
+def stage_breakdown(ds, model_file, repeats):
+    """us per frame of each stage of one keypoints message's library work, on the node's path:
+    the camera-frame keypoints as they arrive (decoded from PersonKeypoints bytes), the
+    features (the nine keypoints read moved to the base frame, solvePnP on the camera-frame
+    face), the step, the Posterior and the IntentPosterior message built and serialised."""
     import io
     import cv2
     import rospy
+    from bi_msgs.msg import PersonKeypoints
     from bi_intent.features import FACE_MODEL_ARRAY, FACE_POINTS
     from bi_intent.model_io import load_model
-    from bi_intent.ros.conversions import posterior_to_msg
-    model = load_model(MODELS / "continuous_intention.yaml")
+    from bi_intent.ros.conversions import keypoints_from_msg, keypoints_to_msg, posterior_to_msg
+    model = load_model(MODELS / model_file)
     objs, T = ds.scene.objects, ds.scene.base_T_camera
+    frames_cam = [(float(t), p) for tr in ds.split("test") for t, p in zip(tr.t, tr.frames())]
+    wire = []
+    for k, (_, p) in enumerate(frames_cam):
+        buf = io.BytesIO()
+        keypoints_to_msg(p, rospy.Time(1, k), ds.scene.frame).serialize(buf)
+        wire.append(buf.getvalue())
+    decode_us = per_call_us(lambda b: keypoints_from_msg(PersonKeypoints().deserialize(b)), wire, repeats)
     filt = IntentFilter(model, objs, ds.scene.camera)
     ex = filt.extractor
-    faces = [[tuple(p[n]) for n in FACE_POINTS] for _, p in frames_in
-             if all(p.get(n) is not None and np.all(np.isfinite(p[n])) for n in FACE_POINTS)]
     head = ex.head
-    imgs = []
-    for face in faces:
-        pc = (np.asarray(face) - T[:3, 3]) @ T[:3, :3]
-        imgs.append(np.column_stack([head.K[0, 0] * pc[:, 0] / pc[:, 2] + head.K[0, 2],
-                                     head.K[1, 1] * pc[:, 1] / pc[:, 2] + head.K[1, 2]]))
-    pnp_us = per_call_us(lambda im: cv2.solvePnP(FACE_MODEL_ARRAY, im, head.K, None,
+    cam_faces = [[tuple(float(v) for v in p[n]) for n in FACE_POINTS] for _, p in frames_cam
+                 if all(p.get(n) is not None and np.all(np.isfinite(p[n])) for n in FACE_POINTS)]
+    R, t = T[:3, :3], T[:3, 3]
+    faces = [([tuple(R @ np.array(q) + t) for q in face], face) for face in cam_faces]
+    K = head.K
+    imgs = [np.array([(K[0, 0] * x / z + K[0, 2], K[1, 1] * y / z + K[1, 2]) for x, y, z in face])
+            for face in cam_faces]
+    pnp_us = per_call_us(lambda im: cv2.solvePnP(FACE_MODEL_ARRAY, im, K, None,
                                                  flags=cv2.SOLVEPNP_SQPNP), imgs, repeats)
-    head_us = per_call_us(lambda face: head.direction(face, T), faces, repeats)
+    head_us = per_call_us(lambda fc: head.direction(fc[0], T, fc[1]), faces, repeats)
     filt.reset()
-    feat_us = per_call_us(lambda x: ex.extract(x[0], x[1], T), frames_in, repeats)
+    feat_us = per_call_us(lambda x: ex.extract(x[0], x[1], T, T), frames_cam, repeats)
     filt.reset()
-    feats = [ex.extract(t, p, T) for t, p in frames_in]
+    feats = [ex.extract(x[0], x[1], T, T) for x in frames_cam]
     filt.reset()
     step_us = per_call_us(filt.step, feats, repeats)
-    # the posterior right after the step on the same frame, as update() does (the step's
-    # scores are reused by the evidence)
+    # the posterior right after the step on the same frame, as update() does (a model may
+    # reuse the step's scores for the evidence)
     post_us = per_call_us(lambda f: (filt.step(f), filt.posterior(f)), feats, repeats) - step_us
     posts = [filt.posterior(f) for f in feats]
     stamp, cache, buf = rospy.Time(1, 0), {}, io.BytesIO()
@@ -168,21 +190,96 @@ def stage_breakdown(ds, frames_in, repeats):
         posterior_to_msg(post, stamp, "base_link", cache).serialize(buf)
     msg_us = per_call_us(message, posts, repeats)
     filt.reset()
-    upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T), frames_in, repeats)
-    rows = [("head pose (projection, solvePnP, Rodrigues), per face seen", head_us, len(faces)),
-            ("  of which solvePnP (SQPNP) alone, the same faces", pnp_us, len(imgs)),
-            ("rest of the features (palm, velocity, angles)", feat_us - head_us * len(faces) / len(frames_in),
-             len(frames_in)),
-            ("step (the filter update proper)", step_us, len(feats)),
-            ("Posterior and per-modality evidence", post_us, len(feats)),
-            ("IntentPosterior message built and serialised", msg_us, len(posts))]
-    print(f"\nwhere one frame's library time goes ({model.name}, {len(objs)} objects, "
-          f"median of {repeats} runs, us per frame; budget 100 us, issue 14)")
-    for what, us, n in rows:
-        print(f"  {what:55s} {us:8.1f}")
+    upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T, T), frames_cam, repeats)
+    share = len(faces) / len(frames_cam)
+    rows = [("keypoints message decoded (bytes -> points), as rospy + the node do", decode_us),
+            ("head pose (solvePnP on the camera-frame face), per face seen", head_us),
+            ("  of which solvePnP (SQPNP) alone, the same faces", pnp_us),
+            ("rest of the features (keypoints to base, palm, velocity, angles)", feat_us - head_us * share),
+            ("step (the filter update proper)", step_us),
+            ("Posterior and per-modality evidence", post_us),
+            ("IntentPosterior message built and serialised", msg_us)]
+    print(f"\nwhere one frame's library time goes ({model.name}, {model_file}, {len(objs)} objects, "
+          f"{len(frames_cam)} frames, {share:.0%} with a face; median of {repeats} runs, us per frame; "
+          f"budget 100 us, issue 14)")
+    for what, us in rows:
+        print(f"  {what:68s} {us:8.1f}")
     total = feat_us + step_us + post_us + msg_us
-    print(f"  {'total (features + step + posterior + message)':55s} {total:8.1f}")
-    print(f"  {'IntentFilter.update measured whole (no message)':55s} {upd_us:8.1f}")
+    print(f"  {'total: features + step + posterior + message out':68s} {total:8.1f}")
+    print(f"  {'total with the keypoints message in':68s} {total + decode_us:8.1f}")
+    print(f"  {'IntentFilter.update measured whole (no message)':68s} {upd_us:8.1f}")
+
+
+def pnp_alternatives(ds, repeats):
+    """solvePnP variants against the one the features use (SQPnP from scratch every frame): us
+    per call on the test split's faces, and the head direction's angle to SQPnP's. The warm
+    starts begin each trajectory, and each run of frames after a lost face, from SQPnP."""
+    import cv2
+    from bi_intent.features import FACE_MODEL_ARRAY, FACE_POINTS, HeadPose
+    K = HeadPose(ds.scene.camera).K
+    runs, run = [], []
+    for tr in ds.split("test"):
+        for p in tr.frames():
+            if all(p.get(n) is not None and np.all(np.isfinite(p[n])) for n in FACE_POINTS):
+                pc = np.array([p[n] for n in FACE_POINTS], float)
+                run.append(np.column_stack([K[0, 0] * pc[:, 0] / pc[:, 2] + K[0, 2],
+                                            K[1, 1] * pc[:, 1] / pc[:, 2] + K[1, 2]]))
+            elif run:
+                runs.append(run)
+                run = []
+        if run:
+            runs.append(run)
+            run = []
+    X = FACE_MODEL_ARRAY
+
+    def sqpnp(im, _prev):
+        return cv2.solvePnP(X, im, K, None, flags=cv2.SOLVEPNP_SQPNP)[1:]
+
+    def sqpnp_lm(im, _prev):
+        r, t = sqpnp(im, None)
+        return cv2.solvePnPRefineLM(X, im, K, None, r, t)
+
+    def epnp(im, _prev):
+        return cv2.solvePnP(X, im, K, None, flags=cv2.SOLVEPNP_EPNP)[1:]
+
+    def iterative(im, prev):
+        return cv2.solvePnP(X, im, K, None, prev[0].copy(), prev[1].copy(), useExtrinsicGuess=True,
+                            flags=cv2.SOLVEPNP_ITERATIVE)[1:]
+
+    def refine(fn, iterations):
+        crit = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_COUNT, iterations, 1e-10)
+        return lambda im, prev: fn(X, im, K, None, prev[0].copy(), prev[1].copy(), criteria=crit)
+
+    cases = [("SQPnP (the features' solver)", sqpnp), ("SQPnP then solvePnPRefineLM", sqpnp_lm),
+             ("EPnP", epnp), ("ITERATIVE from the previous pose", iterative),
+             ("RefineLM from the previous pose, 2 iterations", refine(cv2.solvePnPRefineLM, 2)),
+             ("RefineLM from the previous pose, 5 iterations", refine(cv2.solvePnPRefineLM, 5)),
+             ("RefineVVS from the previous pose, 1 iteration", refine(cv2.solvePnPRefineVVS, 1)),
+             ("RefineVVS from the previous pose, 2 iterations", refine(cv2.solvePnPRefineVVS, 2))]
+    ref = [[sqpnp(im, None) for im in run] for run in runs]
+    z_ref = np.array([cv2.Rodrigues(r)[0][:, 2] for rr in ref for r, _ in rr])
+    n = sum(len(run) for run in runs)
+    print(f"\nsolvePnP variants on the {n} faces of the default test split ({len(runs)} runs of frames "
+          f"with a face), median of {repeats} runs; angle of the head direction to SQPnP's, deg")
+    print(f"  {'variant':48s} {'us':>7s} {'median':>8s} {'p99':>8s} {'max':>8s}")
+    for name, fn in cases:
+        def one_pass():
+            out = []
+            for run, rr in zip(runs, ref):
+                prev = rr[0]
+                for im in run:
+                    prev = fn(im, prev)
+                    out.append(prev)
+            return out
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            poses = one_pass()
+            times.append((time.perf_counter() - t0) / n * 1e6)
+        z = np.array([cv2.Rodrigues(r)[0][:, 2] for r, _ in poses])
+        ang = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", z, z_ref), -1.0, 1.0)))
+        print(f"  {name:48s} {statistics.median(times):7.1f} {np.median(ang):8.3f} "
+              f"{np.percentile(ang, 99):8.3f} {ang.max():8.3f}")
 
 
 if __name__ == "__main__":
