@@ -14,13 +14,12 @@ import numpy as np
 import rospy
 from bi_msgs.msg import Keypoint, PersonKeypoints
 
-from bi_geometry import apply_transform
 from bi_intent.dataset import load_dataset
 from bi_intent.filter import IntentFilter
 from bi_intent.model_io import load_model
 from bi_intent.ros import conversions
 
-STEPS = ("deserialize", "message to points", "to base frame", "IntentFilter.update",
+STEPS = ("deserialize", "message to points", "features", "step", "posterior+evidence",
          "posterior message", "serialize")
 
 
@@ -42,17 +41,21 @@ def serialized_frames(traj, frame):
     return out
 
 
-def one_message(raw, filt, base_T_camera):
+def one_message(raw, filt, base_T_camera, reuse):
+    """The node's per-message path (IntentPipeline.step's filter call split into its parts):
+    the filter moves the camera-frame points it reads to the base frame itself."""
     t = [time.perf_counter()]
     msg = PersonKeypoints().deserialize(raw)
     t.append(time.perf_counter())
     points, _ = conversions.keypoints_from_msg(msg)
     t.append(time.perf_counter())
-    base = {n: (None if p is None else apply_transform(base_T_camera, p)) for n, p in points.items()}
+    frame = filt.features(msg.header.stamp.to_sec(), points, base_T_camera, base_T_camera)
     t.append(time.perf_counter())
-    post = filt.update(msg.header.stamp.to_sec(), base, base_T_camera)
+    filt.step(frame)
     t.append(time.perf_counter())
-    out = conversions.posterior_to_msg(post, msg.header.stamp, "base_link")
+    post = filt.posterior(frame)
+    t.append(time.perf_counter())
+    out = conversions.posterior_to_msg(post, msg.header.stamp, "base_link", reuse)
     t.append(time.perf_counter())
     out.serialize(io.BytesIO())
     t.append(time.perf_counter())
@@ -70,16 +73,16 @@ def main(argv=None):
     frames = serialized_frames(traj, ds.scene.frame) * args.repeats
     filt = IntentFilter(load_model(), ds.scene.objects, camera=ds.scene.camera)
     print(f"{len(frames)} keypoints messages of {traj.id}, median us per step")
-    print(f"{'gap':>8} " + " ".join(f"{s:>20}" for s in STEPS) + f" {'total':>8}")
+    print(f"{'gap':>8} " + " ".join(f"{s:>18}" for s in STEPS) + f" {'total':>8}")
     for gap in (0.0, args.gap_ms / 1000.0):
         filt.reset()
-        rows = []
+        rows, reuse = [], {}
         for raw in frames:
-            rows.append(one_message(raw, filt, ds.scene.base_T_camera))
+            rows.append(one_message(raw, filt, ds.scene.base_T_camera, reuse))
             if gap:
                 time.sleep(gap)
         med = np.median(np.array(rows), axis=0)
-        print(f"{gap * 1000:6.1f}ms " + " ".join(f"{v:20.0f}" for v in med) + f" {med.sum():8.0f}")
+        print(f"{gap * 1000:6.1f}ms " + " ".join(f"{v:18.0f}" for v in med) + f" {med.sum():8.0f}")
 
 
 if __name__ == "__main__":
