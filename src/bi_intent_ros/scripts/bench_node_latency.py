@@ -200,14 +200,15 @@ def sustained(lat):
 
 
 def library_call_us(ds, model, n=2000):
+    """IntentFilter.update as intent_node calls it: camera-frame keypoints, moved by the filter."""
     from bi_intent.filter import IntentFilter
-    from bi_intent.pipeline import base_points
-    pts = [p for tid in ds.splits["test"] for p in base_points(ds.scene, ds.trajectories[tid])]
+    pts = [p for tid in ds.splits["test"] for p in ds.trajectories[tid].frames()]
     f = IntentFilter(model, ds.scene.objects, ds.scene.camera)
+    T = ds.scene.base_T_camera
     lat = []
     for i in range(n):
         t0 = time.perf_counter()
-        f.update(i / 30.0, pts[i % len(pts)], ds.scene.base_T_camera)
+        f.update(i / 30.0, pts[i % len(pts)], T, T)
         lat.append((time.perf_counter() - t0) * 1e6)
     return float(np.median(lat)), float(np.percentile(lat, 99))
 

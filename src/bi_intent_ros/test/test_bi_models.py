@@ -224,6 +224,27 @@ def test_posterior_and_evidence_fields():
         assert e.likelihood.sum() == pytest.approx(1.0)
 
 
+def test_evidence_arrays_are_the_plain_values_made_arrays():
+    """Evidence keeps the filter's lists and makes each array field an ndarray on access (once);
+    `plain` gives the values as made (what the node copies into its message)."""
+    filt = IntentFilter(random_bn(3), objects(3))
+    f = frame(3, head=1, state=2)
+    filt.step(f)
+    for e in filt.posterior(f).evidence:
+        for name in ("angles", "likelihood", "vector", "origin"):
+            raw, arr = e.plain(name), getattr(e, name)
+            if raw is None:
+                assert arr is None
+            else:
+                assert isinstance(arr, np.ndarray) and arr.dtype == float
+                np.testing.assert_array_equal(arr, np.asarray(raw, float))
+                assert getattr(e, name) is arr          # made once
+        uni = e.plain("likelihood")
+        assert len(uni) == 3
+    ev = {e.modality: e for e in filt.posterior(f).evidence}
+    np.testing.assert_allclose(ev["hand_velocity"].likelihood, [1 / 3] * 3)   # unobserved: uniform
+
+
 @pytest.mark.parametrize("make", [lambda: random_bn(3), lambda: random_bn(3, ("velocity",)), lambda: random_switching()])
 def test_model_file_round_trip(tmp_path, make):
     model = make()

@@ -10,17 +10,45 @@ from .features import FeatureExtractor, HAND_STATES
 from .models import EVIDENCE_NAMES, MODALITIES
 
 
-@dataclass
 class Evidence:
-    modality: str                       # head | hand_orientation | hand_velocity
-    observed: bool
-    reason: str                         # why unobserved ("" when observed)
-    angles: np.ndarray                  # per object, rad (theta or beta); empty for hand orientation
-    palm_angle: float                   # gamma, rad (hand orientation), else nan
-    hand_state: str                     # flexion | neutral | other | ""
-    likelihood: np.ndarray              # per object, sums to 1 (uniform when unobserved)
-    vector: Optional[np.ndarray]        # head direction / palm normal / velocity, base frame
-    origin: Optional[np.ndarray]        # nose / wrist, base frame
+    """What one modality contributed to a frame's update. The array fields are kept as the
+    filter made them (lists and tuples of floats) and become ndarrays on first access: the node
+    only copies them into its message (`plain`), numpy per field cost more than that."""
+    __slots__ = ("modality", "observed", "reason", "palm_angle", "hand_state", "_raw", "_arrays")
+    ARRAYS = ("angles", "likelihood", "vector", "origin")
+
+    def __init__(self, modality, observed, reason, angles, palm_angle, hand_state, likelihood,
+                 vector, origin):
+        self.modality = modality        # head | hand_orientation | hand_velocity
+        self.observed = observed
+        self.reason = reason            # why unobserved ("" when observed)
+        self.palm_angle = palm_angle    # gamma, rad (hand orientation), else nan
+        self.hand_state = hand_state    # flexion | neutral | other | ""
+        # angles: per object, rad (theta or beta), empty for hand orientation; likelihood: per
+        # object, sums to 1 (uniform when unobserved); vector: head direction / palm normal /
+        # velocity, base frame, or None; origin: nose / wrist, base frame, or None
+        self._raw = {"angles": angles, "likelihood": likelihood, "vector": vector, "origin": origin}
+        self._arrays = {}
+
+    def plain(self, name):
+        """An array field as given to the constructor (sequence of floats, ndarray or None)."""
+        return self._raw[name]
+
+    def _array(self, name):
+        a = self._arrays.get(name)
+        if a is None and name not in self._arrays:
+            v = self._raw[name]
+            a = self._arrays[name] = None if v is None else np.asarray(v, dtype=float)
+        return a
+
+    angles = property(lambda self: self._array("angles"))
+    likelihood = property(lambda self: self._array("likelihood"))
+    vector = property(lambda self: self._array("vector"))
+    origin = property(lambda self: self._array("origin"))
+
+    def __repr__(self):
+        return (f"Evidence({self.modality!r}, observed={self.observed}, reason={self.reason!r}, "
+                f"angles={self.plain('angles')}, likelihood={self.plain('likelihood')})")
 
 
 @dataclass
@@ -168,7 +196,6 @@ class IntentFilter:
     def evidence(self, f):
         liks = self.bound.modality_likelihoods(f)
         uni = None
-        wrist = np.array(f.wrist) if f.wrist is not None else None
         out = []
         for m in MODALITIES:
             if m not in self.bound.modalities:
@@ -176,21 +203,18 @@ class IntentFilter:
             lik = liks.get(m)
             if lik is None:
                 if uni is None:
-                    uni = np.full(self.n, 1.0 / self.n)
+                    uni = [1.0 / self.n] * self.n
                 lik = uni
-            else:
-                lik = np.asarray(lik, float)
             if m == "head":
                 out.append(Evidence(EVIDENCE_NAMES[m], f.head_ok, f.head_reason,
-                                    np.asarray(f.theta if f.head_ok else [], float), math.nan, "", lik,
-                                    np.array(f.head_dir) if f.head_ok else None,
-                                    np.array(f.nose) if f.nose is not None else None))
+                                    f.theta if f.head_ok else (), math.nan, "", lik,
+                                    f.head_dir if f.head_ok else None, f.nose))
             elif m == "hand":
-                out.append(Evidence(EVIDENCE_NAMES[m], f.hand_ok, f.hand_reason, np.zeros(0), f.gamma,
+                out.append(Evidence(EVIDENCE_NAMES[m], f.hand_ok, f.hand_reason, (), f.gamma,
                                     HAND_STATES[f.state] if f.hand_ok else "", lik,
-                                    np.array(f.normal) if f.hand_ok else None, wrist))
+                                    f.normal if f.hand_ok else None, f.wrist))
             else:
                 out.append(Evidence(EVIDENCE_NAMES[m], f.vel_ok, f.vel_reason,
-                                    np.asarray(f.beta if f.vel_ok else [], float), math.nan, "", lik,
-                                    np.array(f.velocity) if f.velocity is not None else None, wrist))
+                                    f.beta if f.vel_ok else (), math.nan, "", lik,
+                                    f.velocity, f.wrist))
         return out

@@ -181,8 +181,8 @@ def posterior_to_msg(posterior, stamp, frame_id, reuse=None):
         m.modality = ev.modality
         m.observed = bool(ev.observed)
         m.reason = ev.reason or ""
-        m.angles = _floats(ev.angles)
+        m.angles = _floats(ev.plain("angles"))
         m.palm_angle = float(ev.palm_angle)
         m.hand_state = ev.hand_state or ""
-        m.likelihood = _floats(ev.likelihood)
+        m.likelihood = _floats(ev.plain("likelihood"))
     return msg
