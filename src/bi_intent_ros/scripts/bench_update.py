@@ -74,15 +74,16 @@ def reference_bn_step(model, post, f):
     return p / p.sum()
 
 
-def per_call_us(fn, items, repeats):
-    """Median over repeats of the mean time per call over all items."""
+def per_call_us(fn, items, repeats, both=False):
+    """Median over repeats of the mean time per call over all items; with `both`, (median,
+    minimum): on a shared machine the minimum is the run least slowed by other processes."""
     runs = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         for x in items:
             fn(x)
         runs.append((time.perf_counter() - t0) / len(items) * 1e6)
-    return statistics.median(runs)
+    return (statistics.median(runs), min(runs)) if both else statistics.median(runs)
 
 
 def main(argv=None):
@@ -158,7 +159,7 @@ def stage_breakdown(ds, model_file, repeats):
         buf = io.BytesIO()
         keypoints_to_msg(p, rospy.Time(1, k), ds.scene.frame).serialize(buf)
         wire.append(buf.getvalue())
-    decode_us = per_call_us(lambda b: keypoints_from_msg(PersonKeypoints().deserialize(b)), wire, repeats)
+    decode_us = per_call_us(lambda b: keypoints_from_msg(PersonKeypoints().deserialize(b)), wire, repeats, True)
     filt = IntentFilter(model, objs, ds.scene.camera)
     ex = filt.extractor
     head = ex.head
@@ -170,17 +171,18 @@ def stage_breakdown(ds, model_file, repeats):
     imgs = [np.array([(K[0, 0] * x / z + K[0, 2], K[1, 1] * y / z + K[1, 2]) for x, y, z in face])
             for face in cam_faces]
     pnp_us = per_call_us(lambda im: cv2.solvePnP(FACE_MODEL_ARRAY, im, K, None,
-                                                 flags=cv2.SOLVEPNP_SQPNP), imgs, repeats)
-    head_us = per_call_us(lambda fc: head.direction(fc[0], T, fc[1]), faces, repeats)
+                                                 flags=cv2.SOLVEPNP_SQPNP), imgs, repeats, True)
+    head_us = per_call_us(lambda fc: head.direction(fc[0], T, fc[1]), faces, repeats, True)
     filt.reset()
-    feat_us = per_call_us(lambda x: ex.extract(x[0], x[1], T, T), frames_cam, repeats)
+    feat_us = per_call_us(lambda x: ex.extract(x[0], x[1], T, T), frames_cam, repeats, True)
     filt.reset()
     feats = [ex.extract(x[0], x[1], T, T) for x in frames_cam]
     filt.reset()
-    step_us = per_call_us(filt.step, feats, repeats)
+    step_us = per_call_us(filt.step, feats, repeats, True)
     # the posterior right after the step on the same frame, as update() does (a model may
     # reuse the step's scores for the evidence)
-    post_us = per_call_us(lambda f: (filt.step(f), filt.posterior(f)), feats, repeats) - step_us
+    post_us = np.subtract(per_call_us(lambda f: (filt.step(f), filt.posterior(f)), feats, repeats, True),
+                          step_us)
     posts = [filt.posterior(f) for f in feats]
     stamp, cache, buf = rospy.Time(1, 0), {}, io.BytesIO()
 
@@ -188,26 +190,29 @@ def stage_breakdown(ds, model_file, repeats):
         buf.seek(0)
         buf.truncate()
         posterior_to_msg(post, stamp, "base_link", cache).serialize(buf)
-    msg_us = per_call_us(message, posts, repeats)
+    msg_us = per_call_us(message, posts, repeats, True)
     filt.reset()
-    upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T, T), frames_cam, repeats)
+    upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T, T), frames_cam, repeats, True)
     share = len(faces) / len(frames_cam)
     rows = [("keypoints message decoded (bytes -> points), as rospy + the node do", decode_us),
             ("head pose (solvePnP on the camera-frame face), per face seen", head_us),
             ("  of which solvePnP (SQPNP) alone, the same faces", pnp_us),
-            ("rest of the features (keypoints to base, palm, velocity, angles)", feat_us - head_us * share),
+            ("rest of the features (keypoints to base, palm, velocity, angles)",
+             np.subtract(feat_us, np.multiply(head_us, share))),
             ("step (the filter update proper)", step_us),
             ("Posterior and per-modality evidence", post_us),
             ("IntentPosterior message built and serialised", msg_us)]
     print(f"\nwhere one frame's library time goes ({model.name}, {model_file}, {len(objs)} objects, "
-          f"{len(frames_cam)} frames, {share:.0%} with a face; median of {repeats} runs, us per frame; "
-          f"budget 100 us, issue 14)")
+          f"{len(frames_cam)} frames, {share:.0%} with a face; us per frame, median and minimum of "
+          f"{repeats} runs; budget 100 us, issue 14)")
+    line = lambda what, us: print(f"  {what:68s} {us[0]:8.1f} {us[1]:8.1f}")
+    print(f"  {'':68s} {'median':>8s} {'min':>8s}")
     for what, us in rows:
-        print(f"  {what:68s} {us:8.1f}")
-    total = feat_us + step_us + post_us + msg_us
-    print(f"  {'total: features + step + posterior + message out':68s} {total:8.1f}")
-    print(f"  {'total with the keypoints message in':68s} {total + decode_us:8.1f}")
-    print(f"  {'IntentFilter.update measured whole (no message)':68s} {upd_us:8.1f}")
+        line(what, us)
+    total = np.sum([feat_us, step_us, post_us, msg_us], axis=0)
+    line("total: features + step + posterior + message out", total)
+    line("total with the keypoints message in", total + np.asarray(decode_us))
+    line("IntentFilter.update measured whole (no message)", upd_us)
 
 
 def pnp_alternatives(ds, repeats):
