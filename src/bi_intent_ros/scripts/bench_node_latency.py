@@ -302,7 +302,12 @@ def main(argv=None):
           f"p99 {e['p99_ms']:.3f} ms ({e['messages']} msgs, {e['missing']} missing)")
     print(f"intent_node, 30 Hz for {a.duration:.0f} s: median {n['median_ms']:.3f} ms, "
           f"p99 {n['p99_ms']:.3f} ms, max {n['max_ms']:.3f} ms ({n['messages']} msgs, "
-          f"{n['missing']} missing) [budget p99 < 2 ms]")
+          f"{n['missing']} missing)")
+    if "p99_ms" in e and "p99_ms" in n:
+        gap = n["p99_ms"] - e["p99_ms"]
+        result["p99_gap_to_echo_ms"] = gap
+        print(f"p99 gap to the echo peer in this run: {gap:+.3f} ms (median "
+              f"{n['median_ms'] - e['median_ms']:+.3f} ms) [issue 14: p99 within 1 ms of the echo's]")
     for r in result["sweep"]:
         med = f"{r['median_ms']:.3f}" if "median_ms" in r else "-"
         p99 = f"{r['p99_ms']:.3f}" if "p99_ms" in r else "-"
