@@ -584,10 +584,17 @@ class BoundContinuous:
 
     def modality_likelihoods(self, frame):
         """The frame's normalised evidence exp(lam s) (one joint term, reported per modality)."""
-        sc = self.scores_one(frame) if self.n <= SMALL_N else self.scores([frame])[0]
-        s = np.asarray(sc, float) * self.model.lam
-        e = np.exp(s - s.max())
-        lik = e / e.sum()
+        lam = self.model.lam
+        if self.n <= SMALL_N:                   # plain floats: the node's hot path
+            sc = self.scores_one(frame)
+            top = max(sc)
+            e = [math.exp(lam * (x - top)) for x in sc]
+            z = sum(e)
+            lik = [x / z for x in e]
+        else:
+            s = self.scores([frame])[0] * lam
+            e = np.exp(s - s.max())
+            lik = e / e.sum()
         return {mod: lik for mod in self.modalities}
 
     def reset_reach(self):
@@ -609,8 +616,9 @@ class BoundContinuous:
         if f.speed >= REST_SPEED * m.speed_ref or f.moved < MOVED_SCALE_M:
             if f.speed >= REST_SPEED * m.speed_ref:
                 self._peak = max(self._peak, f.speed)
-                p = np.asarray(post, float)
-                self._reach_post = p if self._reach_post is None else self._reach_post + p
+                acc = self._reach_post         # summed in plain floats (the node's hot path)
+                self._reach_post = [float(p) for p in post] if acc is None else \
+                    [a + float(p) for a, p in zip(acc, post)]
                 self._reach_frames += 1
             self._rest_since, self._adapted_this_rest = None, False
             return
@@ -618,7 +626,7 @@ class BoundContinuous:
             self._rest_since = f.t
         if self._adapted_this_rest or f.t - self._rest_since < REST_TIME_S or not self._reach_frames:
             return
-        mean = self._reach_post / self._reach_frames
+        mean = np.asarray(self._reach_post, float) / self._reach_frames
         k = int(np.argmax(mean))
         self._adapted_this_rest = True
         peak = self._peak
