@@ -56,7 +56,7 @@ class ObstacleCost:
         self.floor_env = np.zeros(len(self.offsets))
         self.floor_self = 0.0
 
-    def _env_terms(self, T, X=None):
+    def _env_terms(self, T, X=None, eps=None):
         """Flagged (waypoint, body sphere, obstacle) triples: waypoint n, obstacle o, sphere
         (M, 1), its distance above offset (M, 1) and gradient (M, 1, 3).
 
@@ -64,7 +64,9 @@ class ObstacleCost:
         sphere (centre distance minus the cluster's radius), so only the spheres of
         (waypoint, cluster, obstacle) triples whose bound is inside the hinge get their own
         distance. Sphere obstacles and boxes are taken in two blocks; either way the triples
-        of one (waypoint, sphere) come in increasing obstacle order, as the sums expect."""
+        of one (waypoint, sphere) come in increasing obstacle order, as the sums expect.
+        ``eps``: the triples flagged are those within eps of their offset (default the hinge)."""
+        eps = self.eps if eps is None else eps
         if X is None:
             X = self.robot.sphere_centers(T)
         obs = self.obstacles
@@ -73,11 +75,11 @@ class ObstacleCost:
         Cc = self.kin.points(T, r.clu_body, r.clu_center)                  # (N, C, 3)
         d, _ = obs.point_distance(Cc, grad=False)                          # (N, C, O)
         # PREFILTER_SLACK: the matrix-product distances round to ~1e-8 m
-        near = (d - r.clu_rho[None, :, None] - self.offsets < self.eps + PREFILTER_SLACK) & self.clu_mask[None]
-        out = [self._block_terms(X, near[..., :ns], 0, True), self._block_terms(X, near[..., ns:], ns, False)]
+        near = (d - r.clu_rho[None, :, None] - self.offsets < eps + PREFILTER_SLACK) & self.clu_mask[None]
+        out = [self._block_terms(X, near[..., :ns], 0, True, eps), self._block_terms(X, near[..., ns:], ns, False, eps)]
         return tuple(np.concatenate([a[k] for a in out]) for k in range(5))
 
-    def _block_terms(self, X, near, first, spheres):
+    def _block_terms(self, X, near, first, spheres, eps):
         """_env_terms of one block of obstacles (the sphere ones, or the boxes from ``first``)."""
         n, c, o = np.nonzero(near)
         o = o + first
@@ -93,7 +95,7 @@ class ObstacleCost:
             v = x - obs.sc[o]
             nv = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2 + v[:, 2] ** 2)
             dd = nv - obs.sr[o] - self.radius[s] - self.offsets[o]
-            keep = dd < self.eps
+            keep = dd < eps
             g = v[keep] / np.maximum(nv[keep], 1e-12)[:, None]
         else:
             # box by box (few boxes, many points): one 3x3 rotation per box, not per point
@@ -106,11 +108,11 @@ class ObstacleCost:
                 db, gl = _box_sdf_local((x[m] - obs.bc[b - ns]) @ R, obs.bh[b - ns], True)
                 dd[m], g[m] = db, gl @ R.T
             dd = dd - self.radius[s] - self.offsets[o]
-            keep = dd < self.eps
+            keep = dd < eps
             g = g[keep]
         return n[keep], o[keep], s[keep][:, None], dd[keep][:, None], g[:, None, :]
 
-    def _self_terms(self, T):
+    def _self_terms(self, T, eps=SELF_EPS):
         """Flagged (sample, pair) self terms: distances above offset and closest points."""
         r = self.robot
         if not len(r.self_prim_pairs):
@@ -123,13 +125,13 @@ class ObstacleCost:
         M = 0.5 * (A + B)
         d = np.linalg.norm(M[:, i] - M[:, j], axis=-1) - self.cap_rho[i] - self.cap_rho[j] - self.self_offset
         d[:, ~np.isnan(r.self_invariant)] = np.inf
-        n, k = np.nonzero(d < SELF_EPS)
+        n, k = np.nonzero(d < eps)
         if not len(n):
             return n, k, np.zeros(0), None, None
         i, j = r.self_prim_pairs[k].T
         dist, c1, c2 = segment_distance(A[n, i], B[n, i], A[n, j], B[n, j], points=True)
         d = dist - r.cap_r[i] - r.cap_r[j] - self.self_offset
-        keep = d < SELF_EPS
+        keep = d < eps
         return n[keep], k[keep], d[keep], c1[keep], c2[keep]
 
     def slacks(self, T):
@@ -141,6 +143,23 @@ class ObstacleCost:
         st = self._self_terms(T)
         slf = st[2].min() if st is not None and len(st[2]) else np.inf
         return env, slf
+
+    def config_slack(self, Q):
+        """Slack (N,) of each configuration of Q (N, dof) alone, as ``__call__`` measures it
+        over a trajectory's interior waypoints (relative to the endpoint floors) where it is
+        negative, 0 where the sphere model keeps every clearance. One batch, no gradient; only
+        the triples below their offset are expanded (the floors are <= 0), so it is much
+        cheaper than ``value`` per configuration."""
+        Q = np.asarray(Q, float)
+        T = self.kin.body_transforms(Q)
+        out = np.zeros(len(Q))
+        n, o, _, dd, _ = self._env_terms(T, eps=0.0)
+        if len(n):
+            np.minimum.at(out, n, dd[:, 0] - self.floor_env[o])
+        st = self._self_terms(T, eps=0.0)
+        if st is not None and len(st[0]):
+            np.minimum.at(out, st[0], st[2] - self.floor_self)
+        return out
 
     def set_endpoint_floor(self, q0, q1):
         """Accept, per obstacle, no more than the endpoints' own sphere slack: a start already

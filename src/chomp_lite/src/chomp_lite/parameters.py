@@ -55,6 +55,9 @@ class ChompParameters:
     straight_horizon: float = 0.0             # ... and it is handed over earlier when, at the pace
                                               # of its last 2 iterations, it would need more
                                               # iterations than this to clear (0: never)
+    shorten_steps: int = 3                    # bisection steps shrinking a clear result toward
+                                              # the straight line (shortening.py), kept only if
+                                              # it passes the dense check (0: off)
     portfolio_best_of: int = 1                # verified results to collect (within the time
                                               # limit) before the shortest is returned
     max_obstacle_spheres: int = 200           # more obstacle spheres are merged into enclosing
@@ -81,7 +84,7 @@ class ChompParameters:
         for key in ("obstacle_cost_weight", "ridge_factor", "min_clearance", "static_clearance",
                     "self_clearance", "optimizer_margin", "restart_noise", "self_collision_weight",
                     "max_iterations_after_collision_free", "max_recovery_attempts", "sampled_fallback",
-                    "straight_budget", "straight_horizon",
+                    "straight_budget", "straight_horizon", "shorten_steps",
                     "stall_iterations"):
             need(getattr(self, key) >= 0, key, "must be >= 0")
         need(self.max_iterations >= 1, "max_iterations", "must be >= 1")

@@ -25,6 +25,7 @@ from .kinematics import Kinematics
 from .obstacle_budget import box_obstacles, boxes_within_budget, within_budget
 from .obstacle_cost import ObstacleCost
 from .parameters import ChompParameters
+from .shortening import shrink
 from .timing import time_parameterize
 
 VIA_IK_ITERATIONS = 20     # an unconverged via configuration is still a start
@@ -183,6 +184,20 @@ class Planner:
                 xi = base + p.restart_noise * (metric.noise_factor @ z)
                 yield "restart", np.clip(xi, self.kin.lower, self.kin.upper), {}
 
+    def _shortened(self, xi, q0, q1, line, cost, scene, thresholds, passes):
+        """(trajectory, verification) of the clear result xi shrunk toward the straight line
+        (shortening.shrink) when the shrunk path passes the dense check; (None, None) when
+        shortening is off, finds nothing shorter in the sphere model, or fails that check (the
+        caller then verifies xi itself)."""
+        if not self.params.shorten_steps:
+            return None, None
+        xs, a = shrink(xi, line, cost.config_slack, self.params.shorten_steps)
+        if a >= 1.0:
+            return None, None
+        traj = np.vstack([q0, xs, q1])
+        v = scene.verify_path(traj, self.params.verify_resolution, thresholds, adaptive=True)
+        return (traj, v) if passes(v) else (None, None)
+
     # ------------------------------------------------------------------ plan
     def plan(self, start, goal, spheres=(), boxes=(), warm_start=None, exclude_static=(),
              time_limit=None):
@@ -271,6 +286,7 @@ class Planner:
         limit = p.planning_time_limit if not time_limit else float(time_limit)
         deadline = t0 + limit
         base = initial_trajectory(q0, q1, n, p.trajectory_initialization_method)
+        line = base if p.trajectory_initialization_method == "linear" else initial_trajectory(q0, q1, n)
         iterations, best, tried = 0, None, 0
         found = []       # verified results (path length, k, trajectory, verification, label)
 
@@ -301,8 +317,10 @@ class Planner:
                 if best is None or slack > best[0]:
                     best = (slack, f"attempt {k + 1} ({label}) ended {-slack * 100:.1f} cm short of the clearances")
                 continue
-            traj = np.vstack([q0, xi, q1])
-            v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
+            traj, v = self._shortened(xi, q0, q1, line, cost, scene, thresholds, passes)
+            if v is None:
+                traj = np.vstack([q0, xi, q1])
+                v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if passes(v):
                 found.append((float(np.linalg.norm(np.diff(traj, axis=0), axis=1).sum()), k, traj, v, label))
                 if len(found) >= p.portfolio_best_of or label == "warm":
