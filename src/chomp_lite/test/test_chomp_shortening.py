@@ -140,3 +140,24 @@ def test_shorten_steps_parameter_is_validated():
     assert ChompParameters().shorten_steps == 3
     with pytest.raises(ValueError, match="shorten_steps"):
         ChompParameters(shorten_steps=-1).validate()
+
+
+def test_bench_shortening_script_writes_both_settings_and_refuses_to_overwrite(tmp_path):
+    import importlib.util
+    import json
+    import os
+    path = os.path.join(os.path.dirname(__file__), "..", "scripts", "bench_shortening.py")
+    spec = importlib.util.spec_from_file_location("bench_shortening", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = tmp_path / "s.json"
+    assert mod.main(["--seed", "5", "--scenes", "1", "--no-tabletop", "--peer-every", "0", "--json", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    (row,) = doc["rows"]
+    for k in ("off", "on"):
+        s = doc["summary"][k]
+        assert s["success"] == 1 and s["length_over_straight_median"] >= 1.0
+        assert row[k]["ok"] and len(row[k]["warm"]) == 3
+    assert doc["summary"]["off"]["cpu_over_off_median"] == 1.0
+    with pytest.raises(SystemExit):
+        mod.main(["--seed", "5", "--scenes", "1", "--peer-every", "0", "--json", str(out)])
