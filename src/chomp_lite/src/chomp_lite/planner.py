@@ -25,7 +25,7 @@ from .kinematics import Kinematics
 from .obstacle_budget import box_obstacles, boxes_within_budget, within_budget
 from .obstacle_cost import ObstacleCost
 from .parameters import ChompParameters
-from .shortening import shrink
+from .shortening import path_length, shrink
 from .timing import time_parameterize
 
 VIA_IK_ITERATIONS = 20     # an unconverged via configuration is still a start
@@ -56,9 +56,7 @@ class PlanResult:
     @property
     def path_length(self):
         """Joint-space path length (rad, Euclidean over the joints)."""
-        if len(self.trajectory) < 2:
-            return 0.0
-        return float(np.linalg.norm(np.diff(self.trajectory, axis=0), axis=1).sum())
+        return path_length(self.trajectory)
 
 
 def _vector(x, name, dof, joint_names):
@@ -322,7 +320,7 @@ class Planner:
                 traj = np.vstack([q0, xi, q1])
                 v = scene.verify_path(traj, p.verify_resolution, thresholds, adaptive=True)
             if passes(v):
-                found.append((float(np.linalg.norm(np.diff(traj, axis=0), axis=1).sum()), k, traj, v, label))
+                found.append((path_length(traj), k, traj, v, label))
                 if len(found) >= p.portfolio_best_of or label == "warm":
                     return shortest()
                 continue
