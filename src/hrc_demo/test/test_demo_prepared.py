@@ -124,3 +124,92 @@ def test_one_scene_per_obstacle_set(lib):
     assert len(lib._scenes) <= SCENES_KEPT
     with pytest.raises(ValueError):
         lib.scene([((0.5, 0.2), 0.1)])
+
+
+# ---------------------------------------------------------------- the obstacle a claim brings
+def _policy_obstacle(wrist, target_name, targets, p=0.9):
+    from ur5_virtual_obstacle.policy import ObstaclePolicy
+    return ObstaclePolicy().decide(0.0, wrist, target_name, p, targets)
+
+
+TARGETS = {"milk": np.array([0.55, 0.30, 0.12]), "banana": np.array([0.55, 0.0, 0.02])}
+
+
+def test_claim_spheres_are_obstacle_node_s_ellipsoid_grown_by_the_margin():
+    wrist = np.array([0.95, 0.2, 0.15])
+    ob = _policy_obstacle(wrist, "milk", TARGETS)
+    got = prep.claim_spheres(wrist, TARGETS["milk"])
+    assert len(got) == len(ob.spheres.radii)
+    assert np.allclose([c for c, _ in got], ob.spheres.centers)
+    assert np.allclose([r for _, r in got], ob.spheres.radii + prep.CLAIM_MARGIN)
+    plain = prep.claim_spheres(wrist, TARGETS["milk"], margin=0.0)
+    assert np.allclose([r for _, r in plain], ob.spheres.radii)
+
+
+def test_the_wrist_is_read_back_from_the_obstacle_it_was_built_from():
+    from ur5_virtual_obstacle.policy import KIND_NONE
+    wrist = np.array([0.95, 0.2, 0.15])
+    ob = _policy_obstacle(wrist, "milk", TARGETS)
+    e = ob.ellipsoid
+    args = (e.center, e.semi_axes, e.rotation)
+    assert np.allclose(prep.wrist_of(ob.kind, "milk", *args, TARGETS), wrist)
+    assert np.allclose(prep.wrist_of(ob.kind, "milk", *args, {}), wrist)   # not floored: c - a x
+    near = TARGETS["milk"] + [0.05, 0.0, 0.0]                                # a floored: only 2c - T
+    ob2 = _policy_obstacle(near, "milk", TARGETS)
+    e2 = ob2.ellipsoid
+    assert np.allclose(prep.wrist_of(ob2.kind, "milk", e2.center, e2.semi_axes, e2.rotation,
+                                     TARGETS), near)
+    hand = _policy_obstacle(wrist, "milk", TARGETS, p=0.3)                  # not confident
+    h = hand.ellipsoid
+    assert np.allclose(prep.wrist_of(hand.kind, "", h.center, h.semi_axes, h.rotation, TARGETS),
+                       wrist)
+    assert prep.wrist_of(KIND_NONE, "", np.zeros(3), np.zeros(3), np.eye(3), TARGETS) is None
+
+
+def test_a_failed_preparation_is_tried_against_the_fallback_spheres():
+    st, seen = PreparedPlans(), []
+    grown, plain = [((0.5, 0.0, 0.3), 0.13)], [((0.5, 0.0, 0.3), 0.1)]
+
+    def plan(start, goal, spheres):
+        seen.append(spheres[0][1])
+        return None if spheres[0][1] > 0.12 else np.linspace(start, goal, 3)
+
+    assert prepare_one(st, [("banana", GOAL)], START, grown, 0.0, plan, plain) == "banana"
+    assert seen == [0.13, 0.1] and st.take("banana", GOAL, START, 0.0) is not None
+    seen.clear()
+    assert prepare_one(st, [("cereal", GOAL)], START, plain, 0.0, plan, None) == "cereal"
+    assert seen == [0.1]                          # it planned: no second try
+
+
+def test_the_motions_home_match_a_goal_that_moved_with_the_wrist_roll():
+    st = PreparedPlans()
+    wanted = [(prep.WAIT, GOAL)]
+    prepare_one(st, wanted, START, [], 0.0, lambda s, g, sp: np.linspace(s, g, 3))
+    rolled = GOAL + [0, 0, 0, 0, 0, 0.2]
+    assert st.take(prep.WAIT, rolled, START, 0.1) is not None
+    assert st.take(prep.WAIT, GOAL + [0, 0, 0, 0, 0, prep.GOAL_TOLERANCE + 0.05], START, 0.1) is None
+    prepare_one(st, [("banana", GOAL)], START, [], 0.0, lambda s, g, sp: np.linspace(s, g, 3))
+    assert st.take("banana", rolled, START, 0.1) is None       # a subtask's goal: exact
+
+
+def test_a_plan_prepared_for_the_claim_s_obstacle_passes_its_check_with_no_iteration(lib, poses):
+    """The demo's case in the library: the robot heading for the milk, the wrist on its way
+    there; planned against claim_spheres, the banana's approach passes the check against the
+    obstacle of a wrist 4 cm further along (and 1 cm off) the line, from a start further on
+    the way to the milk."""
+    home = np.asarray(poses.home, float)
+    goal = np.asarray(poses.grasp["banana"][0], float)
+    milk = poses.targets["milk"]
+    w0 = np.array([0.95, 0.25, 0.15])
+    on_the_way = np.asarray(poses.grasp["milk"][0], float) - home
+    start = home + 0.5 * on_the_way
+    ahead = lib.planner.plan(start, goal, spheres=prep.claim_spheres(w0, milk), time_limit=2.0)
+    assert ahead.success
+    w1 = w0 + 0.04 * (milk - w0) / np.linalg.norm(milk - w0) + [0.0, 0.0, 0.01]
+    now = prep.claim_spheres(w1, milk, margin=0.0)
+    later = start + 0.05 * on_the_way
+    assert np.abs(later - start).max() > 0.03
+    r = lib.planner.plan(later, goal, spheres=now, warm_start=ahead.trajectory,
+                         exclude_static=("banana",))
+    assert r.success and r.iterations == 0
+    assert r.person_clearance > lib.planner.params.min_clearance

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from chomp_lite.failures import PlanFailure
+from hrc_demo import prepared as prep
 from hrc_demo.executive import (TRANSITIONS, Executive, IllegalTransition, Leg, Plan, Poses,
                                 State, transition_table)
 
@@ -45,6 +46,7 @@ class FakePlanner:
         self.escape_plan = None
         self.calls = []
         self.warm = []                      # plan's `prepared` per call
+        self.now_warm = []                  # plan_now's
 
     def _plan(self, start, goal, fails):
         self.calls.append(np.asarray(goal, float))
@@ -57,6 +59,7 @@ class FakePlanner:
         return self._plan(start, goal, self.fails)
 
     def plan_now(self, start, goal, spheres, ignore=(), boxes=(), warm_start=None, prepared=None):
+        self.now_warm.append(prepared)
         return self._plan(start, goal, self.now_fails or self.fails)
 
     def valid(self, path, t_from, spheres, q_now=None):
@@ -378,11 +381,16 @@ def test_the_approaches_after_a_claim_are_prepared_while_approaching():
     assert r.exe.preparations(["banana"]) == []            # idle: no claim to react to
     r.tick()                                               # approaching the milk
     got = r.exe.preparations(["banana", "unknown", "milk"])
-    assert [s for s, _ in got] == ["banana"] and np.allclose(got[0][1], BANANA_PRE)
+    # the approach a claim turns to, then the wait at home (that approach may be blocked)
+    assert [s for s, _ in got] == ["banana", prep.WAIT] and np.allclose(got[0][1], BANANA_PRE)
+    assert np.allclose(got[1][1][:5], HOME[:5])
+    # nothing else left: the homing
+    only = r.exe.preparations(["milk"])
+    assert [s for s, _ in only] == [prep.HOME] and np.allclose(only[0][1], HOME)
     r.arrive()                                             # descending: a claim backs off first
     assert r.state is S.DESCEND and r.exe.preparations(["banana"]) == []
     r2 = in_state(S.YIELD)
-    assert [s for s, _ in r2.exe.preparations(["banana"])] == ["banana"]
+    assert [s for s, _ in r2.exe.preparations(["banana"])] == ["banana", prep.WAIT]
 
 
 def test_a_claim_starts_from_the_prepared_plan():
@@ -418,6 +426,51 @@ def test_a_prepared_plan_that_fails_its_check_is_a_failed_plan():
     r.tick("banana")
     assert r.did(S.IDLE, "prepared", S.APPROACH) and r.did(S.APPROACH, "plan_failed", S.WAIT_CLEAR)
     assert np.allclose(r.robot.followed[-1].positions[-1][:5], HOME[:5])   # home, not the banana
+
+
+def store_rig(**plans):
+    """A rig whose PreparedPort is the real store, holding `plans` (key -> waypoints, their
+    goal the waypoints' last), planned from home at t = 0."""
+    r = Rig()
+    r.exe.prepared = prep.PreparedPlans()
+    for key, W in plans.items():
+        tol = prep.GOAL_TOLERANCE if key in (prep.WAIT, prep.HOME) else 1e-6
+        r.exe.prepared.put(key, W[-1], HOME, W, 0.0, tol)
+    return r
+
+
+def test_a_claim_whose_next_approach_is_blocked_waits_at_home_from_the_prepared_wait():
+    wait = np.linspace(HOME, HOME, 4) + [0, 0.1, 0, 0, 0, 0]   # any waypoints: a warm start
+    wait[-1] = HOME
+    r = store_rig(**{prep.WAIT: wait})
+    r.tick()
+    r.planner.fails = goal_is(BANANA_PRE)
+    r.planner.now_fails = lambda g: False
+    r.tick("banana")
+    assert r.did(S.APPROACH, "plan_failed", S.WAIT_CLEAR)
+    assert r.planner.now_warm[-1] is not None and np.allclose(r.planner.now_warm[-1], wait)
+    assert np.allclose(r.robot.followed[-1].positions[-1][:5], HOME[:5])
+
+
+def test_a_claim_with_nothing_left_homes_from_the_prepared_homing():
+    home = np.linspace(PRE, HOME, 4)
+    r = store_rig(**{prep.HOME: home})
+    r.tick()
+    r.tick("", finished=True)                              # the milk claimed, nothing left
+    assert r.did(S.APPROACH, "dropped", S.IDLE) and r.did(S.IDLE, "finished", S.HOMING)
+    assert np.allclose(r.planner.warm[-1], home)
+
+
+def test_the_motions_home_are_prepared_only_for_a_claim():
+    """Without a claim (the sequence finished by the robot, a blocked first approach) nothing
+    prepared is offered: those plans were made for a claim's obstacle."""
+    r = store_rig(**{prep.HOME: np.linspace(PRE, HOME, 4), prep.WAIT: np.linspace(PRE, HOME, 4)})
+    r.tick("", finished=True)
+    assert r.state is S.HOMING and r.planner.warm[-1] is None
+    r2 = store_rig(**{prep.WAIT: np.linspace(PRE, HOME, 4)})
+    r2.planner.fails = goal_is(PRE)
+    r2.tick()
+    assert r2.state is S.HOLD and r2.planner.now_warm == []
 
 
 MOVING = [S.APPROACH, S.DESCEND, S.LIFT, S.BACK_OFF, S.TRANSPORT, S.WAIT_HOME, S.HOMING]

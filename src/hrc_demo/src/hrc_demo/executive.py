@@ -33,6 +33,7 @@ from typing import Optional, Protocol
 import numpy as np
 
 from chomp_lite.failures import PlanFailure
+from hrc_demo import prepared as ahead_keys     # its WAIT and HOME keys
 
 
 class State(str, Enum):
@@ -268,6 +269,7 @@ class Poses:
     drop: dict                   # name -> q above the bowl, the object's bottom over the rim
     home: np.ndarray
     held: dict = None            # name -> (hang below the tcp, half width) when held, m
+    targets: dict = None         # name -> the object's position (the intent model's target)
 
 
 @dataclass
@@ -362,14 +364,33 @@ class Executive:
         return self.state is State.DONE
 
     def preparations(self, pending):
-        """The plans worth making ahead, as (subtask, goal): while the robot heads for an object
+        """The plans worth making ahead, as (key, goal): while the robot heads for an object
         the person may claim (PREPARING, the approach leg), the approach of every subtask of
         `pending` (the task sequence's, in order: the first is the one a claim turns the robot
-        to) it would start; none otherwise."""
+        to) it would start, then the wait at home (prepared.WAIT: the claim's next approach may
+        be blocked, _wait_clear), or the homing (prepared.HOME) when no subtask is left; none
+        otherwise."""
         if self.state not in PREPARING or self.leg is not Leg.APPROACH or not self.subtask:
             return []
-        return [(s, np.asarray(self.poses.grasp[s][0], float)) for s in pending
-                if s != self.subtask and s in self.poses.grasp and s not in self.closed]
+        out = [(s, np.asarray(self.poses.grasp[s][0], float)) for s in pending
+               if s != self.subtask and s in self.poses.grasp and s not in self.closed]
+        if out:
+            return out + [(ahead_keys.WAIT, self._retreat_home())]
+        return [(ahead_keys.HOME, np.asarray(self.poses.home, float))]
+
+    def claim_target(self):
+        """Where the object the robot heads for is (the one a claim would be for: its obstacle
+        is the ellipsoid from the wrist to it, prepared.claim_spheres), or None (no subtask, or
+        the poses know no targets)."""
+        t = (self.poses.targets or {}).get(self.subtask) if self.subtask else None
+        return None if t is None else np.asarray(t, float)
+
+    def _take_prepared(self, key, goal, now, claim):
+        """Waypoints prepared for `key`'s motion to `goal` when the motion answers a claim
+        (`claim`: the task adaptation; they were planned for its obstacle), else None."""
+        if not claim or self.prepared is None:
+            return None
+        return self.prepared.take(key, goal, np.asarray(self.robot.joint_positions(), float), now)
 
     # ------------------------------------------------------------------ inputs
     def set_obstacles(self, obstacles, cause=None, now=0.0):
@@ -409,14 +430,13 @@ class Executive:
                 self._start(now, State.TRANSPORT, "resume")
                 return
             self._emit(now, "started", subtask)
-            ahead = None
-            if self._pending_trigger == "abandon" and self.prepared is not None:
-                ahead = self.prepared.take(subtask, self.poses.grasp[subtask][0],
-                                           np.asarray(self.robot.joint_positions(), float), now)
+            ahead = self._take_prepared(subtask, self.poses.grasp[subtask][0], now,
+                                        self._pending_trigger == "abandon")
             self._start(now, State.APPROACH, "subtask" if ahead is None else "prepared", ahead)
             return
         if self.state is State.IDLE and sequence_finished:
-            self._start(now, State.HOMING, "finished")
+            self._start(now, State.HOMING, "finished", self._take_prepared(
+                ahead_keys.HOME, self.poses.home, now, self._pending_trigger == "abandon"))
             return
         if self.state in (State.IDLE, State.DONE) or not self.robot.motion_done():
             return
@@ -670,7 +690,10 @@ class Executive:
         retries for the blocked goal go on and a successful one replaces the wait. The wait is
         the reaction: it is logged as the replan with the adaptation's cause, the later retry
         is not."""
-        plan = self.planner.plan_now(start, self._retreat_home(), self._spheres(), [], [], None)
+        goal = self._retreat_home()
+        plan = self.planner.plan_now(start, goal, self._spheres(), [], [], None,
+                                     prepared=self._take_prepared(ahead_keys.WAIT, goal, now,
+                                                                  trigger == "abandon"))
         if not plan.success:
             return False
         self._enter(State.WAIT_CLEAR, "plan_failed")

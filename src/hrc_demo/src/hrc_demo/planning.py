@@ -329,7 +329,7 @@ class ServicePlanner(_Checker):
         """A reaction's plan with no warm start. A goal inside the person's obstacle fails at
         once (_goal_blocked). Waypoints prepared ahead (`prepared`, from another start: they are
         moved onto this one) come first, offered to chomp_lite as a warm start when their
-        waypoints clear the person by collision_clearance (~1 ms to find out): it returns them
+        waypoints clear the person by min_clearance (~1 ms to find out): it returns them
         with no iteration when they pass the dense check against the obstacle of now, else
         optimises from them. Without them, or when they are too close to the person or fail:
         the straight joint-space line is offered to
@@ -350,13 +350,17 @@ class ServicePlanner(_Checker):
             if blocked is not None:
                 return blocked
         if prepared is not None:
+            # planned by CHOMP around the obstacle the claim brings (prepared.claim_spheres), so
+            # gated at the check's own clearance, not the line's margin (CHOMP's results keep
+            # ~3.5 cm: the margin turned every prepared plan away)
+            need = self.planner.params.min_clearance
             W = np.vstack([line[0], np.asarray(prepared, float)[1:-1], line[1]])
             try:
-                d = (self.scene(spheres).check(W, (margin, np.inf, np.inf)).person_distance
+                d = (self.scene(spheres).check(W, (need, np.inf, np.inf)).person_distance
                      if spheres else np.inf)
             except ValueError:
                 d = -np.inf
-            if d >= margin:
+            if d > need:
                 r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
                                       exclude_static=tuple(ignore), warm_start=W,
                                       time_limit=self.time_limit)

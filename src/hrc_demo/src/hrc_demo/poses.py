@@ -61,7 +61,8 @@ def task_poses(objects=tt.OBJECT_NAMES, ik=None):
         drop[name] = q_drop
         carry[name] = carried_object_boxes(name, size, hang)
         held[name] = (float(hang), float(max(size[0], size[1]) / 2))
-    return Poses(grasp=grasp, carry=carry, drop=drop, home=home, held=held)
+    targets = {n: np.array(tt.OBJECT_POSITIONS[n], float) for n in objects}
+    return Poses(grasp=grasp, carry=carry, drop=drop, home=home, held=held, targets=targets)
 
 
 def carried_object_boxes(name, size, hang):

@@ -18,11 +18,29 @@ the robot is within MAX_START_OFFSET of that start (a warm start moved further i
 and no older than MAX_AGE (the person has moved on). `stale` tells the preparing thread when to
 plan again, at tighter bounds (REFRESH_OFFSET, REFRESH_AGE) so that a usable plan is ready most
 of the time.
+
+The obstacle a claim brings. task_node claims an object after 5 posteriors over 0.7, so by then
+obstacle_node publishes the ellipsoid from the wrist to that object; planned against the obstacle
+of the moment before (a hand sphere, or an ellipsoid from where the wrist was), the prepared
+waypoints failed the dense check at the claim and CHOMP optimised from them (18 ms and more,
+the tail of the reaction). So they are planned against the obstacle that claim would bring:
+`claim_spheres`, the ellipsoid from the newest wrist (`wrist_of`, read back from the newest
+obstacle) to the object the robot heads for (the one a claim turns it from), built with
+ur5_virtual_obstacle's library as obstacle_node builds it, every sphere grown by CLAIM_MARGIN:
+the wrist goes on toward the object meanwhile (from a wrist further along the line to it, the
+ellipsoid is the same one shrunk toward the object, inside this one) and not on a straight line.
+The keys WAIT and HOME hold the two motions home a claim may need instead (the wait at home when
+the next approach is blocked, the homing when nothing is left); their goal moves with the
+robot's wrist roll (Executive._retreat_home), so they match within GOAL_TOLERANCE.
 """
 import threading
 from dataclasses import dataclass
 
 import numpy as np
+
+from ur5_virtual_obstacle.ellipsoid import ellipsoid_from_reach
+from ur5_virtual_obstacle.policy import KIND_ELLIPSOID, KIND_HAND_SPHERE, PolicyConfig
+from ur5_virtual_obstacle.spheres import decompose
 
 # choices, not measured optima: the approach moves its fastest joint ~1 rad/s at the working
 # pace, so a plan is planned again after ~0.1 s of motion and unusable after ~0.3 s; the
@@ -31,6 +49,41 @@ MAX_START_OFFSET = 0.3    # rad, any joint: the robot this far from the plan's s
 MAX_AGE = 1.0             # s
 REFRESH_OFFSET = 0.1      # rad: planned again beyond this
 REFRESH_AGE = 0.4         # s
+# m added to every sphere of a claim's obstacle (claim_spheres): the planner keeps ~3.5 cm from
+# the spheres it plans against and the check at the claim needs 3 cm from the real ones, so
+# without it 5 mm of wrist motion off the line to the object failed the check; a choice
+CLAIM_MARGIN = 0.03
+GOAL_TOLERANCE = MAX_START_OFFSET   # rad: the motions home (their goal keeps the wrist roll)
+WAIT = "<wait>"           # key of the wait at home (Executive._wait_clear)
+HOME = "<home>"           # key of the homing when nothing is left
+
+
+def claim_spheres(wrist, target, config=None, margin=CLAIM_MARGIN):
+    """The spheres of the obstacle obstacle_node publishes once the person is confident of
+    `target` (base-frame position) with the wrist at `wrist` (ObstaclePolicy.decide's
+    ellipsoid, decomposed), each radius grown by `margin`. `config`: obstacle_node's
+    PolicyConfig (its defaults when None). Raises ValueError as ellipsoid_from_reach."""
+    cfg = config or PolicyConfig()
+    ell = ellipsoid_from_reach(wrist, target, cfg.r_b, cfg.r_c, cfg.min_semi_major)
+    s = decompose(ell, cfg.max_spheres)
+    return [(np.array(c, float), float(r) + margin) for c, r in zip(s.centers, s.radii)]
+
+
+def wrist_of(kind, target, center, semi_axes, rotation, targets):
+    """The wrist an obstacle of obstacle_node was built from (base frame), or None: a hand
+    sphere's centre; an ellipsoid's far end from its target, 2 c - T, when `targets` (name ->
+    position) knows the target (exact: c = (w + T) / 2), else c - a x (exact unless the
+    semi-major axis was floored: the hand within 2 min_semi_major of the object); None for no
+    person."""
+    c = np.asarray(center, float)
+    if kind == KIND_HAND_SPHERE:
+        return c.copy()
+    if kind != KIND_ELLIPSOID:
+        return None
+    t = (targets or {}).get(target)
+    if t is not None:
+        return 2.0 * c - np.asarray(t, float)
+    return c - float(semi_axes[0]) * np.asarray(rotation, float)[:, 0]
 
 
 @dataclass(frozen=True)
@@ -40,6 +93,7 @@ class PreparedPlan:
     start: np.ndarray
     waypoints: np.ndarray     # (K, dof), from start to goal; None: the plan failed
     t: float                  # when it was planned (the caller's clock)
+    goal_tolerance: float = 1e-6   # rad, any joint: the goal it is taken for
 
 
 class PreparedPlans:
@@ -54,22 +108,23 @@ class PreparedPlans:
     def _offset(a, b):
         return float(np.abs(np.asarray(a, float) - np.asarray(b, float)).max())
 
-    def put(self, subtask, goal, start, waypoints, t):
+    def put(self, subtask, goal, start, waypoints, t, goal_tolerance=1e-6):
         """Keep `waypoints` (None: planning failed from `start`, not tried again before it is
-        stale) as `subtask`'s plan to `goal`."""
+        stale) as `subtask`'s plan to `goal` (taken for a goal within `goal_tolerance`)."""
         W = None
         if waypoints is not None:
             W = np.asarray(waypoints, float)
             if W.ndim != 2 or len(W) < 2 or W.shape[1] != len(goal) or not np.all(np.isfinite(W)):
                 raise ValueError(f"prepared plan for {subtask!r}: waypoints must be a finite "
                                  f"(K >= 2, {len(goal)}) array, got shape {W.shape}")
-        p = PreparedPlan(subtask, np.array(goal, float), np.array(start, float), W, float(t))
+        p = PreparedPlan(subtask, np.array(goal, float), np.array(start, float), W, float(t),
+                         float(goal_tolerance))
         with self._lock:
             self._plans[subtask] = p
 
     def _matching(self, subtask, goal):
         p = self._plans.get(subtask)
-        if p is None or len(p.goal) != len(goal) or self._offset(p.goal, goal) > 1e-6:
+        if p is None or len(p.goal) != len(goal) or self._offset(p.goal, goal) > p.goal_tolerance:
             return None
         return p
 
@@ -105,17 +160,22 @@ class PreparedPlans:
             return len(self._plans)
 
 
-def prepare_one(store, wanted, q_now, spheres, now, plan):
+def prepare_one(store, wanted, q_now, spheres, now, plan, fallback=None):
     """One turn of the preparing thread: forget what is no longer wanted, then make the first
     stale plan of `wanted` ((subtask, goal) pairs, Executive.preparations) with
-    `plan(start, goal, spheres) -> waypoints or None`. One plan per turn, so that the planner's
-    load stays bounded (a failed one is kept as failed until stale: the next turn plans the
-    next subtask). Returns the subtask planned, or "" when none was stale."""
+    `plan(start, goal, spheres) -> waypoints or None`; when that fails and `fallback` is given
+    (other spheres: the claim's obstacle without its margin), with those. One subtask per turn,
+    so that the planner's load stays bounded (a failed one is kept as failed until stale: the
+    next turn plans the next subtask). Returns the subtask planned, or "" when none was stale."""
     store.keep_only([s for s, _ in wanted])
     for subtask, goal in wanted:
         if not store.stale(subtask, goal, q_now, now):
             continue
-        W = plan(np.asarray(q_now, float), np.asarray(goal, float), list(spheres))
-        store.put(subtask, goal, q_now, W, now)
+        q, g = np.asarray(q_now, float), np.asarray(goal, float)
+        W = plan(q, g, list(spheres))
+        if W is None and fallback is not None:
+            W = plan(q, g, list(fallback))
+        store.put(subtask, goal, q_now, W, now,
+                  GOAL_TOLERANCE if subtask in (WAIT, HOME) else 1e-6)
         return subtask
     return ""
