@@ -26,6 +26,9 @@ def test_each_adaptation_is_named_by_its_note():
         "  3.00 s replan cereal 9.0 ms approach abandon prepared",
         "  4.00 s replan cereal 9.0 ms approach abandon straight line",
         "  5.00 s replan cereal 30.0 ms approach abandon",
-        "  6.00 s replan cereal 30.0 ms approach obstacle straight line"]}
-    assert rs.how_reacted(case) == ["wait_home", "prepared", "line", "optimised"]
+        "  6.00 s replan cereal 30.0 ms approach obstacle straight line",
+        "  7.00 s replan banana [ahead] 6.0 ms approach abandon waiting at home (prepared): goal",
+        "  8.00 s replan banana [ahead] 16.0 ms approach abandon optimised from the prepared"]}
+    assert rs.how_reacted(case) == ["wait_home", "prepared", "line", "optimised",
+                                    "wait_home_prepared", "optimised_from_prepared"]
     assert rs.how_reacted({}) == []

@@ -664,15 +664,15 @@ class Executive:
         self._follow_retreat(now, plan, "obstacle", cause, f"backing up to the pre-grasp: {why}")
         return True
 
-    def _follow_retreat(self, now, plan, trigger, cause, note):
+    def _follow_retreat(self, now, plan, trigger, cause, note, prepared=False):
         """Send a verified retreat (at the retreat pace, the arm's speed kept) and log it as the
-        replan that reacts to `cause`."""
+        replan that reacts to `cause` (`prepared`: waypoints prepared ahead were offered)."""
         self._unanswered = None
         self.path = self._keep_speed(plan.path, retreat=True)
         token = self.robot.follow(self.path)
         self._emit(now, "replan", self.subtask, phase=self.leg.value,
                    planning_time=plan.planning_time, min_clearance=plan.min_clearance,
-                   trigger=trigger, note=note, cause=cause, token=token)
+                   trigger=trigger, note=note, cause=cause, token=token, prepared=prepared)
 
     def _retreat_home(self):
         """Home as the goal of a retreat: the tool's roll (wrist_3) left where it is. Home's own
@@ -691,13 +691,14 @@ class Executive:
         the reaction: it is logged as the replan with the adaptation's cause, the later retry
         is not."""
         goal = self._retreat_home()
-        plan = self.planner.plan_now(start, goal, self._spheres(), [], [], None,
-                                     prepared=self._take_prepared(ahead_keys.WAIT, goal, now,
-                                                                  trigger == "abandon"))
+        ahead = self._take_prepared(ahead_keys.WAIT, goal, now, trigger == "abandon")
+        plan = self.planner.plan_now(start, goal, self._spheres(), [], [], None, prepared=ahead)
         if not plan.success:
             return False
         self._enter(State.WAIT_CLEAR, "plan_failed")
-        self._follow_retreat(now, plan, trigger, cause, f"waiting at home: {why}")
+        how = f" ({plan.reason})" if plan.reason in ("prepared", "straight line") else ""
+        self._follow_retreat(now, plan, trigger, cause, f"waiting at home{how}: {why}",
+                             prepared=ahead is not None)
         return True
 
     def _escape(self, now, start):

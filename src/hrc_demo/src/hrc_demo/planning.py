@@ -365,8 +365,8 @@ class ServicePlanner(_Checker):
                                       exclude_static=tuple(ignore), warm_start=W,
                                       time_limit=self.time_limit)
                 if r.success:
-                    return Plan(True, _path_of(r), "prepared" if r.iterations == 0 else "ok",
-                                r.planning_time, r.min_clearance)
+                    return Plan(True, _path_of(r), "prepared" if r.iterations == 0 else
+                                "optimised from the prepared", r.planning_time, r.min_clearance)
                 t_first = r.planning_time
         if spheres:
             # the line's waypoints first (~1 ms): one closer to the person than the margin
