@@ -213,3 +213,15 @@ def test_a_plan_prepared_for_the_claim_s_obstacle_passes_its_check_with_no_itera
                          exclude_static=("banana",))
     assert r.success and r.iterations == 0
     assert r.person_clearance > lib.planner.params.min_clearance
+
+
+def test_a_plan_is_made_again_when_the_wrist_it_was_planned_for_moved_on():
+    st = PreparedPlans()
+    basis = np.r_[0.9, 0.2, 0.1, 0.55, 0.3, 0.12]          # wrist, then the object
+    st.put("banana", GOAL, START, W, t=0.0, basis=basis)
+    assert not st.stale("banana", GOAL, START, 0.1, basis + 0.01)
+    assert st.stale("banana", GOAL, START, 0.1, basis + [prep.BASIS_OFFSET + 0.01, 0, 0, 0, 0, 0])
+    assert st.stale("banana", GOAL, START, 0.1, None)        # the person left
+    st.put("cereal", GOAL, START, W, t=0.0)                   # planned with nobody in view
+    assert not st.stale("cereal", GOAL, START, 0.1)
+    assert st.stale("cereal", GOAL, START, 0.1, basis)        # the person came into view

@@ -461,6 +461,18 @@ def test_a_claim_with_nothing_left_homes_from_the_prepared_homing():
     assert np.allclose(r.planner.warm[-1], home)
 
 
+def test_a_claim_whose_next_subtask_is_contested_waits_at_home_from_the_prepared_wait():
+    home = np.r_[HOME[:5], AWAY[5]]                         # home, the wrist roll kept
+    wait = np.linspace(AWAY, home, 4)
+    r = store_rig()
+    r.exe.prepared.put(prep.WAIT, home, AWAY, wait, 0.0, prep.GOAL_TOLERANCE)
+    r.tick()
+    r.robot.q = AWAY.copy()                                 # on the way to the milk
+    r.tick("banana", contested=["banana"])                  # the milk claimed, banana contested
+    assert r.did(S.APPROACH, "dropped", S.IDLE) and r.did(S.IDLE, "contested", S.WAIT_HOME)
+    assert np.allclose(r.planner.warm[-1], wait)
+
+
 def test_the_motions_home_are_prepared_only_for_a_claim():
     """Without a claim (the sequence finished by the robot, a blocked first approach) nothing
     prepared is offered: those plans were made for a claim's obstacle."""

@@ -365,17 +365,18 @@ class Executive:
 
     def preparations(self, pending):
         """The plans worth making ahead, as (key, goal): while the robot heads for an object
-        the person may claim (PREPARING, the approach leg), the approach of every subtask of
-        `pending` (the task sequence's, in order: the first is the one a claim turns the robot
-        to) it would start, then the wait at home (prepared.WAIT: the claim's next approach may
-        be blocked, _wait_clear), or the homing (prepared.HOME) when no subtask is left; none
-        otherwise."""
+        the person may claim (PREPARING, the approach leg), the approach of the subtask a claim
+        turns the robot to (the first of `pending`, the task sequence's, in order, that it would
+        start) and the wait at home (prepared.WAIT: that approach may be blocked or contested),
+        or the homing (prepared.HOME) when no subtask is left; none otherwise. (The later
+        subtasks are not: a claim starts the next one only, and each plan ahead costs the
+        planner node one plan per turn.)"""
         if self.state not in PREPARING or self.leg is not Leg.APPROACH or not self.subtask:
             return []
         out = [(s, np.asarray(self.poses.grasp[s][0], float)) for s in pending
                if s != self.subtask and s in self.poses.grasp and s not in self.closed]
         if out:
-            return out + [(ahead_keys.WAIT, self._retreat_home())]
+            return out[:1] + [(ahead_keys.WAIT, self._retreat_home())]
         return [(ahead_keys.HOME, np.asarray(self.poses.home, float))]
 
     def claim_target(self):
@@ -648,7 +649,8 @@ class Executive:
         self._enter(State.WAIT_HOME, "contested")
         self.leg = Leg.WAIT
         self.goal = self._retreat_home()
-        self._plan_and_go(now, replan=True)
+        self._plan_and_go(now, replan=True, prepared=self._take_prepared(
+            ahead_keys.WAIT, self.goal, now, self._pending_trigger == "abandon"))
 
     def _back_up(self, now, start, cause, why):
         """The person's obstacle now encloses the grasp the robot is descending to (the hand is

@@ -53,6 +53,7 @@ REFRESH_AGE = 0.4         # s
 # the spheres it plans against and the check at the claim needs 3 cm from the real ones, so
 # without it 5 mm of wrist motion off the line to the object failed the check; a choice
 CLAIM_MARGIN = 0.03
+BASIS_OFFSET = 0.03       # m: the wrist this far from the one planned for: planned again
 GOAL_TOLERANCE = MAX_START_OFFSET   # rad: the motions home (their goal keeps the wrist roll)
 WAIT = "<wait>"           # key of the wait at home (Executive._wait_clear)
 HOME = "<home>"           # key of the homing when nothing is left
@@ -94,6 +95,7 @@ class PreparedPlan:
     waypoints: np.ndarray     # (K, dof), from start to goal; None: the plan failed
     t: float                  # when it was planned (the caller's clock)
     goal_tolerance: float = 1e-6   # rad, any joint: the goal it is taken for
+    basis: object = None      # what its obstacle was built from (see stale), None: the newest
 
 
 class PreparedPlans:
@@ -108,9 +110,10 @@ class PreparedPlans:
     def _offset(a, b):
         return float(np.abs(np.asarray(a, float) - np.asarray(b, float)).max())
 
-    def put(self, subtask, goal, start, waypoints, t, goal_tolerance=1e-6):
+    def put(self, subtask, goal, start, waypoints, t, goal_tolerance=1e-6, basis=None):
         """Keep `waypoints` (None: planning failed from `start`, not tried again before it is
-        stale) as `subtask`'s plan to `goal` (taken for a goal within `goal_tolerance`)."""
+        stale) as `subtask`'s plan to `goal` (taken for a goal within `goal_tolerance`),
+        planned against the obstacle built from `basis` (see stale)."""
         W = None
         if waypoints is not None:
             W = np.asarray(waypoints, float)
@@ -118,7 +121,7 @@ class PreparedPlans:
                 raise ValueError(f"prepared plan for {subtask!r}: waypoints must be a finite "
                                  f"(K >= 2, {len(goal)}) array, got shape {W.shape}")
         p = PreparedPlan(subtask, np.array(goal, float), np.array(start, float), W, float(t),
-                         float(goal_tolerance))
+                         float(goal_tolerance), None if basis is None else np.array(basis, float))
         with self._lock:
             self._plans[subtask] = p
 
@@ -138,12 +141,20 @@ class PreparedPlans:
             return None
         return p.waypoints.copy()
 
-    def stale(self, subtask, goal, q_now, now):
-        """Should `subtask`'s plan to `goal` be made (again) from q_now?"""
+    def stale(self, subtask, goal, q_now, now, basis=None):
+        """Should `subtask`'s plan to `goal` be made (again) from q_now, for the obstacle built
+        from `basis` (the wrist and the object of claim_spheres, or None: the newest obstacle)?
+        Also when the basis changed: from None to a wrist (the person came into view) or by
+        more than BASIS_OFFSET (the wrist moved on)."""
         with self._lock:
             p = self._matching(subtask, np.asarray(goal, float))
-        return p is None or now - p.t > REFRESH_AGE or now < p.t or \
-            self._offset(p.start, q_now) > REFRESH_OFFSET
+        if p is None or now - p.t > REFRESH_AGE or now < p.t or \
+                self._offset(p.start, q_now) > REFRESH_OFFSET:
+            return True
+        if (p.basis is None) != (basis is None):
+            return True
+        return basis is not None and (np.shape(p.basis) != np.shape(basis)
+                                      or self._offset(p.basis, basis) > BASIS_OFFSET)
 
     def keep_only(self, subtasks):
         """Forget the plans of subtasks no longer wanted (taken, done)."""
@@ -160,22 +171,23 @@ class PreparedPlans:
             return len(self._plans)
 
 
-def prepare_one(store, wanted, q_now, spheres, now, plan, fallback=None):
+def prepare_one(store, wanted, q_now, spheres, now, plan, fallback=None, basis=None):
     """One turn of the preparing thread: forget what is no longer wanted, then make the first
     stale plan of `wanted` ((subtask, goal) pairs, Executive.preparations) with
     `plan(start, goal, spheres) -> waypoints or None`; when that fails and `fallback` is given
-    (other spheres: the claim's obstacle without its margin), with those. One subtask per turn,
-    so that the planner's load stays bounded (a failed one is kept as failed until stale: the
-    next turn plans the next subtask). Returns the subtask planned, or "" when none was stale."""
+    (other spheres: the claim's obstacle without its margin), with those. `basis`: what the
+    spheres were built from (stale). One subtask per turn, so that the planner's load stays
+    bounded (a failed one is kept as failed until stale: the next turn plans the next
+    subtask). Returns the subtask planned, or "" when none was stale."""
     store.keep_only([s for s, _ in wanted])
     for subtask, goal in wanted:
-        if not store.stale(subtask, goal, q_now, now):
+        if not store.stale(subtask, goal, q_now, now, basis):
             continue
         q, g = np.asarray(q_now, float), np.asarray(goal, float)
         W = plan(q, g, list(spheres))
         if W is None and fallback is not None:
             W = plan(q, g, list(fallback))
         store.put(subtask, goal, q_now, W, now,
-                  GOAL_TOLERANCE if subtask in (WAIT, HOME) else 1e-6)
+                  GOAL_TOLERANCE if subtask in (WAIT, HOME) else 1e-6, basis)
         return subtask
     return ""
