@@ -20,10 +20,10 @@ class ExecutiveParams:
     # the arm's interface: "sim" (the simulator's sim/command and sim/status) or
     # "trajectory_controller" (ros_control's joint_trajectory_controller conventions)
     robot_interface: str = param("sim", choices=("sim", "trajectory_controller"))
-    # s between the preparing thread's turns, one plan through the planner service at most
-    # each (hrc_demo.prepared); 0 = nothing prepared. Every 0.05 s kept the planner node busy
-    # during every approach for no measured gain in the demo's cases (the claim's obstacle
-    # covers the next pre-grasp), so a gentler pace by default
+    # s between the preparing thread's turns (hrc_demo.prepared; a turn also at once on a new
+    # task state or obstacle target), each planning what is stale through the planner service
+    # (the next approach and the wait at home: two plans at most); 0 = nothing prepared. Every
+    # 0.05 s kept the planner node busy during every approach, so a gentler pace
     prepare_period: float = param(0.25, min=0.0)
 
 

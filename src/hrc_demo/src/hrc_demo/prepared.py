@@ -3,12 +3,13 @@
 The demo's reaction is a task adaptation: the person claims the object the robot is heading
 for, task_node drops that subtask, and the executive starts the next one at once. Planned only
 then, that approach was most of the reaction (one CHOMP plan, 20-40 ms of the executive's CPU
-on the demo machine). While the robot approaches an object, the subtasks still on its side
-(TaskState.pending: the objects the posterior has not given to the person) are planned ahead,
-in the background, from where the robot is and against the newest obstacle
+on the demo machine). While the robot approaches an object, the motions a claim of it would
+start are planned ahead, in the background, from where the robot is and against the obstacle
+that claim brings (below): the approach of the next subtask still on its side (the first of
+TaskState.pending that it would start), and the wait at home in case that approach is blocked
 (Executive.preparations says which; the executive node's preparing thread makes them through
 the planner service, ServicePlanner.prepare). When the claim comes the executive finds the
-next subtask's waypoints here (`take`) and plans from them as a warm start: chomp_lite moves
+waypoints here (`take`) and plans from them as a warm start: chomp_lite moves
 them onto the robot's start and returns them with no iteration when they pass the dense check
 against the obstacle of that moment (else it optimises from them). Nothing here is sent to the
 robot unverified: a prepared plan is only ever a warm start.
@@ -17,7 +18,7 @@ A plan is kept for its subtask's goal and the start it was planned from; it is t
 the robot is within MAX_START_OFFSET of that start (a warm start moved further is a poor guess)
 and no older than MAX_AGE (the person has moved on). `stale` tells the preparing thread when to
 plan again, at tighter bounds (REFRESH_OFFSET, REFRESH_AGE) so that a usable plan is ready most
-of the time.
+of the time, and when the wrist its obstacle was built from moved on (BASIS_OFFSET).
 
 The obstacle a claim brings. task_node claims an object after 5 posteriors over 0.7, so by then
 obstacle_node publishes the ellipsoid from the wrist to that object; planned against the obstacle
