@@ -226,21 +226,3 @@ def test_a_plan_is_made_again_when_the_wrist_it_was_planned_for_moved_on():
     assert not st.stale("cereal", GOAL, START, 0.1)
     assert st.stale("cereal", GOAL, START, 0.1, basis)        # the person came into view
 
-
-def test_person_only_checks_decide_as_the_full_check(lib, poses):
-    """PERSON_ONLY / PERSON_EXACT end the static and self searches at once: the person's
-    verdict (and exact distance) is the full check's, on configurations around a sphere."""
-    from hrc_demo.planning import PERSON_EXACT, PERSON_ONLY
-    rng = np.random.default_rng(3)
-    home = np.asarray(poses.home, float)
-    goal = np.asarray(poses.grasp["banana"][0], float)
-    Q = np.linspace(home, goal, 12) + rng.normal(0.0, 0.05, (12, 6))
-    tcp = np.asarray(lib.planner.kin.link_pose(Q[6], "tcp"))[:3, 3]
-    scene = lib.scene([(tuple(tcp + [0.0, 0.0, 0.08]), 0.1)])
-    verdicts = []
-    for q in Q:
-        full = scene.check(q).person_distance
-        assert scene.check(q, PERSON_EXACT).person_distance == pytest.approx(full, abs=1e-6)
-        verdicts.append(full > 0.0)
-        assert (scene.check(q, PERSON_ONLY).person_distance > 0.0) == (full > 0.0)
-    assert any(verdicts) and not all(verdicts)                  # both sides were tried

@@ -132,8 +132,8 @@ def test_a_goal_inside_the_person_fails_before_the_planner(ports, monkeypatch):
 
 def test_prepared_waypoints_are_taken_only_when_they_pass_from_the_start(ports):
     """A reaction offered waypoints planned ahead from a nearby start: taken with no iteration
-    when clear ("prepared", the path from this start); near a sphere (closer than CHOMP's
-    margin), not offered: the answer is verified against the sphere all the same."""
+    when clear ("prepared", the path from this start); near a sphere (closer than the check
+    requires), not offered: the answer is verified against the sphere all the same."""
     lib, svc, poses = ports
     goal = poses.grasp["banana"][0]
     start = np.asarray(poses.home, float) + 0.05
@@ -154,3 +154,23 @@ def test_prepared_waypoints_are_taken_only_when_they_pass_from_the_start(ports):
         r2 = svc.plan(start, goal, on_it, ["banana"], prepared=ahead.trajectory)
     assert r2.success and r2.reason != "prepared"
     assert lib.valid(r2.path, 0.0, on_it, start)
+
+
+def test_prepared_waypoints_to_a_goal_at_the_edge_of_the_obstacle_are_taken(ports):
+    """The demo's claim: the next pre-grasp 1 cm from the person's obstacle. The planner's check
+    then requires just under 1 cm (its requirement lowered to the goal's distance), and so does
+    the gate before it: waypoints that keep that are taken with no iteration, verified."""
+    lib, svc, poses = ports
+    goal = np.asarray(poses.grasp["banana"][0], float)
+    start = np.asarray(poses.home, float) + 0.05
+    ahead = lib.planner.plan(poses.home, goal, spheres=[], time_limit=2.0)
+    assert ahead.success
+    centre = tcp_at(lib, goal) + np.array([0.25, 0.0, 0.0])        # beyond the goal, off the path
+    d0 = lib.planner.build_scene([(centre, 0.01)]).check(goal).person_distance
+    edge = [(centre, 0.01 + d0 - 0.01)]                            # 1 cm from the goal's arm
+    d_goal = lib.planner.build_scene(edge).check(goal).person_distance
+    assert 0.005 < d_goal < lib.planner.params.min_clearance
+    with svc.in_process():
+        r = svc.plan(start, goal, edge, ["banana"], prepared=ahead.trajectory)
+    assert r.success and r.reason == "prepared"
+    assert lib.valid(r.path, 0.0, edge, start)

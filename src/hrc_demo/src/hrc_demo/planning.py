@@ -60,13 +60,6 @@ START_BLOCKED = (PlanFailure.START_IN_COLLISION_PERSON, PlanFailure.START_IN_COL
 SCENES_KEPT = 4      # obstacle sets whose check scenes are kept (see _Checker.scene)
 
 
-# check thresholds (person, static, self) for checks about the person only: chomp_lite's check
-# stops a group's search at its first distance below the threshold, so +inf ends the static and
-# self searches at once (-inf computed their exact minima, most of a check's time, for nothing)
-PERSON_ONLY = (0.0, np.inf, np.inf)            # "does it touch the person's obstacle?"
-PERSON_EXACT = (-np.inf, np.inf, np.inf)       # the exact distance to the person's obstacle
-
-
 def _sphere_key(spheres):
     """A hashable key of a sphere list's values (its identity changes with every copy)."""
     return tuple((tuple(float(v) for v in c), float(r)) for c, r in spheres)
@@ -104,13 +97,12 @@ class _Checker:
         need = self.planner.params.min_clearance
         q = np.asarray(q, float)
         scene = self.scene(spheres)
-        if scene.check(q, (need, np.inf, np.inf)).person_distance > need:
+        if scene.check(q).person_distance > need:
             return []
         if len(scene.obstacles.spheres) == len(spheres):      # none merged: one pass over the scene
             return scene.spheres_within(q, need)
         return [i for i, s in enumerate(spheres)
-                if self.planner.build_scene([s]).check(q, (need, np.inf, np.inf)).person_distance
-                <= need]
+                if self.planner.build_scene([s]).check(q).person_distance <= need]
 
     def not_deeper(self, Q, q_now, spheres, tolerance=0.01):
         """Along the waypoints Q, the robot gets no closer to `spheres` (those it is already
@@ -118,9 +110,9 @@ class _Checker:
         if not spheres or len(Q) < 2:
             return True
         scene = self.scene(spheres)
-        d_now = scene.check(np.asarray(q_now, float), PERSON_EXACT).person_distance
+        d_now = scene.check(np.asarray(q_now, float)).person_distance
         v = scene.verify_path(np.asarray(Q, float), self.planner.params.verify_resolution,
-                              (d_now - tolerance, np.inf, np.inf))
+                              (d_now - tolerance, -np.inf, -np.inf))
         return v.person_distance >= d_now - tolerance
 
     def escape(self, start, goal, spheres, time_limit=None):
@@ -199,7 +191,7 @@ class _Checker:
             if preempt is not None and preempt():
                 self.preempted = True
                 return True
-            v = scene.verify_path(rest[a:a + n + 1], res, PERSON_ONLY)
+            v = scene.verify_path(rest[a:a + n + 1], res, (0.0, -np.inf, -np.inf))
             if v.person_distance <= 0.0:
                 return False
         return True
@@ -323,11 +315,12 @@ class ServicePlanner(_Checker):
         arm's obstacle, and chomp_lite would build a scene of its own to say so. None
         otherwise (the start's case is the planner's: the escape)."""
         ends = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
-        if scene.check(ends, PERSON_ONLY).person_distance > 0.0:
+        low = (0.0, -np.inf, -np.inf)
+        if scene.check(ends, low).person_distance > 0.0:
             return None
-        if scene.check(ends[:1], PERSON_ONLY).person_distance <= 0.0:
+        if scene.check(ends[:1], low).person_distance <= 0.0:
             return None
-        v = scene.check(ends[1:], PERSON_ONLY)
+        v = scene.check(ends[1:], low)
         return Plan(False, reason=f"goal in collision: {v.link} is inside the person's obstacle "
                     f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m)",
                     code=PlanFailure.GOAL_IN_COLLISION_PERSON)
@@ -369,7 +362,7 @@ class ServicePlanner(_Checker):
                     # already closer (Planner.requirements; the demo's next pre-grasp is often
                     # at the edge of the claim's obstacle)
                     sc = self.scene(spheres)
-                    d_ends = sc.check(line, PERSON_EXACT).person_distance
+                    d_ends = sc.check(line).person_distance
                     need = min(self.planner.params.min_clearance, 0.999 * d_ends)
                     d = sc.check(W[1:-1], (need, np.inf, np.inf)).person_distance
             except ValueError:
