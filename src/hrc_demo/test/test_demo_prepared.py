@@ -174,11 +174,23 @@ def test_a_failed_preparation_is_tried_against_the_fallback_spheres():
         seen.append(spheres[0][1])
         return None if spheres[0][1] > 0.12 else np.linspace(start, goal, 3)
 
-    assert prepare_one(st, [("banana", GOAL)], START, grown, 0.0, plan, plain) == "banana"
+    assert prepare_one(st, [("banana", GOAL)], START, grown, 0.0, plan,
+                       lambda goal, sph: plain) == "banana"
     assert seen == [0.13, 0.1] and st.take("banana", GOAL, START, 0.0) is not None
     seen.clear()
     assert prepare_one(st, [("cereal", GOAL)], START, plain, 0.0, plan, None) == "cereal"
     assert seen == [0.1]                          # it planned: no second try
+    seen.clear()
+    prepare_one(st, [("milk", GOAL)], START, grown, 0.0, plan, lambda goal, sph: sph)
+    assert seen == [0.13]                         # the same spheres: not tried again
+
+
+def test_the_second_try_leaves_out_the_spheres_about_the_goal():
+    tcp = np.array([0.55, 0.0, 0.14])
+    near = (tcp + [0.1, 0.0, 0.0], 0.04)                       # 10 cm off: within r + reach
+    far = (tcp + [0.0, 0.4, 0.0], 0.04)
+    assert prep.away_from([near, far], tcp) == [far]
+    assert prep.away_from([near, far], tcp, reach=0.05) == [near, far]
 
 
 def test_the_motions_home_match_a_goal_that_moved_with_the_wrist_roll():

@@ -131,9 +131,10 @@ def test_a_goal_inside_the_person_fails_before_the_planner(ports, monkeypatch):
 
 
 def test_prepared_waypoints_are_taken_only_when_they_pass_from_the_start(ports):
-    """A reaction offered waypoints planned ahead from a nearby start: taken with no iteration
-    when clear ("prepared", the path from this start); near a sphere (closer than the check
-    requires), not offered: the answer is verified against the sphere all the same."""
+    """A reaction offered waypoints planned ahead from a nearby start: a line clear of the
+    person by the margin goes first ("straight line": as fast, and no gating); near a sphere
+    (closer than the check requires), they are not offered: the answer is verified against the
+    sphere all the same. (Taken: the next test.)"""
     lib, svc, poses = ports
     goal = poses.grasp["banana"][0]
     start = np.asarray(poses.home, float) + 0.05
@@ -141,7 +142,7 @@ def test_prepared_waypoints_are_taken_only_when_they_pass_from_the_start(ports):
     assert ahead.success and len(ahead.trajectory) > 2
     with svc.in_process():
         r = svc.plan(start, goal, [((0.0, -0.9, 0.3), 0.05)], ["banana"], prepared=ahead.trajectory)
-    assert r.success and r.reason == "prepared"
+    assert r.success and r.reason == "straight line"
     assert np.allclose(r.path.positions[0], start) and np.allclose(r.path.positions[-1], goal)
     for k in range(len(ahead.trajectory) // 4, len(ahead.trajectory) * 3 // 4):
         on_it = [(tcp_at(lib, ahead.trajectory[k]), 0.03)]
@@ -173,4 +174,5 @@ def test_prepared_waypoints_to_a_goal_at_the_edge_of_the_obstacle_are_taken(port
     with svc.in_process():
         r = svc.plan(start, goal, edge, ["banana"], prepared=ahead.trajectory)
     assert r.success and r.reason == "prepared"
+    assert np.allclose(r.path.positions[0], start) and np.allclose(r.path.positions[-1], goal)
     assert lib.valid(r.path, 0.0, edge, start)

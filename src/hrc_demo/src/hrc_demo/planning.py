@@ -350,6 +350,17 @@ class ServicePlanner(_Checker):
                 blocked = None                  # the planner names the bad sphere
             if blocked is not None:
                 return blocked
+        line_clear = None
+        if prepared is not None and spheres:
+            # the line first when it clears the margin (the wait at home, usually): taken with
+            # no iteration, as fast as the prepared path and ~2 ms of gating cheaper
+            try:
+                line_clear = self.scene(spheres).check(
+                    np.linspace(line[0], line[1], 8), (margin, np.inf, np.inf)).person_distance >= margin
+            except ValueError:
+                line_clear = False
+            if line_clear:
+                prepared = None
         if prepared is not None:
             # planned by CHOMP around the obstacle the claim brings (prepared.claim_spheres), so
             # gated at the check's own clearance, not the line's margin (CHOMP's results keep
@@ -378,12 +389,14 @@ class ServicePlanner(_Checker):
         if spheres:
             # the line's waypoints first (~1 ms): one closer to the person than the margin
             # and the line cannot be taken, so the planner need not check it densely (~6 ms)
-            try:
-                d = self.scene(spheres).check(
-                    np.linspace(line[0], line[1], 8), (margin, np.inf, np.inf)).person_distance
-            except ValueError:
-                d = -np.inf
-            if d < margin:
+            if line_clear is None:
+                try:
+                    line_clear = self.scene(spheres).check(
+                        np.linspace(line[0], line[1], 8),
+                        (margin, np.inf, np.inf)).person_distance >= margin
+                except ValueError:
+                    line_clear = False
+            if not line_clear:
                 out = self.local.plan(start, goal, spheres, ignore, boxes, None)
                 out.planning_time += t_first
                 return out

@@ -71,6 +71,20 @@ def claim_spheres(wrist, target, config=None, margin=CLAIM_MARGIN):
     return [(np.array(c, float), float(r) + margin) for c, r in zip(s.centers, s.radii)]
 
 
+GOAL_REACH = 0.15          # m: spheres within this of the goal's tcp (plus their radius)
+
+
+def away_from(spheres, tcp, reach=GOAL_REACH):
+    """`spheres` without those within `reach` of the point `tcp` (the goal's tool point): the
+    second try of a preparation whose goal the claim's obstacle encloses (the demo's next
+    pre-grasp is at its edge, and the wrist moves on toward the claimed object until the claim:
+    by then the obstacle has often left the goal). Only a warm start: the check at the claim is
+    against the whole obstacle of then."""
+    t = np.asarray(tcp, float)
+    return [(c, r) for c, r in spheres
+            if np.linalg.norm(np.asarray(c, float) - t) > float(r) + reach]
+
+
 def wrist_of(kind, target, center, semi_axes, rotation, targets):
     """The wrist an obstacle of obstacle_node was built from (base frame), or None: a hand
     sphere's centre; an ellipsoid's far end from its target, 2 c - T, when `targets` (name ->
@@ -176,7 +190,8 @@ def prepare_one(store, wanted, q_now, spheres, now, plan, fallback=None, basis=N
     """One turn of the preparing thread: forget what is no longer wanted, then make the first
     stale plan of `wanted` ((subtask, goal) pairs, Executive.preparations) with
     `plan(start, goal, spheres) -> waypoints or None`; when that fails and `fallback` is given
-    (other spheres: the claim's obstacle without its margin), with those. `basis`: what the
+    (`fallback(goal, spheres)` -> other spheres, e.g. those away from the goal), with those when
+    they differ. `basis`: what the
     spheres were built from (stale). One subtask per turn, so that the planner's load stays
     bounded (a failed one is kept as failed until stale: the next turn plans the next
     subtask). Returns the subtask planned, or "" when none was stale."""
@@ -187,7 +202,10 @@ def prepare_one(store, wanted, q_now, spheres, now, plan, fallback=None, basis=N
         q, g = np.asarray(q_now, float), np.asarray(goal, float)
         W = plan(q, g, list(spheres))
         if W is None and fallback is not None:
-            W = plan(q, g, list(fallback))
+            other = list(fallback(g, list(spheres)))
+            key = lambda sph: [(tuple(np.asarray(c, float)), float(r)) for c, r in sph]
+            if key(other) != key(spheres):
+                W = plan(q, g, other)
         store.put(subtask, goal, q_now, W, now,
                   GOAL_TOLERANCE if subtask in (WAIT, HOME) else 1e-6, basis)
         return subtask
