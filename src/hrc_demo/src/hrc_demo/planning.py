@@ -329,7 +329,8 @@ class ServicePlanner(_Checker):
         """A reaction's plan with no warm start. A goal inside the person's obstacle fails at
         once (_goal_blocked). Waypoints prepared ahead (`prepared`, from another start: they are
         moved onto this one) come first, offered to chomp_lite as a warm start when their
-        waypoints clear the person by collision_clearance (~1 ms to find out): it returns them
+        waypoints clear the person as its check requires (min_clearance, lowered to just
+        under an end that is closer; ~1 ms to find out): it returns them
         with no iteration when they pass the dense check against the obstacle of now, else
         optimises from them. Without them, or when they are too close to the person or fail:
         the straight joint-space line is offered to
@@ -349,30 +350,53 @@ class ServicePlanner(_Checker):
                 blocked = None                  # the planner names the bad sphere
             if blocked is not None:
                 return blocked
+        line_clear = None
+        if prepared is not None and spheres:
+            # the line first when it clears the margin (the wait at home, usually): taken with
+            # no iteration, as fast as the prepared path and ~2 ms of gating cheaper
+            try:
+                line_clear = self.scene(spheres).check(
+                    np.linspace(line[0], line[1], 8), (margin, np.inf, np.inf)).person_distance >= margin
+            except ValueError:
+                line_clear = False
+            if line_clear:
+                prepared = None
         if prepared is not None:
+            # planned by CHOMP around the obstacle the claim brings (prepared.claim_spheres), so
+            # gated at the check's own clearance, not the line's margin (CHOMP's results keep
+            # ~3.5 cm: the margin turned every prepared plan away)
             W = np.vstack([line[0], np.asarray(prepared, float)[1:-1], line[1]])
             try:
-                d = (self.scene(spheres).check(W, (margin, np.inf, np.inf)).person_distance
-                     if spheres else np.inf)
+                d, need = np.inf, 0.0
+                if spheres:
+                    # the planner's requirement: min_clearance, lowered to just under an end
+                    # already closer (Planner.requirements; the demo's next pre-grasp is often
+                    # at the edge of the claim's obstacle)
+                    sc = self.scene(spheres)
+                    d_ends = sc.check(line).person_distance
+                    need = min(self.planner.params.min_clearance, 0.999 * d_ends)
+                    d = sc.check(W[1:-1], (need, np.inf, np.inf)).person_distance
             except ValueError:
                 d = -np.inf
-            if d >= margin:
+            if d > need:
                 r = self.planner.plan(start, goal, spheres=spheres, boxes=boxes,
                                       exclude_static=tuple(ignore), warm_start=W,
                                       time_limit=self.time_limit)
                 if r.success:
-                    return Plan(True, _path_of(r), "prepared" if r.iterations == 0 else "ok",
-                                r.planning_time, r.min_clearance)
+                    return Plan(True, _path_of(r), "prepared" if r.iterations == 0 else
+                                "optimised from the prepared", r.planning_time, r.min_clearance)
                 t_first = r.planning_time
         if spheres:
             # the line's waypoints first (~1 ms): one closer to the person than the margin
             # and the line cannot be taken, so the planner need not check it densely (~6 ms)
-            try:
-                d = self.scene(spheres).check(
-                    np.linspace(line[0], line[1], 8), (margin, np.inf, np.inf)).person_distance
-            except ValueError:
-                d = -np.inf
-            if d < margin:
+            if line_clear is None:
+                try:
+                    line_clear = self.scene(spheres).check(
+                        np.linspace(line[0], line[1], 8),
+                        (margin, np.inf, np.inf)).person_distance >= margin
+                except ValueError:
+                    line_clear = False
+            if not line_clear:
                 out = self.local.plan(start, goal, spheres, ignore, boxes, None)
                 out.planning_time += t_first
                 return out
