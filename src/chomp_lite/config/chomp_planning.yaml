@@ -19,7 +19,7 @@ portfolio_order: straight-first       # or depth: the line and the vias by their
 straight_budget: 8                    # iterations of the line before the vias (resumed if they fail; 0: all)
 straight_horizon: 0.0                 # ... fewer when at its pace it would need more than this to clear (0: off)
 sampled_fallback: 3                   # sampled via paths after those
-shorten_steps: 3                      # bisection steps shrinking a clear result toward the straight line (0: off)
+shorten_steps: 0                      # bisection steps shrinking a clear result toward the straight line (0: off)
 num_waypoints: 24
 min_clearance: 0.03                   # m, FCL distance to the person's spheres for success
 static_clearance: 0.02                # m, to the table, objects and boxes (issue 13: 2 cm)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Shortening on and off (``shorten_steps`` 0 and the default) on the same random scenes, in one
+"""Shortening on and off (``shorten_steps`` 0, the default, and 3) on the same random scenes, in one
 process, scene by scene interleaved so that both see the same load; the OMPL peer once per
 K-th scene, its one path shared by both, so the two path-length ratios differ only by CHOMP.
 
@@ -58,7 +58,7 @@ def main(argv=None):
     if refused:
         ap.exit(2, refused + "\n")
     tab = not args.no_tabletop
-    settings = {"off": ChompParameters(shorten_steps=0), "on": ChompParameters()}
+    settings = {"off": ChompParameters(shorten_steps=0), "on": ChompParameters(shorten_steps=3)}
     pls = {k: scene_planner(tabletop=tab, params=p) for k, p in settings.items()}
     kin = pls["off"].kin
     scs = random_scenes(pls["off"], args.scenes, args.seed, tabletop=tab)

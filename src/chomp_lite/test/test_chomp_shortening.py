@@ -70,7 +70,7 @@ def test_shrink_finds_the_bisection_bound_and_gives_up_when_nothing_is_clear():
 
 @pytest.fixture(scope="module")
 def table_scenes():
-    pl = scene_planner(tabletop=False, params=ChompParameters(planning_time_limit=30.0))
+    pl = scene_planner(tabletop=False, params=ChompParameters(planning_time_limit=30.0, shorten_steps=3))
     return pl, random_scenes(pl, 3, seed=11, tabletop=False)
 
 
@@ -137,7 +137,7 @@ def test_a_shrunk_path_failing_the_dense_check_is_never_returned(table_scenes, m
 
 
 def test_shorten_steps_parameter_is_validated():
-    assert ChompParameters().shorten_steps == 3
+    assert ChompParameters().shorten_steps == 0      # off by default: it takes clearance from hrc-bench
     with pytest.raises(ValueError, match="shorten_steps"):
         ChompParameters(shorten_steps=-1).validate()
 

@@ -55,7 +55,7 @@ class ChompParameters:
     straight_horizon: float = 0.0             # ... and it is handed over earlier when, at the pace
                                               # of its last 2 iterations, it would need more
                                               # iterations than this to clear (0: never)
-    shorten_steps: int = 3                    # bisection steps shrinking a clear result toward
+    shorten_steps: int = 0                    # bisection steps shrinking a clear result toward
                                               # the straight line (shortening.py), kept only if
                                               # it passes the dense check (0: off)
     portfolio_best_of: int = 1                # verified results to collect (within the time
