@@ -17,7 +17,7 @@ DEFAULT_DATA = Path(__file__).resolve().parents[1] / "data" / "mrl1_default"
 SCENE = default_scene()
 FPS = 30.0
 OBJ = [np.asarray(o.position, float) for o in SCENE.objects]
-HOME = OBJ[0] + np.array([0.45, 0.0, 0.1])    # 45 cm from the first object
+HOME = OBJ[0] + np.array([0.45, 0.0, 0.1])    # 46 cm from the first object
 
 
 class Stream:

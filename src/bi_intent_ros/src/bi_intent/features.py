@@ -372,13 +372,11 @@ class FeatureExtractor:
             f.vel_ok = True
             f.beta = angles_to(w, f.velocity, self.positions, self.positions_np)
 
-
     def _track_rest(self, t, w):
         """Keep the reach's start: the rest the wrist has just left (see the module docstring)."""
         still = self._still
         still.append((t, w))
-        while len(still) > 2 and t - still[1][0] >= FULL_WINDOW * REST_TIME_S:
-            still.popleft()
+        _trim(still, t, REST_TIME_S)
         r2 = STILL_RADIUS_M * STILL_RADIUS_M
         wx, wy, wz = w
         if self._first is None:

@@ -2,7 +2,7 @@
 (bayesian_intention, the three baselines, switching_intention)."""
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional
+from typing import List
 
 import numpy as np
 
@@ -194,8 +194,7 @@ class IntentFilter:
         With `base_T_points` the keypoints are in the frame that 4 x 4 moves to the base (the
         node passes them in the camera frame, as they arrive)."""
         frame = self.extractor.extract(t, points_base, base_T_camera, base_T_points)
-        self._reach_check()
-        self.post = self.bound.step(self.post, frame)
+        self.step(frame)
         return self.posterior(frame)
 
     def posterior(self, frame=None):
