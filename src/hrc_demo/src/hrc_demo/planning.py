@@ -65,6 +65,15 @@ def _sphere_key(spheres):
     return tuple((tuple(float(v) for v in c), float(r)) for c, r in spheres)
 
 
+def _sphere_arrays(spheres):
+    """(centres (S, 3), radii (S,)) of a sphere list; ValueError unless finite, radii >= 0."""
+    centres = np.array([np.asarray(c, float).reshape(3) for c, _ in spheres], float).reshape(-1, 3)
+    radii = np.array([float(r) for _, r in spheres], float)
+    if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(radii)) and np.all(radii >= 0)):
+        raise ValueError("spheres need finite centres and radii >= 0")
+    return centres, radii
+
+
 class _Checker:
     def __init__(self, planner):
         self.planner = planner
@@ -155,6 +164,13 @@ class _Checker:
     preempt = None          # optional () -> bool: "stop this check" (see valid)
     preempted = False
     VALID_SEGMENT = 10      # waypoints per piece of a preemptible check (~5 ms each)
+    # How far (m) the person's spheres may move before a rest of a path verified clear of them
+    # is checked again (valid's certificate); a choice: about one camera frame of a reaching
+    # hand, many of a hand held still
+    CERT_SLACK = 0.02
+    CERT_TRACKING = 0.01    # rad, any joint: the robot this far from its path: no certificate
+    _cert = None            # (path, first waypoint, (centres, radii)): see valid
+    certificate = True      # False: every check made (scripts/bench_obstacle_checks.py's peer)
 
     def valid(self, path, t_from, spheres, q_now=None):
         """Is the rest of `path` (from t_from) clear of `spheres`, leaving out those the robot
@@ -163,21 +179,35 @@ class _Checker:
         waiting?") and the robot is inside none of the spheres, the rest is checked piece by
         piece (the same dense check: pieces share their end waypoints); once preempt() is true
         the check stops and says valid, with `preempted` set: the caller handles the waiting
-        input and checks the obstacle again."""
+        input and checks the obstacle again.
+
+        Certificate: a rest the robot is near none of the spheres of is checked at the stricter
+        threshold m = min_clearance + CERT_SLACK + 2 verify_resolution first (a check stops
+        below its threshold only at a distance it found: a piece that does not pass at m is
+        checked at 0, as without it, so the verdict is the same). When the whole rest passes at
+        m, a later check of the same path, from the same waypoint on or later, with the robot
+        within CERT_TRACKING of the path, needs no check at all when each of its spheres lies
+        inside one of the verified spheres grown by CERT_SLACK (an arm at distance d from a
+        sphere is at least d - CERT_SLACK from a sphere inside its grown copy, so at least
+        min_clearance + 2 verify_resolution: not near any of them, the answer the whole check
+        gives). At 30 obstacles a second this check was 45 % of the executive node's
+        interpreter time (py-spy, the milk demo)."""
         times, Q = path.times, path.positions
+        k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
+        if self._certified(path, k, t_from, spheres, q_now):
+            return True
         preempt = self.preempt
+        inside = set()
         if q_now is not None and spheres:
             inside = set(self.enclosing(q_now, spheres))
             if inside:
                 preempt = None                  # the escape's case: the whole check
-                k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
                 rest = np.vstack([np.asarray(q_now, float), Q[k + 1:]])
                 if not self.not_deeper(rest, q_now, [spheres[i] for i in inside]):
                     return False
             spheres = [s for i, s in enumerate(spheres) if i not in inside]
         if not spheres:
             return True
-        k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
         rest = Q[k:]
         if len(rest) < 2:
             return True
@@ -186,15 +216,48 @@ class _Checker:
         except ValueError:
             return False
         res = self.planner.params.verify_resolution
+        strict = self.planner.params.min_clearance + self.CERT_SLACK + 2.0 * res
+        certifiable = self.certificate and not inside
         n = self.VALID_SEGMENT if preempt is not None else len(rest)
         for a in range(0, len(rest) - 1, n):
             if preempt is not None and preempt():
                 self.preempted = True
                 return True
-            v = scene.verify_path(rest[a:a + n + 1], res, (0.0, -np.inf, -np.inf))
+            piece = rest[a:a + n + 1]
+            if certifiable:
+                v = scene.verify_path(piece, res, (strict, -np.inf, -np.inf))
+                if v.person_distance > strict:
+                    continue
+                certifiable = False
+                if v.person_distance <= 0.0:
+                    return False
+            v = scene.verify_path(piece, res, (0.0, -np.inf, -np.inf))
             if v.person_distance <= 0.0:
                 return False
+        if certifiable:
+            self._cert = (path, k, _sphere_arrays(spheres))
         return True
+
+    def _certified(self, path, k, t_from, spheres, q_now):
+        """valid's certificate: True when it answers this check (see there)."""
+        c = self._cert
+        if not self.certificate or c is None or c[0] is not path or k < c[1]:
+            return False
+        if not spheres:
+            return True
+        if q_now is not None:
+            P = np.asarray(path.positions, float)
+            q_path = np.array([np.interp(t_from, path.times, P[:, j]) for j in range(P.shape[1])])
+            if np.abs(np.asarray(q_now, float) - q_path).max() > self.CERT_TRACKING:
+                return False
+        try:
+            centres, radii = _sphere_arrays(spheres)
+        except ValueError:
+            return False
+        ref_c, ref_r = c[2]
+        gap = (np.linalg.norm(centres[:, None, :] - ref_c[None, :, :], axis=2)
+               + radii[:, None] - ref_r[None, :])
+        return bool(np.all(gap.min(axis=1) <= self.CERT_SLACK))
 
 
 # A plan that timed out with nobody in the workspace (no spheres) is retried with twice the
@@ -314,13 +377,12 @@ class ServicePlanner(_Checker):
         objects left out): the demo's claim often finds the next pre-grasp inside the reaching
         arm's obstacle, and chomp_lite would build a scene of its own to say so. None
         otherwise (the start's case is the planner's: the escape)."""
-        ends = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
         low = (0.0, -np.inf, -np.inf)
-        if scene.check(ends, low).person_distance > 0.0:
+        v = scene.check(np.asarray(goal, float), low)       # the goal alone first: one check
+        if v.person_distance > 0.0:
             return None
-        if scene.check(ends[:1], low).person_distance <= 0.0:
+        if scene.check(np.asarray(start, float), low).person_distance <= 0.0:
             return None
-        v = scene.check(ends[1:], low)
         return Plan(False, reason=f"goal in collision: {v.link} is inside the person's obstacle "
                     f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m)",
                     code=PlanFailure.GOAL_IN_COLLISION_PERSON)
