@@ -15,15 +15,24 @@ piecewise-linear ("hat") bases of
     distance to g_i it covered (the reach so far);
   - the velocity and displacement cosines again in the horizontal plane (a reach lifts the hand
     on its way, so its direction over the table is the steadier evidence);
-  - the head angle theta_i; the hand state with the affordance of object i.
+  - the head angle theta_i; the head's turn toward object i (the cosine between the head
+    direction's rate of change and the way toward i, its concentration growing with the turn
+    rate: features.Frame.turn) and the relative head angle again, weighted by the turn rate (a
+    head sweeping over an object on its way to another is not looking at it);
+  - the hand state with the affordance of object i.
 Nothing is indexed by object identity: any number of objects, objects never seen in training.
 The score s_i = w . x_i is a conditional logit (softmax over the objects) fitted by L-BFGS on the
 labelled train frames (L2 penalty). The posterior is an HMM filter with a sticky transition:
     post_t ~ ((1 - eps) post_{t-1} + eps / n) * exp(lam * s_t),
-so an intent switch is followed. A frame whose scores are the same for every object (nothing
+so an intent switch is followed. The switch rate eps is a pair: eps_rest while the hand is at rest
+(its speed observed and under REST_SPEED x the at-rest noise) and eps while it moves or is not
+seen; an intent is formed while the hand rests, so there the filter forgets faster (eps_rest >=
+eps): evidence gathered in the still lead before a reach, when the person has no target yet,
+would otherwise build a confident posterior that the first frames of the intent must overturn.
+A frame whose scores are the same for every object (nothing
 observed: the wrist lost, out of view) carries no evidence and leaves the posterior as it was
 (no_evidence): mixed toward uniform at every such frame, a chosen eps of 0.2 turned a
-half-second dropout into a uniform posterior. lam (tempering for frame-to-frame correlated evidence), eps, the
+half-second dropout into a uniform posterior. lam (tempering for frame-to-frame correlated evidence), eps, eps_rest, the
 velocity window and the grasp-point model (a constant offset, or a step toward a fitted person
 point: GraspModel) are chosen by grouped cross-validation on the train split (held-out per-frame
 accuracy minus EARLY_WEIGHT x the early fraction, ties by the mean log-probability of the true
@@ -53,12 +62,15 @@ RATE_KNOTS = (-4.0, -1.0, 0.0, 1.0, 2.0, 4.0, 8.0)             # 1/s
 DISP_KNOTS = (0.0, 0.02, 0.05, 0.1, 0.2)                       # m over the long window
 PROGRESS_KNOTS = (-1.0, -0.25, 0.0, 0.25, 0.5, 1.0, 2.0)       # fraction of the distance
 HEAD_KNOTS = np.radians((0.0, 5.0, 10.0, 20.0, 40.0, 80.0, 180.0))
+TURN_KNOTS = (0.0, 0.25, 0.5, 1.0, 2.0, 4.0)                   # rad/s, the head's turn rate
+TURN_SCALE = 1.0             # rad/s: a head turning this fast counts as turning
 MOVED_SCALE_M = 0.1          # the hand counts as having left its start at 10 cm
 REL_ANGLE_KNOTS = np.radians((0.0, 3.0, 7.0, 15.0, 30.0, 60.0, 180.0))   # beyond the closest object's
 BLOCKS = (("dist", 6), ("dist_moved", 6), ("rel", 6), ("cos_speed", 6), ("rel_beta", 7), ("rel_beta_fast", 7),
           ("rate", 7), ("cos_long", 5), ("progress", 7), ("head", 7), ("rel_theta", 7),
-          ("hand", 3 * len(AFFORDANCES) * 2), ("cos_xy", 6), ("rel_beta_xy", 7), ("cos_long_xy", 5))
-BLOCK_MODALITY = {"head": "head", "hand": "hand"}               # the rest need the wrist
+          ("hand", 3 * len(AFFORDANCES) * 2), ("cos_xy", 6), ("rel_beta_xy", 7), ("cos_long_xy", 5),
+          ("head_turn", 6), ("rel_theta_turn", 7))
+BLOCK_MODALITY = {"head": "head", "hand": "hand", "head_turn": "head", "rel_theta_turn": "head"}   # the rest: the wrist
 N_FEATURES = sum(k for _, k in BLOCKS)
 LAMBDAS = (0.3, 1.0, 3.0, 10.0)
 EPSILONS = (1e-4, 1e-3, 0.01, 0.05, 0.2, 0.5, 1.0)   # 1.0: no memory
@@ -113,6 +125,8 @@ class FrameArrays:
         self.moved = np.zeros(F)
         self.state = np.full(F, -1, np.int64)
         self.theta = [None] * F
+        self.turn = [None] * F
+        self.turn_speed = np.zeros(F)
         self.t = np.zeros(F)
         for k, f in enumerate(frames):
             self.t[k] = f.t
@@ -127,6 +141,9 @@ class FrameArrays:
                 self.state[k] = f.state
             if f.head_ok:
                 self.theta[k] = f.theta
+                if f.turn is not None:
+                    self.turn[k] = f.turn
+                    self.turn_speed[k] = f.turn_speed
 
 
 HAND_KNOTS = tuple(float(k) for k in range(3 * len(AFFORDANCES) * 2))   # one-hot as a hat basis
@@ -134,7 +151,7 @@ KNOTS = {"dist": DIST_KNOTS, "dist_moved": DIST_KNOTS, "rel": REL_KNOTS, "cos_sp
          "rel_beta": REL_ANGLE_KNOTS, "rel_beta_fast": REL_ANGLE_KNOTS, "rate": RATE_KNOTS,
          "cos_long": DISP_KNOTS, "progress": PROGRESS_KNOTS, "head": HEAD_KNOTS,
          "rel_theta": REL_ANGLE_KNOTS, "hand": HAND_KNOTS, "cos_xy": SPEED_KNOTS, "rel_beta_xy": REL_ANGLE_KNOTS,
-         "cos_long_xy": DISP_KNOTS}
+         "cos_long_xy": DISP_KNOTS, "head_turn": TURN_KNOTS, "rel_theta_turn": REL_ANGLE_KNOTS}
 COLUMNS = {}
 _c = 0
 for _name, _k in BLOCKS:
@@ -205,6 +222,13 @@ def block_inputs(arr, goals, aff_idx, speed_ref, modalities, speed_scale=1.0):
                 okh[k] = 1.0
         out["head"] = (th, one * okh)
         out["rel_theta"] = (th - th.min(axis=1, keepdims=True), one * okh)
+        tc = np.zeros((F, n))
+        for k, c in enumerate(arr.turn):
+            if c is not None:
+                tc[k] = c
+        ts = arr.turn_speed[:, None]
+        out["head_turn"] = (np.broadcast_to(ts, (F, n)), tc)
+        out["rel_theta_turn"] = (th - th.min(axis=1, keepdims=True), okh * np.clip(ts / TURN_SCALE, 0.0, 1.0))
     if "hand" in modalities:
         oks = (arr.state >= 0)[:, None]
         moving = (np.isfinite(arr.velocity[:, 0]) & (sp > speed_ref))[:, None]
@@ -390,24 +414,26 @@ class ContinuousModel:
     kind = "continuous"
 
     def __init__(self, name, modalities, weights, grasp, lam, eps, speed_ref, peak_speed,
-                 feature_params=None, front_end=None):
+                 feature_params=None, front_end=None, eps_rest=None):
         self.name = name
         self.modalities = parse_modalities(modalities)
         self.weights = np.asarray(weights, float).reshape(N_FEATURES)
         self.grasp = grasp if isinstance(grasp, GraspModel) else GraspModel.from_dict(grasp)
         self.lam, self.eps = float(lam), float(eps)
+        self.eps_rest = self.eps if eps_rest is None else float(eps_rest)
         self.speed_ref, self.peak_speed = float(speed_ref), float(peak_speed)
         bad = [k for k, ok in (("weights", np.all(np.isfinite(self.weights))), ("grasp", self.grasp.finite())) if not ok]
-        if bad or not (self.lam > 0 and 0 <= self.eps <= 1 and self.speed_ref > 0):
+        if bad or not (self.lam > 0 and 0 <= self.eps <= 1 and 0 <= self.eps_rest <= 1 and self.speed_ref > 0):
             raise ValueError(f"continuous model: non-finite {', '.join(bad)} or lam {self.lam}, eps {self.eps}, "
-                             f"speed_ref {self.speed_ref} out of range (need lam > 0, 0 <= eps <= 1, speed_ref > 0)")
+                             f"eps_rest {self.eps_rest}, speed_ref {self.speed_ref} out of range (need lam > 0, "
+                             f"0 <= eps, eps_rest <= 1, speed_ref > 0)")
         self.feature_params = check_feature_params(feature_params or {})
         self.front_end = front_end
 
     def to_dict(self):
         d = {"kind": self.kind, "name": self.name, "modalities": list(self.modalities),
              "n_features": N_FEATURES, "weights": [float(v) for v in self.weights],
-             "grasp": self.grasp.to_dict(), "lam": self.lam, "eps": self.eps,
+             "grasp": self.grasp.to_dict(), "lam": self.lam, "eps": self.eps, "eps_rest": self.eps_rest,
              "speed_ref": self.speed_ref, "peak_speed": self.peak_speed,
              "feature_params": dict(self.feature_params)}
         if self.front_end:
@@ -419,7 +445,8 @@ class ContinuousModel:
         if int(d["n_features"]) != N_FEATURES:
             raise ValueError(f"field 'n_features' is {d['n_features']}, this library's features are {N_FEATURES}")
         return cls(d["name"], d["modalities"], d["weights"], d["grasp"], d["lam"], d["eps"],
-                   d["speed_ref"], d.get("peak_speed", math.nan), d["feature_params"], d.get("front_end"))
+                   d["speed_ref"], d.get("peak_speed", math.nan), d["feature_params"], d.get("front_end"),
+                   d.get("eps_rest"))
 
     def bind(self, objects, adapt=True):
         return BoundContinuous(self, objects, adapt)
@@ -543,6 +570,13 @@ class BoundContinuous:
             tmin = min(th)
             for i in range(n):
                 out[i] += _interp(th[i], *B["head"]) + _interp(th[i] - tmin, *B["rel_theta"])
+            tc = f.turn
+            if tc is not None:
+                ts = f.turn_speed
+                ct = _interp(ts, *B["head_turn"])
+                gt = min(ts / TURN_SCALE, 1.0)
+                for i in range(n):
+                    out[i] += tc[i] * ct + gt * _interp(th[i] - tmin, *B["rel_theta_turn"])
         if "hand" in self.modalities and f.hand_ok:
             moving = 1 if (f.velocity is not None and f.speed > m.speed_ref) else 0
             wh = B["hand"][1]
@@ -558,13 +592,14 @@ class BoundContinuous:
 
     def step(self, post, frame):
         m = self.model
+        eps = m.eps_rest if frame.velocity is not None and frame.speed < REST_SPEED * m.speed_ref else m.eps
         if self.n <= SMALL_N:
             sc = self.scores_one(frame)
             if no_evidence(sc):
                 out = list(post)
             else:
                 top = max(sc)
-                k, e = 1.0 - m.eps, m.eps / self.n
+                k, e = 1.0 - eps, eps / self.n
                 q = [(k * p + e) * math.exp(m.lam * (x - top)) for p, x in zip(post, sc)]
                 z = sum(q)
                 out = [x / z for x in q] if z > 0 else [1.0 / self.n] * self.n
@@ -574,7 +609,7 @@ class BoundContinuous:
                 out = np.array(post, float)
             else:
                 s = s * m.lam
-                prior = (1.0 - m.eps) * np.asarray(post, float) + m.eps / self.n
+                prior = (1.0 - eps) * np.asarray(post, float) + eps / self.n
                 q = prior * np.exp(s - s.max())
                 z = q.sum()
                 out = q / z if z > 0 else np.full(self.n, 1.0 / self.n)
@@ -681,23 +716,35 @@ def no_evidence(scores):
     return max(scores) - min(scores) <= NO_EVIDENCE
 
 
-def filter_scores(S, lam, eps):
+def at_rest(arr, speed_ref):
+    """(F,) True where the hand is at rest (BoundContinuous.step's rule: its velocity observed
+    and slower than REST_SPEED x speed_ref)."""
+    v = arr.velocity
+    return np.isfinite(v[:, 0]) & (np.linalg.norm(np.nan_to_num(v), axis=1) < REST_SPEED * speed_ref)
+
+
+def filter_scores(S, lam, eps, rest=None, eps_rest=None):
     """Batched HMM filter: S list of (F, n) scores -> list of (F, n) posteriors (the same rule
-    as BoundContinuous.step: a frame with no evidence holds the posterior)."""
+    as BoundContinuous.step: a frame with no evidence holds the posterior; with `rest`, a list of
+    (F,) at-rest flags, those frames mix with eps_rest)."""
     out = []
     if not S:
         return out
     n = S[0].shape[1]
     B, F = len(S), max(len(s) for s in S)
     L = np.zeros((B, F, n))
+    E = np.full((B, F, 1), float(eps))
     for b, s in enumerate(S):
         L[b, :len(s)] = s
+        if rest is not None and eps_rest is not None:
+            E[b, :len(s), 0] = np.where(rest[b], eps_rest, eps)
     hold = (L.max(axis=2) - L.min(axis=2) <= NO_EVIDENCE)[..., None]      # (B, F, 1)
     L = np.exp(lam * (L - L.max(axis=2, keepdims=True)))
     post = np.full((B, n), 1.0 / n)
     hist = np.empty((B, F, n))
     for k in range(F):
-        q = ((1.0 - eps) * post + eps / n) * L[:, k]
+        e = E[:, k]
+        q = ((1.0 - e) * post + e / n) * L[:, k]
         post = np.where(hold[:, k], post, q / q.sum(axis=1, keepdims=True))
         hist[:, k] = post
     return [hist[b, :len(s)] for b, s in enumerate(S)]
@@ -746,33 +793,36 @@ def fit_continuous(scene, cache, ids, labels, modalities, folds, k, windows, bas
                 continue                     # too few reaches or places for a person point
             goals = grasp.goals(pos, aff_idx)
             Xs = [design(a, goals, aff_idx, speed_ref, modalities) for a in arrs]
-            obj, acc, lp, early, lam, eps, per_fold = _cross_validate(Xs, ys, folds, k, seed)
-            tried[kind] = (obj, lp, w, lam, eps, speed_ref, grasp, Xs, frames, acc, per_fold)
+            rest = [at_rest(a, speed_ref) for a in arrs]
+            obj, acc, lp, early, lam, eps, eps_rest, per_fold = _cross_validate(Xs, ys, folds, k, seed, rest)
+            tried[kind] = (obj, lp, w, lam, (eps, eps_rest), speed_ref, grasp, Xs, frames, acc, per_fold)
             report["windows"][f"{w:.4f} {kind}"] = {"cv_accuracy": acc, "cv_early_fraction": early, "lam": lam,
-                                                   "eps": eps, "speed_ref": speed_ref, "grasp": kind}
+                                                   "eps": eps, "eps_rest": eps_rest, "speed_ref": speed_ref,
+                                                   "grasp": kind}
             say(f"{name}: window {w:.3f} s, {kind} grasp points, cv accuracy {acc:.1f} %, early fraction "
-                f"{early:.2f} (lam {lam}, eps {eps})")
+                f"{early:.2f} (lam {lam}, eps {eps}, at rest {eps_rest})")
         pick = tried["constant"]
         if "radial" in tried and len(tried["radial"][-1]) == len(pick[-1]) and \
                 clearly_better(tried["radial"][-1] - pick[-1]):
             pick = tried["radial"]
         if best is None or pick[:2] > best[:2]:
             best = pick[:10]
-    obj, lp, w, lam, eps, speed_ref, grasp, Xs, frames, acc = best
+    obj, lp, w, lam, (eps, eps_rest), speed_ref, grasp, Xs, frames, acc = best
     X, y = _training_set(Xs, ys, np.random.default_rng(seed))
     wts = fit_logit(X, y)
     fp = dict(base_params, velocity_window_s=w)
-    report.update({"velocity_window_s": w, "lam": lam, "eps": eps, "speed_ref": speed_ref,
+    report.update({"velocity_window_s": w, "lam": lam, "eps": eps, "eps_rest": eps_rest, "speed_ref": speed_ref,
                    "grasp": grasp.to_dict(), "cv_accuracy": acc})
     model = ContinuousModel(name, modalities, wts, grasp, lam, eps, speed_ref, peak_speeds(frames), fp,
-                            front_end=report)
+                            front_end=report, eps_rest=eps_rest)
     return model, report
 
 
-def _cross_validate(Xs, ys, folds, k, seed):
-    """Out-of-fold logit scores of the design matrices Xs through the filter, on the grid of lam
-    and eps: (objective, accuracy %, mean log P(true), early fraction, lam, eps, per-fold
-    objectives) of the best."""
+def _cross_validate(Xs, ys, folds, k, seed, rest=None):
+    """Out-of-fold logit scores of the design matrices Xs through the filter, on the grid of lam,
+    eps and (with `rest`, the frames' at-rest flags) eps_rest >= eps: (objective, accuracy %,
+    mean log P(true), early fraction, lam, eps, eps_rest, per-fold objectives) of the best; ties
+    keep eps_rest = eps (one switch rate)."""
     rng = np.random.default_rng(seed)
     oof = [None] * len(Xs)
     for j in range(k):
@@ -786,18 +836,20 @@ def _cross_validate(Xs, ys, folds, k, seed):
             oof[b] = Xs[b] @ wts
     keep = [b for b in range(len(Xs)) if oof[b] is not None]
     S, Y = [oof[b] for b in keep], [ys[b] for b in keep]
+    R = [rest[b] for b in keep] if rest is not None else None
     best = None
     for lam_ in LAMBDAS:
         for eps_ in EPSILONS:
-            p = filter_scores(S, lam_, eps_)
-            sc = score_filtered(p, Y)
-            if best is None or sc > best[0]:
-                best = (sc, lam_, eps_, p)
-    (obj, acc, lp, early), lam, eps, posts = best
+            for er in ([e for e in EPSILONS if e >= eps_] if R is not None else [eps_]):
+                p = filter_scores(S, lam_, eps_, R, er)
+                sc = score_filtered(p, Y)
+                if best is None or sc > best[0]:
+                    best = (sc, lam_, eps_, er, p)
+    (obj, acc, lp, early), lam, eps, eps_rest, posts = best
     per_fold = [score_filtered([posts[i] for i, b in enumerate(keep) if folds[b] == j],
                                [Y[i] for i, b in enumerate(keep) if folds[b] == j])[0] for j in range(k)
                 if any(folds[b] == j for b in keep)]
-    return obj, acc, lp, early, lam, eps, np.array(per_fold)
+    return obj, acc, lp, early, lam, eps, eps_rest, np.array(per_fold)
 
 
 def clearly_better(gain_per_fold):

@@ -13,6 +13,11 @@
   twice it): right after a dropped detection or at the start there is no velocity, rather than
   a one-frame difference, the noisiest estimate there is. Under `min_speed` the hand counts as
   not moving and velocity is unobserved; beta_i = angle(v, wrist -> object i).
+- the head's turn (for the continuous models): the least-squares rate of change of the head
+  direction over the last HEAD_TURN_WINDOW_S (rad/s, `turn_speed`) and, per object, the cosine
+  between that turn and the way from the head direction toward the object (`turn`): a head that
+  sweeps over an object on its way to another is not looking at it, which its angle theta alone
+  cannot tell.
 - the reach so far (for the continuous models): the wrist's displacement over the last
   `long_window_s` seconds and the largest distance the wrist has been from the reach's start:
   where it last rested (REST_TIME_S within STILL_RADIUS_M) before it left, or its first sample
@@ -223,7 +228,7 @@ def angles_to(origin, vec, positions, positions_np=None):
 
 class Frame:
     """The features of one frame (plain attributes, cheap to build)."""
-    __slots__ = ("t", "head_ok", "head_reason", "head_dir", "nose", "theta",
+    __slots__ = ("t", "head_ok", "head_reason", "head_dir", "nose", "theta", "turn", "turn_speed",
                  "hand_ok", "hand_reason", "gamma", "state", "normal", "wrist",
                  "vel_ok", "vel_reason", "velocity", "speed", "beta", "displacement", "moved")
 
@@ -233,6 +238,8 @@ class Frame:
         self.head_reason = self.hand_reason = self.vel_reason = ""
         self.head_dir = self.nose = self.normal = self.wrist = self.velocity = None
         self.theta = self.beta = None
+        self.turn = None                # per object, cos(head turn, the way toward it); None: no turn
+        self.turn_speed = math.nan      # rad/s, the head direction's rate of change
         self.displacement = None        # wrist motion over the long window (m, base frame)
         self.moved = 0.0                # m, farthest the wrist has been from the reach's start
         self.gamma = math.nan
@@ -263,6 +270,7 @@ class FeatureExtractor:
         self._long = deque()           # the same for the long window
         self._first = None             # the reach's start: the last rest left, or the first sample
         self._moved = 0.0
+        self._head = deque()           # (t, head direction) of the last HEAD_TURN_WINDOW_S
         self._still = deque()          # (t, wrist) of the last REST_TIME_S
         self._rest = None              # where the hand rests now (mean of _still), until it leaves
         self.reaches_ended = 0         # rests left after a reach since the reset (IntentFilter watches it)
@@ -299,6 +307,7 @@ class FeatureExtractor:
             else:
                 f.head_ok, f.head_dir, f.nose = True, d, face[0]
                 f.theta = angles_to(face[0], d, self.positions, self.positions_np)
+                self._head_turn(f, t, d)
         # hand orientation
         w = _moved(get("wrist"), rows)
         i = _moved(get("index_mcp"), rows)
@@ -327,6 +336,35 @@ class FeatureExtractor:
             self._velocity(f, t, w)
         f.moved = self._moved
         return f
+
+    def _head_turn(self, f, t, d):
+        """f.turn_speed and f.turn from the head directions of the last HEAD_TURN_WINDOW_S
+        (only over a full window of samples, as the velocity)."""
+        hist = self._head
+        if hist and (not t > hist[-1][0] or t - hist[-1][0] > 2.0 * HEAD_TURN_WINDOW_S):
+            hist.clear()                  # time went back, or a long gap: the old samples are stale
+        hist.append((t, d))
+        _trim(hist, t, HEAD_TURN_WINDOW_S)
+        span = t - hist[0][0]
+        if len(hist) < 2 or span < FULL_WINDOW * HEAD_TURN_WINDOW_S or span > 2.0 * HEAD_TURN_WINDOW_S:
+            return
+        wx, wy, wz = _slope(hist)
+        dx, dy, dz = d
+        wd = wx * dx + wy * dy + wz * dz          # the part along d (a unit vector's rate is normal to it)
+        wx, wy, wz = wx - wd * dx, wy - wd * dy, wz - wd * dz
+        sp = math.sqrt(wx * wx + wy * wy + wz * wz)
+        f.turn_speed = sp
+        if not sp > 0:
+            return
+        nx, ny, nz = f.nose
+        out = []
+        for (px, py, pz), th in zip(self.positions, f.theta):
+            ux, uy, uz = px - nx, py - ny, pz - nz
+            un = math.sqrt(ux * ux + uy * uy + uz * uz)
+            sn = math.sin(th)
+            c = (wx * ux + wy * uy + wz * uz) / (un * sp * sn) if un > 0 and sn > 1e-6 else 0.0
+            out.append(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c))
+        f.turn = out
 
     def _velocity(self, f, t, w):
         hist, long = self._hist, self._long
@@ -394,6 +432,7 @@ class FeatureExtractor:
                 self._first, self._moved, self._rest = self._rest, 0.0, None   # the hand left its rest
 
 
+HEAD_TURN_WINDOW_S = 0.2   # s of head directions per turn rate (a head turn takes 0.3-0.5 s)
 FULL_WINDOW = 0.9   # a window counts as full at 90 % of its span (timestamps jitter)
 
 

@@ -34,7 +34,7 @@ from .dataset import FACE_POINTS, KEYPOINT_NAMES, Scene, SceneObject, Trajectory
 from .features import FACE_MODEL_ARRAY
 
 
-LAYOUTS = ("paper", "row", "grid")
+LAYOUTS = ("paper", "row", "grid", "points")
 LABEL_FROM = ("intent", "start")   # labels begin when the intent starts | at the first frame
 MAX_OBJECTS = 100                  # obj_00 .. obj_99
 MIN_SPACING_M = 0.05               # closest centre-to-centre spacing of a row / grid
@@ -44,7 +44,7 @@ SPEED_SCALE_RANGE = (0.3, 3.0)
 GRASP_OFFSET_MAX_M = 0.10
 # knobs that define the scene or the dataset's shape: a test person cannot change them
 SCENE_KNOBS = ("fps", "per_object", "spacing_m", "layout", "n_objects", "n_distractors", "observed",
-               "label_from")
+               "label_from", "points_m")
 
 
 @dataclass(frozen=True)
@@ -90,7 +90,7 @@ class GeneratorConfig:
     face_shape_sd_m: float = 0.003         # per-point face-shape variation (vs FACE_MODEL)
     # sensor and person variants (issue 12); at their defaults they change nothing and draw no
     # random numbers, so the default dataset stays byte-identical
-    layout: str = "paper"                  # paper (milk, banana, cereal) | row | grid
+    layout: str = "paper"                  # paper (milk, banana, cereal) | row | grid | points
     n_objects: int = 3                     # targets of a row / grid layout
     noise_scale: float = 1.0               # multiplies pixel jitter and depth noise
     speed_scale: float = 1.0               # reach duration (and its sd) divided by this
@@ -99,6 +99,9 @@ class GeneratorConfig:
     # "start": the whole trajectory carries its first target, the still frames before the
     # reach included, as in recordings labelled per trial (the real sets of issue 12)
     label_from: str = "intent"
+    # layout=points: the targets' (x, y) offsets from the row's centre, flat "x0,y0,x1,y1,..." (m),
+    # for an irregular layout such as a recorded table's
+    points_m: tuple = ()
 
     def __post_init__(self):
         bad = []
@@ -119,7 +122,7 @@ class GeneratorConfig:
                 continue
             if f.name.startswith("p_") and not 0.0 <= v <= 1.0:
                 bad.append(f"{f.name} must be in [0, 1]")
-            if isinstance(v, tuple) and f.name != "grasp_offset_m" and (len(v) != 2 or v[0] > v[1]):
+            if isinstance(v, tuple) and f.name not in ("grasp_offset_m", "points_m") and (len(v) != 2 or v[0] > v[1]):
                 bad.append(f"{f.name} must be 'low,high' with low <= high")
         if bad:                       # the checks below assume finite numbers
             raise ValueError("; ".join(bad))
@@ -153,6 +156,10 @@ class GeneratorConfig:
     def _layout_problems(self):
         if self.layout not in LAYOUTS:
             return [f"layout must be one of {', '.join(LAYOUTS)}, got {self.layout!r}"]
+        if self.points_m and self.layout != "points":
+            return [f"points_m applies to layout=points only, got layout={self.layout}"]
+        if self.layout == "points":
+            return self._points_problems()
         if self.layout == "paper":
             if self.n_objects != len(SCENE_OBJECTS):
                 return [f"n_objects applies to layout=row|grid only (layout=paper has its "
@@ -164,6 +171,25 @@ class GeneratorConfig:
             return [f"spacing_m must be >= {MIN_SPACING_M:g} m for layout={self.layout} "
                     f"(objects need room), got {self.spacing_m:g}"]
         return _reach_problems(self)
+
+    def _points_problems(self):
+        pts = np.asarray(self.points_m, float)
+        if len(pts) < 4 or len(pts) % 2:
+            return [f"points_m must be x0,y0,x1,y1,... (at least two objects), got {len(pts)} numbers"]
+        pts = pts.reshape(-1, 2)
+        if len(pts) != self.n_objects:
+            return [f"layout=points: n_objects={self.n_objects} but points_m holds {len(pts)} points"]
+        if len(pts) > MAX_OBJECTS:
+            return [f"layout=points holds at most {MAX_OBJECTS} objects, got {len(pts)}"]
+        gap = min(float(np.linalg.norm(a - b)) for i, a in enumerate(pts) for b in pts[i + 1:])
+        if gap < MIN_SPACING_M:
+            return [f"points_m: two objects are {gap:.3f} m apart, closer than {MIN_SPACING_M:g} m "
+                    f"(objects need room)"]
+        d, name = _farthest_goal_of(target_objects(self), self)
+        if d > REACH_MAX_M:
+            return [f"points_m: the wrist goal at {name} is {d:.2f} m from the shoulder "
+                    f"(limit {REACH_MAX_M:g} m): move the points closer to x=0, y=0"]
+        return []
 
     @property
     def observed_keypoints(self):
@@ -246,17 +272,38 @@ def _row_grid_objects(layout_name, n, spacing):
     return out
 
 
+def _point_objects(points_m):
+    """layout=points: obj_00.. at the (x, y) offsets from the paper row's centre, boxes like a
+    row's (ROW_GRID_FOOTPRINT_M wide at most 0.8 x the closest pair's distance)."""
+    centre = np.mean([layout.OBJECT_POSITIONS[name][:2] for name in SCENE_OBJECTS], axis=0)
+    pts = np.asarray(points_m, float).reshape(-1, 2)
+    gap = min(float(np.linalg.norm(a - b)) for i, a in enumerate(pts) for b in pts[i + 1:])
+    w = min(ROW_GRID_FOOTPRINT_M, 0.8 * gap)
+    size = np.array([w, w, ROW_GRID_HEIGHT_M])
+    z = layout.TABLE_TOP_Z + ROW_GRID_HEIGHT_M / 2
+    return [SceneObject(f"obj_{i:02d}", np.array([centre[0] + x, centre[1] + y, z]),
+                        ROW_GRID_AFFORDANCES[i % len(ROW_GRID_AFFORDANCES)], size.copy())
+            for i, (x, y) in enumerate(pts)]
+
+
 def target_objects(cfg):
     """The targets of cfg's layout, in the order trajectories are drawn."""
     if cfg.layout == "paper":
         return [_layout_object(n, cfg.spacing_m) for n in SCENE_OBJECTS]
+    if cfg.layout == "points":
+        return _point_objects(cfg.points_m)
     return _row_grid_objects(cfg.layout, cfg.n_objects, cfg.spacing_m)
 
 
 def _farthest_goal(layout_name, n, spacing, cfg):
     """(distance from the shoulder, object name) of the farthest wrist goal of a row / grid."""
+    return _farthest_goal_of(_row_grid_objects(layout_name, n, spacing), cfg)
+
+
+def _farthest_goal_of(objects, cfg):
+    """(distance from the shoulder, object name) of the farthest wrist goal of `objects`."""
     worst = (0.0, "")
-    for o in _row_grid_objects(layout_name, n, spacing):
+    for o in objects:
         rolls = {"flexion": [cfg.flexion_roll_deg], "neutral": [cfg.neutral_roll_deg],
                  "both": [cfg.flexion_roll_deg, cfg.neutral_roll_deg]}[o.affordance]
         for r in rolls:

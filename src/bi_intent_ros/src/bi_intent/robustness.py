@@ -42,6 +42,9 @@ class Variant:
     per_object: int = 20
 
 
+# (x, y) offsets from the row's centre (m): closest pair 0.130 m, farthest 0.498 m
+IRREGULAR6_M = (0.00, -0.25, 0.06, -0.10, -0.05, 0.00, 0.08, 0.06, -0.04, 0.13, 0.05, 0.245)
+
 VARIANTS = (
     Variant("baseline", "the default camera and person, 30 FPS"),
     Variant("fps15", "15 FPS", {"fps": 15.0}),
@@ -74,6 +77,18 @@ VARIANTS = (
             {"fps": 20.0, "observed": "wrist", "label_from": "start", "layout": "row", "n_objects": 6,
              "spacing_m": 0.10},
             test_knobs={"grasp_offset_m": (0.0, 0.06, 0.03), "speed_scale": 1.4}, modalities="velocity",
+            per_object=10),
+    # the first real set as issue 12 describes it, with a person difference of our own choosing
+    # (a guess, not a fit): 6 objects 13-50 cm apart (closest and farthest pair; no straight row
+    # of 6 has both), irregular in two staggered rows; a short still lead (about a tenth of each
+    # take before the wrist moves); the test person's grasp points 2.5 cm off (1.5 cm higher, 2 cm
+    # along y) and reaches x1.2 as fast
+    Variant("depth20_irregular", "20 FPS, only the wrist, labelled from the first frame; 6 objects "
+            "13-50 cm apart, irregular; short still lead; test person: grasp point 2.5 cm off, x1.2 as fast",
+            {"fps": 20.0, "observed": "wrist", "label_from": "start", "layout": "points", "n_objects": 6,
+             "points_m": IRREGULAR6_M, "idle_s": (0.05, 0.1), "head_lead_s": 0.1, "head_lead_sd_s": 0.03,
+             "hold_s": (0.3, 0.6)},
+            test_knobs={"grasp_offset_m": (0.0, 0.02, 0.015), "speed_scale": 1.2}, modalities="velocity",
             per_object=10),
 )
 
@@ -246,7 +261,7 @@ def bench_variant(v, seed=0, per_object=None, say=None):
     ours = train(ds, "continuous_intention", mods, cache=cache)
     row["ours"], row["ours_early"] = run_model(ds, ours, test_cache, adapt=True)
     row["ours_params"] = _params(ours.feature_params)
-    row["ours_fit"] = {k: ours.front_end[k] for k in ("lam", "eps", "speed_ref", "grasp", "cv_accuracy")}
+    row["ours_fit"] = {k: ours.front_end[k] for k in ("lam", "eps", "eps_rest", "speed_ref", "grasp", "cv_accuracy")}
     if v.test_knobs:
         row["ours_no_adapt"], row["ours_no_adapt_early"] = run_model(ds, ours, test_cache, adapt=False)
         row["adaptation"] = adaptation_study(v, seed, per_object, ours, ds, test_cache, say)
