@@ -170,3 +170,20 @@ def test_the_depth_camera_variant_is_shaped_like_the_first_real_set():
     test = replace(cfg, **v.test_knobs)
     assert 0.02 <= np.linalg.norm(test.grasp_offset_m) <= 0.03 and test.speed_scale == 1.2
     assert len(IRREGULAR6_M) == 12 and REACH_MAX_M >= 0.6
+
+
+def test_the_head_turn_is_computed_only_for_a_model_that_reads_it():
+    from bi_intent.filter import IntentFilter
+    from bi_intent.pipeline import train
+    ds = _ds(seed=4, per_object=4)
+    ours = train(ds, "continuous_intention")
+    bn = train(ds, "bayesian_intention")
+    tr = ds.split("test")[0]
+    from bi_intent.pipeline import base_points
+    pts = base_points(ds.scene, tr)
+    for model, want in ((ours, True), (bn, False)):
+        filt = IntentFilter(model, ds.scene.objects, ds.scene.camera)
+        frames = [filt.features(float(t), p, ds.scene.base_T_camera) for t, p in zip(tr.t, pts)]
+        assert any(f.turn is not None for f in frames) == want
+    wrist_only = train(ds, "continuous_intention", ("velocity",))
+    assert not wrist_only.uses_head_turn and ours.uses_head_turn

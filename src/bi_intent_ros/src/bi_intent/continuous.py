@@ -448,6 +448,11 @@ class ContinuousModel:
                    d["speed_ref"], d.get("peak_speed", math.nan), d["feature_params"], d.get("front_end"),
                    d.get("eps_rest"))
 
+    @property
+    def uses_head_turn(self):
+        """The features' head turn (Frame.turn) is read: IntentFilter has it computed."""
+        return "head" in self.modalities
+
     def bind(self, objects, adapt=True):
         return BoundContinuous(self, objects, adapt)
 

@@ -258,6 +258,9 @@ class FeatureExtractor:
         self.long_window = p["long_window_s"]
         self.palm_sign = 1.0 if p["hand"] == "right" else -1.0
         self.head = HeadPose(camera, p["head_method"])
+        # the head's turn (Frame.turn) costs a few us a frame; IntentFilter turns it off for a
+        # model that does not read it (ContinuousModel.uses_head_turn)
+        self.head_turn = True
         self.set_objects(objects)
         self.reset()
 
@@ -307,7 +310,8 @@ class FeatureExtractor:
             else:
                 f.head_ok, f.head_dir, f.nose = True, d, face[0]
                 f.theta = angles_to(face[0], d, self.positions, self.positions_np)
-                self._head_turn(f, t, d)
+                if self.head_turn:
+                    self._head_turn(f, t, d)
         # hand orientation
         w = _moved(get("wrist"), rows)
         i = _moved(get("index_mcp"), rows)

@@ -114,6 +114,7 @@ class IntentFilter:
         self.model = model
         self.camera = camera
         self.extractor = FeatureExtractor(objects, camera, **fp)
+        self.extractor.head_turn = bool(getattr(model, "uses_head_turn", False))
         self._bind(objects)
         self.reset()
 
