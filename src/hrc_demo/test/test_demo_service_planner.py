@@ -176,3 +176,29 @@ def test_prepared_waypoints_to_a_goal_at_the_edge_of_the_obstacle_are_taken(port
     assert r.success and r.reason == "prepared"
     assert np.allclose(r.path.positions[0], start) and np.allclose(r.path.positions[-1], goal)
     assert lib.valid(r.path, 0.0, edge, start)
+
+
+def test_one_configuration_is_checked_once_per_scene(ports):
+    """check_config: a reaction's questions about the same start in the same scene cost one
+    check; another scene or another configuration is checked again; the memo stays bounded."""
+    lib, svc, poses = ports
+    spheres = [(np.array([0.6, -0.6, 0.3]), 0.05)]
+    scene = svc.scene(spheres)
+    calls = []
+    real = scene.check
+    scene.check = lambda *a, **k: calls.append(1) or real(*a, **k)
+    try:
+        q = np.array(poses.home, float)
+        first = svc.check_config(scene, q)
+        assert svc.check_config(scene, q.copy()) is first and len(calls) == 1
+        assert svc.enclosing(q, spheres) == [] and len(calls) == 1     # the same answer reused
+        svc.check_config(scene, q + 0.01)
+        assert len(calls) == 2
+        other = svc.planner.build_scene(spheres)
+        assert svc.check_config(other, q) is not first
+        for k in range(2 * svc.CHECKS_KEPT):
+            svc.check_config(scene, q + 0.001 * (k + 2))
+        assert len(svc._checks) == svc.CHECKS_KEPT
+        assert first.person_distance == real(q).person_distance
+    finally:
+        del scene.check

@@ -78,6 +78,7 @@ class _Checker:
     def __init__(self, planner):
         self.planner = planner
         self._scenes = {}           # _sphere_key -> chomp_lite Scene (see scene)
+        self._checks = []           # (scene, q bytes, Verification), newest last (check_config)
 
     def scene(self, spheres):
         """The check scene of this obstacle set (static world plus `spheres`), built once and
@@ -95,6 +96,22 @@ class _Checker:
             self._scenes.pop(next(iter(self._scenes)))
         return sc
 
+    CHECKS_KEPT = 8          # configurations whose whole check is kept (see check_config)
+
+    def check_config(self, scene, q):
+        """scene.check of one configuration, every group to its minimum, kept for the newest
+        CHECKS_KEPT (scene, q): a reaction asks about the robot's start three times (the
+        goal check's, the escape's enclosing, the line's), ~1 ms a check."""
+        q = np.asarray(q, float)
+        key = q.tobytes()
+        for sc, k, v in self._checks:
+            if sc is scene and k == key:
+                return v
+        v = scene.check(q)
+        self._checks.append((scene, key, v))
+        del self._checks[:-self.CHECKS_KEPT]
+        return v
+
     def enclosing(self, q, spheres):
         """Spheres the configuration q is closer to than the planner's required clearance (the
         robot is already inside them: see Escape). One check against all the spheres first; the
@@ -106,7 +123,7 @@ class _Checker:
         need = self.planner.params.min_clearance
         q = np.asarray(q, float)
         scene = self.scene(spheres)
-        if scene.check(q).person_distance > need:
+        if self.check_config(scene, q).person_distance > need:
             return []
         if len(scene.obstacles.spheres) == len(spheres):      # none merged: one pass over the scene
             return scene.spheres_within(q, need)
@@ -119,7 +136,7 @@ class _Checker:
         if not spheres or len(Q) < 2:
             return True
         scene = self.scene(spheres)
-        d_now = scene.check(np.asarray(q_now, float)).person_distance
+        d_now = self.check_config(scene, q_now).person_distance
         v = scene.verify_path(np.asarray(Q, float), self.planner.params.verify_resolution,
                               (d_now - tolerance, -np.inf, -np.inf))
         return v.person_distance >= d_now - tolerance
@@ -377,11 +394,10 @@ class ServicePlanner(_Checker):
         objects left out): the demo's claim often finds the next pre-grasp inside the reaching
         arm's obstacle, and chomp_lite would build a scene of its own to say so. None
         otherwise (the start's case is the planner's: the escape)."""
-        low = (0.0, -np.inf, -np.inf)
-        v = scene.check(np.asarray(goal, float), low)       # the goal alone first: one check
+        v = self.check_config(scene, goal)       # the goal alone first: one check
         if v.person_distance > 0.0:
             return None
-        if scene.check(np.asarray(start, float), low).person_distance <= 0.0:
+        if self.check_config(scene, start).person_distance <= 0.0:
             return None
         return Plan(False, reason=f"goal in collision: {v.link} is inside the person's obstacle "
                     f"'{v.obstacle}' (signed distance {v.person_distance:.3f} m)",
