@@ -7,6 +7,7 @@
   <arg name="seed" default="0" doc="0: the default trajectories; > 0: drawn from the test split"/>
   <arg name="repeats" default="1" doc="run the scenario's cases this many times in turn (reaction time samples)"/>
   <arg name="rviz" default="true" doc="start rviz (under Xvfb when headless)"/>
+  <arg name="viz_nice" default="10" doc="niceness of rviz (and its X server when headless): the pictures yield the CPU to the nodes between the camera and the arm; 0 runs them as the others"/>
   <arg name="dataset" default="$(find bi_intent_ros)/data/mrl1_default" doc="mrl-1 dataset of the person"/>
   <arg name="out_dir" default="$(dirname)/../../../out/demo" doc="where the report and images go"/>
   <arg name="model" default="$(find bi_intent_ros)/models/switching_intention.yaml"
@@ -38,8 +39,9 @@
   </node>
 
   <node if="$(eval arg('rviz') and not arg('headless'))" pkg="rviz" type="rviz" name="rviz"
-        args="-d $(find bi_bringup)/../rviz/demo.rviz"/>
-  <node if="$(eval arg('rviz') and arg('headless'))" pkg="hrc_demo" type="headless_rviz" name="headless_rviz">
+        args="-d $(find bi_bringup)/../rviz/demo.rviz" launch-prefix="nice -n $(arg viz_nice)"/>
+  <node if="$(eval arg('rviz') and arg('headless'))" pkg="hrc_demo" type="headless_rviz" name="headless_rviz"
+        launch-prefix="nice -n $(arg viz_nice)">
     <param name="config" value="$(find bi_bringup)/../rviz/demo.rviz"/>
   </node>
 </launch>
