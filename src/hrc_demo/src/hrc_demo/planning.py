@@ -185,7 +185,6 @@ class _Checker:
     # is checked again (valid's certificate); a choice: about one camera frame of a reaching
     # hand, many of a hand held still
     CERT_SLACK = 0.02
-    CERT_TRACKING = 0.01    # rad, any joint: the robot this far from its path: no certificate
     _cert = None            # (path, first waypoint, (centres, radii)): see valid
     certificate = True      # False: every check made (scripts/bench_obstacle_checks.py's peer)
 
@@ -202,12 +201,14 @@ class _Checker:
         threshold m = min_clearance + CERT_SLACK + 2 verify_resolution first (a check stops
         below its threshold only at a distance it found: a piece that does not pass at m is
         checked at 0, as without it, so the verdict is the same). When the whole rest passes at
-        m, a later check of the same path, from the same waypoint on or later, with the robot
-        within CERT_TRACKING of the path, needs no check at all when each of its spheres lies
-        inside one of the verified spheres grown by CERT_SLACK (an arm at distance d from a
-        sphere is at least d - CERT_SLACK from a sphere inside its grown copy, so at least
-        min_clearance + 2 verify_resolution: not near any of them, the answer the whole check
-        gives). At 30 obstacles a second this check was 45 % of the executive node's
+        m, a later check of the same path, from the same waypoint on or later, needs no check at
+        all when each of its spheres lies inside one of the verified spheres grown by CERT_SLACK
+        and no point of the arm at q_now is more than verify_resolution from where the path puts
+        it at t_from (chomp_lite's segment_motion bound). An arm at distance d from a sphere is
+        at least d - CERT_SLACK from a sphere inside its grown copy: every dense sample of the
+        rest is then clear of the new spheres by min_clearance + 2 verify_resolution, and the
+        robot, within one resolution of a sample and one of the path, by min_clearance: near
+        none of them, so the whole check would say valid. At 30 obstacles a second this check was 45 % of the executive node's
         interpreter time (py-spy, the milk demo)."""
         times, Q = path.times, path.positions
         k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
@@ -265,7 +266,8 @@ class _Checker:
         if q_now is not None:
             P = np.asarray(path.positions, float)
             q_path = np.array([np.interp(t_from, path.times, P[:, j]) for j in range(P.shape[1])])
-            if np.abs(np.asarray(q_now, float) - q_path).max() > self.CERT_TRACKING:
+            moved = self.planner.robot.segment_motion(np.vstack([q_path, np.asarray(q_now, float)]))
+            if float(moved[0]) > self.planner.params.verify_resolution:
                 return False
         try:
             centres, radii = _sphere_arrays(spheres)
