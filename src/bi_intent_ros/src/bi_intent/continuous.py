@@ -78,15 +78,25 @@ GRASP_KINDS = ("constant", "radial")            # grasp-point models tried by th
 SMALL_N = 16     # up to this many objects a step runs in plain floats (scores_one)
 
 
-def _interp(x, knots, values):
-    """np.interp for one x (clamped at the ends)."""
-    if x <= knots[0]:
-        return values[0]
-    if x >= knots[-1]:
-        return values[-1]
-    j = bisect_right(knots, x) - 1
-    a = (x - knots[j]) / (knots[j + 1] - knots[j])
-    return values[j] + a * (values[j + 1] - values[j])
+def _table(knots, values):
+    """A piecewise-linear function for `_lookup`: (knots, values, slopes, first knot, last
+    knot); the slope past the last knot is 0 (np.interp's clamping), so a lookup that clamps
+    only below (x = max(x, first knot)) is right above the last knot too."""
+    k = tuple(float(x) for x in knots)
+    v = tuple(float(x) for x in values)
+    s = tuple((v[j + 1] - v[j]) / (k[j + 1] - k[j]) for j in range(len(k) - 1)) + (0.0,)
+    return k, v, s, k[0], k[-1]
+
+
+def _lookup(x, table):
+    """np.interp(x, knots, values) for one x, on a `_table`."""
+    k, v, s, k0, kl = table
+    if x <= k0:
+        return v[0]
+    if x >= kl:
+        return v[-1]
+    j = bisect_right(k, x) - 1
+    return v[j] + (x - k[j]) * s[j]
 
 
 def hat(x, knots):
@@ -436,6 +446,9 @@ class BoundContinuous:
         self.aff_idx = np.array([AFFORDANCES.index(o.affordance) for o in objects])
         self.adapt = adapt
         self._blocks = self._weights_by_block()
+        self._uses_wrist = "velocity" in self.modalities
+        self._uses_head = "head" in self.modalities
+        self._uses_hand = "hand" in self.modalities
         self._aff = [int(a) for a in self.aff_idx]
         self.goals = model.grasp.goals(self.positions, self.aff_idx)   # (n, 3) before the person's shift
         self._goal = [tuple(float(x) for x in g) for g in self.goals]
@@ -464,90 +477,134 @@ class BoundContinuous:
 
     def _weights_by_block(self):
         w = self.model.weights
-        return {name: (tuple(float(k) for k in KNOTS[name]), tuple(float(v) for v in w[COLUMNS[name]]))
-                for name, _ in BLOCKS}
+        return {name: _table(KNOTS[name], w[COLUMNS[name]]) for name, _ in BLOCKS}
+
+    @property
+    def offset(self):
+        """The person's shift of every grasp point (3,), m (assign a new array to change it)."""
+        return self._offset
+
+    @offset.setter
+    def offset(self, value):
+        self._offset = np.array(value, float).reshape(3)
+        self._offset_f = tuple(float(x) for x in self._offset)   # the hot path's plain floats
 
     def scores_one(self, f):
         """scores([f])[0] for one frame in plain floats (the hot path of the node, a few
         objects); test_bi_fitting checks it against the batched block_scores. The last frame's
         scores are kept (the step and the Evidence message ask for the same frame)."""
+        key = self._offset_f + (self.speed_scale,)
         last = self._last
-        if last is not None and last[0] is f and last[1] == (self.offset[0], self.offset[1], self.offset[2],
-                                                              self.speed_scale):
+        if last is not None and last[0] is f and last[1] == key:
             return last[2]
         out = self._scores_one(f)
-        self._last = (f, (self.offset[0], self.offset[1], self.offset[2], self.speed_scale), out)
+        self._last = (f, key, out)
         return out
 
     def _scores_one(self, f):
+        """The block scores of `block_inputs`, per object, in plain floats: each block's
+        piecewise-linear lookup is `_lookup` on its `_table`; blocks on the same knots and input
+        share one search (dist / dist_moved, rel_beta / rel_beta_fast)."""
         m, B = self.model, self._blocks
         n = self.n
         out = [0.0] * n
-        w = f.wrist if "velocity" in self.modalities else None
+        w = f.wrist if self._uses_wrist else None
         if w is not None:
+            wx, wy, wz = w
             dd, us, uxy = [], [], []
-            sx, sy, sz = self.offset
-            for i in range(n):
-                gx, gy, gz = self._goal[i]
-                ex, ey, ez = gx + sx - w[0], gy + sy - w[1], gz + sz - w[2]
-                d = max(math.sqrt(ex * ex + ey * ey + ez * ez), 1e-3)
+            sx, sy, sz = self._offset_f
+            for gx, gy, gz in self._goal:
+                ex, ey, ez = gx + sx - wx, gy + sy - wy, gz + sz - wz
+                d = math.sqrt(ex * ex + ey * ey + ez * ez)
+                if d < 1e-3:
+                    d = 1e-3
                 dd.append(d)
                 us.append((ex / d, ey / d, ez / d))
-                dh = max(math.sqrt(ex * ex + ey * ey), 1e-3)
+                dh = math.sqrt(ex * ex + ey * ey)
+                if dh < 1e-3:
+                    dh = 1e-3
                 uxy.append((ex / dh, ey / dh))
             dmin = min(dd)
             mv = min(max(f.moved / MOVED_SCALE_M, 0.0), 1.0)
             v = f.velocity
             D = f.displacement
+            kd, vd, sd, kd0, _ = B["dist"]
+            vdm, sdm = B["dist_moved"][1:3]
+            rel = B["rel"]
+            inv_ss = 1.0 / self.speed_scale
             if v is not None:
-                sp = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+                vx, vy, vz = v
+                sp = math.sqrt(vx * vx + vy * vy + vz * vz)
                 rs = sp / m.speed_ref
                 g1 = min(max(rs - 1.0, 0.0), 1.0)
                 g4 = min(max(rs / 4.0 - 1.0, 0.0), 1.0)
-                cs = _interp(rs, *B["cos_speed"])
-                along = [u[0] * v[0] + u[1] * v[1] + u[2] * v[2] for u in us]
-                cos = [a / max(sp, 1e-9) for a in along]
-                beta = [math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)) for c in cos]
-                bmin = min(beta)
-                sh = math.sqrt(v[0] * v[0] + v[1] * v[1])
+                cs = _lookup(rs, B["cos_speed"])
+                isp = 1.0 / max(sp, 1e-9)
+                sh = math.sqrt(vx * vx + vy * vy)
                 rh = sh / m.speed_ref
                 gh = min(max(rh - 1.0, 0.0), 1.0)
-                csh = _interp(rh, *B["cos_xy"])
-                cosh = [(u[0] * v[0] + u[1] * v[1]) / max(sh, 1e-9) for u in uxy]
-                beh = [math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)) for c in cosh]
+                csh = _lookup(rh, B["cos_xy"])
+                ish = 1.0 / max(sh, 1e-9)
+                along, cos, beta, cosh, beh = [], [], [], [], []
+                for (ux, uy, uz), (hx, hy) in zip(us, uxy):
+                    a = ux * vx + uy * vy + uz * vz
+                    along.append(a)
+                    c = a * isp
+                    cos.append(c)
+                    beta.append(math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)))
+                    c = (hx * vx + hy * vy) * ish
+                    cosh.append(c)
+                    beh.append(math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)))
+                bmin = min(beta)
                 bhmin = min(beh)
+                kb, vb, sb, kb0, _ = B["rel_beta"]
+                vbf, sbf = B["rel_beta_fast"][1:3]
+                rate, rel_xy = B["rate"], B["rel_beta_xy"]
             if D is not None:
-                dn = math.sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2])
-                cl = _interp(dn, *B["cos_long"])
+                Dx, Dy, Dz = D
+                dn = math.sqrt(Dx * Dx + Dy * Dy + Dz * Dz)
+                cl = _lookup(dn, B["cos_long"]) / max(dn, 1e-9)
                 gd = min(max(dn / 0.03, 0.0), 1.0)
-                dnh = math.sqrt(D[0] * D[0] + D[1] * D[1])
-                clh = _interp(dnh, *B["cos_long_xy"])
+                dnh = math.sqrt(Dx * Dx + Dy * Dy)
+                clh = _lookup(dnh, B["cos_long_xy"]) / max(dnh, 1e-9)
+                progress = B["progress"]
             for i in range(n):
                 d = dd[i]
-                ld = math.log(d)
-                s = _interp(ld, *B["dist"]) + mv * _interp(ld, *B["dist_moved"]) + _interp(d - dmin, *B["rel"])
+                x = math.log(d)
+                if x < kd0:
+                    x = kd0
+                j = bisect_right(kd, x) - 1
+                x -= kd[j]
+                s = vd[j] + x * sd[j] + mv * (vdm[j] + x * sdm[j]) + _lookup(d - dmin, rel)
+                dc = d if d > 0.03 else 0.03
                 if v is not None:
-                    s += cos[i] * cs + g1 * _interp(beta[i] - bmin, *B["rel_beta"])
-                    s += g4 * _interp(beta[i] - bmin, *B["rel_beta_fast"])
-                    s += g1 * _interp(along[i] / max(d, 0.03) / self.speed_scale, *B["rate"])
-                    s += cosh[i] * csh + gh * _interp(beh[i] - bhmin, *B["rel_beta_xy"])
+                    x = beta[i] - bmin
+                    if x < kb0:
+                        x = kb0
+                    j = bisect_right(kb, x) - 1
+                    x -= kb[j]
+                    s += (cos[i] * cs + g1 * (vb[j] + x * sb[j]) + g4 * (vbf[j] + x * sbf[j])
+                          + g1 * _lookup(along[i] / dc * inv_ss, rate)
+                          + cosh[i] * csh + gh * _lookup(beh[i] - bhmin, rel_xy))
                 if D is not None:
-                    u = us[i]
-                    al = u[0] * D[0] + u[1] * D[1] + u[2] * D[2]
-                    s += cl * al / max(dn, 1e-9)
-                    s += gd * _interp(al / max(d, 0.03) / self.speed_scale, *B["progress"])
-                    s += clh * (uxy[i][0] * D[0] + uxy[i][1] * D[1]) / max(dnh, 1e-9)
+                    ux, uy, uz = us[i]
+                    al = ux * Dx + uy * Dy + uz * Dz
+                    hx, hy = uxy[i]
+                    s += (cl * al + gd * _lookup(al / dc * inv_ss, progress)
+                          + clh * (hx * Dx + hy * Dy))
                 out[i] = s
-        if "head" in self.modalities and f.head_ok:
+        if self._uses_head and f.head_ok:
             th = f.theta
             tmin = min(th)
+            head, rel_theta = B["head"], B["rel_theta"]
             for i in range(n):
-                out[i] += _interp(th[i], *B["head"]) + _interp(th[i] - tmin, *B["rel_theta"])
-        if "hand" in self.modalities and f.hand_ok:
+                out[i] += _lookup(th[i], head) + _lookup(th[i] - tmin, rel_theta)
+        if self._uses_hand and f.hand_ok:
             moving = 1 if (f.velocity is not None and f.speed > m.speed_ref) else 0
             wh = B["hand"][1]
+            base = f.state * len(AFFORDANCES)
             for i in range(n):
-                out[i] += wh[(f.state * len(AFFORDANCES) + self._aff[i]) * 2 + moving]
+                out[i] += wh[(base + self._aff[i]) * 2 + moving]
         return out
 
     def scores(self, frames):
