@@ -10,7 +10,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bi_ros_fixtures as F  # noqa: E402
 
 import rospy  # noqa: E402
-from bi_msgs.msg import Keypoint, PersonKeypoints, SceneObjects  # noqa: E402
+from bi_msgs.msg import IntentPosterior, Keypoint, PersonKeypoints, SceneObjects  # noqa: E402
 
 from bi_intent.dataset import KEYPOINT_NAMES  # noqa: E402
 from bi_intent.filter import IntentFilter  # noqa: E402
@@ -104,6 +104,35 @@ def test_reused_posterior_message_serialises_as_a_fresh_one():
         seen.add(tuple(e.observed for e in again.evidence))
     assert len([x for x in seen if isinstance(x, int)]) == 1       # one message, refilled
     assert len([x for x in seen if isinstance(x, tuple)]) > 1      # unobserved frames were among them
+
+
+def _generated_wire(msg):
+    import io
+    buf = io.BytesIO()
+    IntentPosterior.serialize(msg, buf)            # the genmsg code, not the one-write version
+    return buf.getvalue()
+
+
+def test_fast_posterior_serialises_the_generated_bytes():
+    """FastIntentPosterior's one-write serialize against the generated one: non-ASCII and empty
+    strings, empty and long float arrays, a set header seq, a bool given as an int; a field of
+    the wrong type raises the generated code's error."""
+    from bi_msgs.msg import IntentHypothesis, ModalityEvidence
+    rng = np.random.default_rng(3)
+    for k, n in enumerate((0, 1, 3, 40)):
+        msg = C.FastIntentPosterior()
+        msg.header.seq, msg.header.stamp, msg.header.frame_id = 7 + k, rospy.Time(5, 123 + k), "bäse"
+        msg.model = "ours" if k % 2 else ""
+        msg.hypotheses = [IntentHypothesis(f"obj{i}é", float(p)) for i, p in enumerate(rng.random(n))]
+        msg.predicted_target, msg.predicted_probability, msg.entropy = "x" * k, 0.25 * k, math.pi
+        msg.evidence = [ModalityEvidence("head", True, "", list(rng.random(n)), math.nan, "", list(rng.random(n))),
+                        ModalityEvidence("hand_orientation", 1, "wrist missing", [], 0.5, "flexion", [1.0] * n)]
+        assert _wire(msg) == _generated_wire(msg)
+        assert C.FastIntentPosterior().deserialize(_wire(msg)).hypotheses == msg.hypotheses
+    msg.evidence[0].angles = ["not a number"]
+    from genpy.message import SerializationError
+    with pytest.raises(SerializationError, match="not a float"):
+        _wire(msg)
 
 
 def test_matrix_cache_rebuilds_only_on_a_new_transform():

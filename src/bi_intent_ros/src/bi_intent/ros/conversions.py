@@ -5,6 +5,8 @@ them. The conversions every package shares (a transform to a 4 x 4, keypoints to
 applying a transform to them) are bi_conversions'; this module adds the intent side's own
 (the model's keypoint names, scene objects, the posterior). Nothing here needs a ROS master.
 """
+import struct
+
 import bi_conversions as conv
 import numpy as np
 from bi_conversions import transform_points, transform_to_matrix  # noqa: F401 (this module's API)
@@ -139,6 +141,65 @@ def scene_objects_to_msg(objects, frame_id, stamp):
 
 # --- posterior ---------------------------------------------------------------------------
 
+_U32, _U8, _F64 = struct.Struct("<I"), struct.Struct("<B"), struct.Struct("<d")
+_HEADER, _TWO_F64 = struct.Struct("<3I"), struct.Struct("<2d")
+
+
+class _WireStrings(dict):
+    """str -> its ROS wire form (uint32 length, UTF-8 bytes). A posterior's strings (frame,
+    model, object names, modalities, reasons, hand states) come from small fixed sets."""
+    LIMIT = 4096
+
+    def __missing__(self, s):
+        b = s.encode("utf-8")
+        if len(self) >= self.LIMIT:
+            self.clear()
+        v = self[s] = _U32.pack(len(b)) + b
+        return v
+
+
+class _WireArrays(dict):
+    """n -> the Struct of a float64[] of n (uint32 length, n doubles)."""
+
+    def __missing__(self, n):
+        v = self[n] = struct.Struct(f"<I{n}d")
+        return v
+
+
+_STRINGS, _ARRAYS = _WireStrings(), _WireArrays()
+
+
+class FastIntentPosterior(IntentPosterior):
+    """IntentPosterior whose serialize writes the same bytes as the generated one in one
+    buffer write (cached string encodings and Structs; the generated code builds a Struct
+    per string field and writes ~40 times). Anything it cannot handle (a field of a wrong
+    type) goes to the generated serialize, which raises its usual errors."""
+    __slots__ = ()
+
+    def serialize(self, buff):
+        try:
+            wire = self._wire()
+        except (struct.error, TypeError, AttributeError, ValueError):
+            return super().serialize(buff)
+        buff.write(wire)
+
+    def _wire(self):
+        S, A = _STRINGS, _ARRAYS
+        h = self.header
+        parts = [_HEADER.pack(h.seq, h.stamp.secs, h.stamp.nsecs), S[h.frame_id], S[self.model],
+                 _U32.pack(len(self.hypotheses))]
+        for x in self.hypotheses:
+            parts.append(S[x.object_name])
+            parts.append(_F64.pack(x.probability))
+        parts += [S[self.predicted_target], _TWO_F64.pack(self.predicted_probability, self.entropy),
+                  _U32.pack(len(self.evidence))]
+        for e in self.evidence:
+            a, lik = e.angles, e.likelihood
+            parts += [S[e.modality], _U8.pack(e.observed), S[e.reason], A[len(a)].pack(len(a), *a),
+                      _F64.pack(e.palm_angle), S[e.hand_state], A[len(lik)].pack(len(lik), *lik)]
+        return b"".join(parts)
+
+
 def _floats(values):
     if values is None:
         return []
@@ -154,7 +215,8 @@ def posterior_to_msg(posterior, stamp, frame_id, reuse=None):
     evidence messages are then built once (per object set, per modality list) and refilled
     each frame (at 1000 objects that halves the cost, at 3 it saves the message constructors).
     The same message object comes back every call: only for a message that is serialised before
-    the next call (rospy's synchronous publish)."""
+    the next call (rospy's synchronous publish). It is a FastIntentPosterior (the same bytes,
+    serialised in one write)."""
     probs = np.asarray(posterior.probabilities, float).tolist()
     if reuse is None:
         msg = IntentPosterior()
@@ -163,7 +225,7 @@ def posterior_to_msg(posterior, stamp, frame_id, reuse=None):
     else:
         msg = reuse.get("msg")
         if msg is None:
-            msg = reuse["msg"] = IntentPosterior()
+            msg = reuse["msg"] = FastIntentPosterior()
         if reuse.get("names") != posterior.names:
             reuse["names"] = list(posterior.names)
             msg.hypotheses = [IntentHypothesis(n, 0.0) for n in posterior.names]
