@@ -152,7 +152,8 @@ def stage_breakdown(ds, model_file, repeats):
     from bi_intent.model_io import load_model
     from bi_intent.ros.conversions import keypoints_from_msg, keypoints_to_msg, posterior_to_msg
     model = load_model(MODELS / model_file)
-    objs, T = ds.scene.objects, ds.scene.base_T_camera
+    objs, T = ds.scene.objects, ds.scene.base_T_camera.copy()
+    T.flags.writeable = False       # as the node passes it (conversions.MatrixCache)
     frames_cam = [(float(t), p) for tr in ds.split("test") for t, p in zip(tr.t, tr.frames())]
     wire = []
     for k, (_, p) in enumerate(frames_cam):

@@ -292,3 +292,34 @@ def _finite3(p):
         return p is not None and len(p) == 3 and bool(np.all(np.isfinite(np.asarray(p, float))))
     except (TypeError, ValueError):
         return False
+
+
+def test_rows_of_a_read_only_transform_are_kept_and_a_writable_one_is_read_again():
+    """_rows keeps the rows of the read-only 4 x 4 the node passes every frame; a writable one
+    may change in place, so it is read each time."""
+    from bi_intent.features import _rows
+    T = np.eye(4)
+    T[:3, 3] = (0.1, 0.2, 0.3)
+    assert _rows(T)[0][3] == 0.1
+    T[0, 3] = 0.5                                    # writable, changed in place
+    assert _rows(T)[0][3] == 0.5
+    R = T.copy()
+    R.flags.writeable = False
+    first = _rows(R)
+    assert _rows(R) is first and first[0][3] == 0.5
+    S = T.copy()
+    S[1, 3] = -1.0
+    S.flags.writeable = False
+    assert _rows(S)[1][3] == -1.0                    # another array: its own rows
+
+
+@pytest.mark.parametrize("p, ok", [((1.0, 2.0, 3.0), True), (np.array([1.0, 2.0, 3.0]), True),
+                                   ((math.nan, 0.0, 0.0), False), ((0.0, math.inf, 0.0), False),
+                                   ((0.0, 0.0, -math.inf), False), ((1.0, 2.0), False), (None, False),
+                                   (("a", 0.0, 0.0), False)])
+def test_valid_keypoints_are_finite_float_triples(p, ok):
+    from bi_intent.features import _valid
+    v = _valid(p)
+    assert (v is not None) == ok
+    if ok:
+        assert v == (1.0, 2.0, 3.0) and all(type(x) is float for x in v)

@@ -461,6 +461,7 @@ class BoundContinuous:
         else:
             self.max_shift = ADAPT_MAX_OFFSET_M
         self._last = None
+        self._exp = None
         self.reset_person()
 
     def reset_person(self):
@@ -620,9 +621,11 @@ class BoundContinuous:
             if no_evidence(sc):
                 out = list(post)
             else:
-                top = max(sc)
+                top, lam = max(sc), m.lam
+                lik = [math.exp(lam * (x - top)) for x in sc]
+                self._exp = (sc, lik)              # modality_likelihoods' terms for this frame
                 k, e = 1.0 - m.eps, m.eps / self.n
-                q = [(k * p + e) * math.exp(m.lam * (x - top)) for p, x in zip(post, sc)]
+                q = [(k * p + e) * x for p, x in zip(post, lik)]
                 z = sum(q)
                 out = [x / z for x in q] if z > 0 else [1.0 / self.n] * self.n
         else:
@@ -644,8 +647,12 @@ class BoundContinuous:
         lam = self.model.lam
         if self.n <= SMALL_N:                   # plain floats: the node's hot path
             sc = self.scores_one(frame)
-            top = max(sc)
-            e = [math.exp(lam * (x - top)) for x in sc]
+            last = self._exp
+            if last is not None and last[0] is sc:
+                e = last[1]
+            else:
+                top = max(sc)
+                e = [math.exp(lam * (x - top)) for x in sc]
             z = sum(e)
             lik = [x / z for x in e]
         else:

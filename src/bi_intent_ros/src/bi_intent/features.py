@@ -105,14 +105,30 @@ def _valid(p):
         x, y, z = float(p[0]), float(p[1]), float(p[2])
     except (TypeError, IndexError, ValueError):
         return None
-    if x != x or y != y or z != z or math.isinf(x) or math.isinf(y) or math.isinf(z):
-        return None
-    return (x, y, z)
+    if x - x == 0.0 and y - y == 0.0 and z - z == 0.0:    # False for NaN and +-inf
+        return (x, y, z)
+    return None
+
+
+_ROWS = [None, None]   # the last read-only 4 x 4 given to _rows and its rows
 
 
 def _rows(T):
-    """The first three rows of a 4 x 4 as nested float lists."""
-    return np.asarray(T, dtype=float)[:3].tolist()
+    """The first three rows of a 4 x 4 as nested float lists. The node passes the same
+    read-only array every frame (conversions.MatrixCache): its rows are kept."""
+    if T is _ROWS[0]:
+        return _ROWS[1]
+    rows = np.asarray(T, dtype=float)[:3].tolist()
+    if isinstance(T, np.ndarray) and not T.flags.writeable:
+        _ROWS[0], _ROWS[1] = T, rows
+    return rows
+
+
+def _move(p, rows):
+    """A valid keypoint (a 3-tuple of floats) moved by the 3 x 4 `rows`."""
+    (a, b, c, tx), (d, e, f, ty), (g, h, i, tz) = rows
+    x, y, z = p
+    return (a * x + b * y + c * z + tx, d * x + e * y + f * z + ty, g * x + h * y + i * z + tz)
 
 
 def _moved(p, rows):
@@ -120,9 +136,7 @@ def _moved(p, rows):
     p = _valid(p)
     if p is None or rows is None:
         return p
-    (a, b, c, tx), (d, e, f, ty), (g, h, i, tz) = rows
-    x, y, z = p
-    return (a * x + b * y + c * z + tx, d * x + e * y + f * z + ty, g * x + h * y + i * z + tz)
+    return _move(p, rows)
 
 
 def kabsch_rotation(model, points):
@@ -292,7 +306,7 @@ class FeatureExtractor:
             if rows is not None:
                 if base_T_points is base_T_camera:
                     face_camera = face
-                face = [_moved(p, rows) for p in face]
+                face = [_move(p, rows) for p in face]
             d = self.head.direction(face, base_T_camera, face_camera)
             if d is None:
                 f.head_reason = "head pose failed"

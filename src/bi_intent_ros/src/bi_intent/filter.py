@@ -14,7 +14,8 @@ class Evidence:
     """What one modality contributed to a frame's update. The array fields are kept as the
     filter made them (lists and tuples of floats) and become ndarrays on first access: the node
     only copies them into its message (`plain`), numpy per field cost more than that."""
-    __slots__ = ("modality", "observed", "reason", "palm_angle", "hand_state", "_raw", "_arrays")
+    __slots__ = ("modality", "observed", "reason", "palm_angle", "hand_state",
+                 "_angles", "_likelihood", "_vector", "_origin", "_arrays")
     ARRAYS = ("angles", "likelihood", "vector", "origin")
 
     def __init__(self, modality, observed, reason, angles, palm_angle, hand_state, likelihood,
@@ -27,19 +28,23 @@ class Evidence:
         # angles: per object, rad (theta or beta), empty for hand orientation; likelihood: per
         # object, sums to 1 (uniform when unobserved); vector: head direction / palm normal /
         # velocity, base frame, or None; origin: nose / wrist, base frame, or None
-        self._raw = {"angles": angles, "likelihood": likelihood, "vector": vector, "origin": origin}
-        self._arrays = {}
+        self._angles, self._likelihood, self._vector, self._origin = angles, likelihood, vector, origin
+        self._arrays = None
 
     def plain(self, name):
         """An array field as given to the constructor (sequence of floats, ndarray or None)."""
-        return self._raw[name]
+        if name not in self.ARRAYS:
+            raise KeyError(name)
+        return getattr(self, "_" + name)
 
     def _array(self, name):
-        a = self._arrays.get(name)
-        if a is None and name not in self._arrays:
-            v = self._raw[name]
-            a = self._arrays[name] = None if v is None else np.asarray(v, dtype=float)
-        return a
+        arrays = self._arrays
+        if arrays is None:
+            arrays = self._arrays = {}
+        if name not in arrays:
+            v = self.plain(name)
+            arrays[name] = None if v is None else np.asarray(v, dtype=float)
+        return arrays[name]
 
     angles = property(lambda self: self._array("angles"))
     likelihood = property(lambda self: self._array("likelihood"))
@@ -48,7 +53,7 @@ class Evidence:
 
     def __repr__(self):
         return (f"Evidence({self.modality!r}, observed={self.observed}, reason={self.reason!r}, "
-                f"angles={self.plain('angles')}, likelihood={self.plain('likelihood')})")
+                f"angles={self._angles}, likelihood={self._likelihood})")
 
 
 @dataclass
