@@ -171,10 +171,12 @@ class HeadPose:
         receives them so), which saves moving them back for solvePnP. The solvePnP path is
         written in plain floats around the call (six points: numpy's per-call overhead cost
         more than the arithmetic); test_bi_features checks it against the matrix form."""
-        xs, ys, zs = [p[0] for p in face], [p[1] for p in face], [p[2] for p in face]
-        sx, sy, sz = max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs)
-        if sx * sx + sy * sy + sz * sz < 1e-4:       # < 1 cm: not a face
-            return None
+        (ax, ay, az), (bx, by, bz) = face[0], face[1]
+        if (ax - bx) ** 2 + (ay - by) ** 2 + (az - bz) ** 2 < 1e-4:   # else the box is larger
+            xs, ys, zs = [p[0] for p in face], [p[1] for p in face], [p[2] for p in face]
+            sx, sy, sz = max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs)
+            if sx * sx + sy * sy + sz * sz < 1e-4:       # < 1 cm: not a face
+                return None
         if self.uses_pnp(base_T_camera):
             (r00, r01, r02, tx), (r10, r11, r12, ty), (r20, r21, r22, tz) = _rows(base_T_camera)
             fx, cx, fy, cy = self._intrinsics
@@ -196,7 +198,7 @@ class HeadPose:
                 return None
             # the model's z axis in the camera frame (Rodrigues' formula applied to e_z), then
             # in the base frame
-            ax, ay, az = float(rvec[0, 0]), float(rvec[1, 0]), float(rvec[2, 0])
+            ax, ay, az = rvec.ravel().tolist()
             th = math.sqrt(ax * ax + ay * ay + az * az)
             if th < 1e-12:
                 cz = (0.0, 0.0, 1.0)
@@ -395,12 +397,19 @@ class FeatureExtractor:
         wx, wy, wz = w
         if self._first is None:
             self._first = w
-        if t - still[0][0] >= FULL_WINDOW * REST_TIME_S and all(
-                (p[0] - wx) ** 2 + (p[1] - wy) ** 2 + (p[2] - wz) ** 2 <= r2 for _, p in still):
-            n = len(still)
-            self._rest = (sum(p[0] for _, p in still) / n, sum(p[1] for _, p in still) / n,
-                          sum(p[2] for _, p in still) / n)
-        elif self._rest is not None:
+        if t - still[0][0] >= FULL_WINDOW * REST_TIME_S:
+            sx = sy = sz = 0                # every sample within r of the newest: at rest there
+            for _, (px, py, pz) in still:
+                if (px - wx) ** 2 + (py - wy) ** 2 + (pz - wz) ** 2 > r2:
+                    break
+                sx += px
+                sy += py
+                sz += pz
+            else:
+                n = len(still)
+                self._rest = (sx / n, sy / n, sz / n)
+                return
+        if self._rest is not None:
             rx, ry, rz = self._rest
             if (wx - rx) ** 2 + (wy - ry) ** 2 + (wz - rz) ** 2 > LEAVE_RADIUS_M * LEAVE_RADIUS_M:
                 if self._moved >= REACH_MIN_M:
