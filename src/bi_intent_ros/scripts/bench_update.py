@@ -3,6 +3,7 @@
 reference implementation measured in the same run on the same frames.
 
     bin/ws-env python src/bi_intent_ros/scripts/bench_update.py [--repeats N] [--pnp-alternatives]
+        [--clock wall|cpu] [--stages-only]
 
 - `step`: IntentFilter.step(frame), the posterior update proper (transition, likelihood lookup,
   product, normalisation) on precomputed features; the 10 us budget (DESIGN.md) is for this.
@@ -14,7 +15,9 @@ reference implementation measured in the same run on the same frames.
   node's path - the PersonKeypoints bytes decoded to points, solvePnP alone, the head pose
   around it, the rest of the features, the step, the Posterior with its per-modality evidence,
   and the bi_msgs/IntentPosterior built and serialised as intent_node publishes it - against
-  the 100 us budget of issue 14.
+  the 100 us budget of issue 14. The stages are timed apart, each on every frame in turn; the
+  last line times the frame's whole path (update and message) frame by frame, where each stage
+  finds the caches the others left (a few us more than the sum).
 - `--pnp-alternatives`: solvePnP variants (EPnP, SQPnP then LM, warm starts from the previous
   frame's pose) timed beside SQPnP, with the angle of their head direction to SQPnP's.
 - `reference`: the same posterior update written plainly with numpy from the model's tables
@@ -74,15 +77,21 @@ def reference_bn_step(model, post, f):
     return p / p.sum()
 
 
+CLOCK = {"wall": time.perf_counter, "cpu": time.thread_time}
+clock = CLOCK["wall"]
+
+
 def per_call_us(fn, items, repeats, both=False):
     """Median over repeats of the mean time per call over all items; with `both`, (median,
-    minimum): on a shared machine the minimum is the run least slowed by other processes."""
+    minimum): on a shared machine the minimum is the run least slowed by other processes.
+    `--clock cpu` times the thread's CPU time instead (a run preempted by another process
+    does not count the time it waited, so the figure moves less with the machine's load)."""
     runs = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         for x in items:
             fn(x)
-        runs.append((time.perf_counter() - t0) / len(items) * 1e6)
+        runs.append((clock() - t0) / len(items) * 1e6)
     return (statistics.median(runs), min(runs)) if both else statistics.median(runs)
 
 
@@ -93,7 +102,12 @@ def main(argv=None):
                     help="models/ files for the stage table (default: the node's default, ours)")
     ap.add_argument("--pnp-alternatives", action="store_true",
                     help="also time solvePnP variants (warm starts, refinement) against SQPnP")
+    ap.add_argument("--clock", choices=sorted(CLOCK), default="wall",
+                    help="wall time (default) or the thread's CPU time (steadier on a loaded machine)")
+    ap.add_argument("--stages-only", action="store_true", help="only the stage table(s)")
     a = ap.parse_args(argv)
+    global clock
+    clock = CLOCK[a.clock]
     ds = load_dataset(DATA)
     sw = train(ds, "switching_intention")
     bi = train(ds, "bayesian_intention")
@@ -102,6 +116,11 @@ def main(argv=None):
     for tr in ds.split("test"):
         frames_in += [(float(t), p) for t, p in zip(tr.t, base_points(ds.scene, tr))]
     rng = np.random.default_rng(0)
+    print(f"clock: {a.clock}")
+    if a.stages_only:
+        for model_file in a.stage_models.split(","):
+            stage_breakdown(ds, model_file.strip(), a.repeats)
+        return
     print(f"{len(frames_in)} frames of the default test split, median of {a.repeats} runs, us per update")
     print(f"{'model':22s} {'objects':>7s} {'step':>9s} {'reference':>10s} {'ref/step':>8s} {'update':>9s} {'max |diff|':>11s}")
     cases = [(bi, ds.scene.objects)] + [(sw, ds.scene.objects if n == 3 else scene_objects(n, rng)) for n in (3, 30, 300, 1000)]
@@ -194,6 +213,8 @@ def stage_breakdown(ds, model_file, repeats):
     msg_us = per_call_us(message, posts, repeats, True)
     filt.reset()
     upd_us = per_call_us(lambda x: filt.update(x[0], x[1], T, T), frames_cam, repeats, True)
+    filt.reset()
+    whole_us = per_call_us(lambda x: message(filt.update(x[0], x[1], T, T)), frames_cam, repeats, True)
     share = len(faces) / len(frames_cam)
     rows = [("keypoints message decoded (bytes -> points), as rospy + the node do", decode_us),
             ("head pose (solvePnP on the camera-frame face), per face seen", head_us),
@@ -214,6 +235,7 @@ def stage_breakdown(ds, model_file, repeats):
     line("total: features + step + posterior + message out", total)
     line("total with the keypoints message in", total + np.asarray(decode_us))
     line("IntentFilter.update measured whole (no message)", upd_us)
+    line("IntentFilter.update and the message out, measured whole", whole_us)
 
 
 def pnp_alternatives(ds, repeats):

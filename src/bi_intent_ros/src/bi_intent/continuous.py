@@ -540,20 +540,22 @@ class BoundContinuous:
                 g1 = min(max(rs - 1.0, 0.0), 1.0)
                 g4 = min(max(rs / 4.0 - 1.0, 0.0), 1.0)
                 cs = _lookup(rs, B["cos_speed"])
-                isp = 1.0 / max(sp, 1e-9)
+                # the cosines divided as before, not multiplied by a reciprocal: acos near +-1
+                # would magnify a last-bit difference
+                spc = max(sp, 1e-9)
                 sh = math.sqrt(vx * vx + vy * vy)
                 rh = sh / m.speed_ref
                 gh = min(max(rh - 1.0, 0.0), 1.0)
                 csh = _lookup(rh, B["cos_xy"])
-                ish = 1.0 / max(sh, 1e-9)
+                shc = max(sh, 1e-9)
                 along, cos, beta, cosh, beh = [], [], [], [], []
                 for (ux, uy, uz), (hx, hy) in zip(us, uxy):
                     a = ux * vx + uy * vy + uz * vz
                     along.append(a)
-                    c = a * isp
+                    c = a / spc
                     cos.append(c)
                     beta.append(math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)))
-                    c = (hx * vx + hy * vy) * ish
+                    c = (hx * vx + hy * vy) / shc
                     cosh.append(c)
                     beh.append(math.acos(-1.0 if c < -1.0 else (1.0 if c > 1.0 else c)))
                 bmin = min(beta)
