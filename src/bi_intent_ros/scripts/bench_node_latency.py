@@ -3,13 +3,15 @@
 input rate it sustains without its queue growing or messages being lost.
 
 Starts its own roscore (free port), scene_tf_publisher and intent_node (shipped model, the
-default dataset's scene, config/intent.yaml defaults: markers on), then from this process
+default dataset's scene, config/intent.yaml defaults; the node builds marker arrays only for a
+listener, which `--listen-markers` makes this process, as rviz would be), then from this process
 publishes PersonKeypoints (frames of the default dataset's test split, fresh stamps) and times
 each posterior, matched by stamp, with one monotonic clock. The latency therefore includes both
 loopback hops and (de)serialisation. Peers in the same run: an echo node (the same two hops, no
 computation: the ROS transport floor) and the library call alone (IntentFilter.update).
 
   bin/ws-env python src/bi_intent_ros/scripts/bench_node_latency.py [--duration 60] [--json OUT]
+      [--listen-markers]
 
 A rate counts as sustained when every message got its posterior, the node's counters show
 nothing dropped, and the median latency of the last fifth of the step is not above twice that
@@ -99,7 +101,7 @@ class Graph:
 class Client:
     """Publishes keypoints and times the posteriors (matched by stamp)."""
 
-    def __init__(self, frames, scene_frame):
+    def __init__(self, frames, scene_frame, listen_markers=False):
         import rospy
         from bi_msgs.msg import IntentPosterior, PersonKeypoints
         self.rospy = rospy
@@ -115,7 +117,14 @@ class Client:
         self.last_ns = 0
         rospy.Subscriber("intent/posterior", IntentPosterior, self.on_posterior,
                          queue_size=100000, tcp_nodelay=True, buff_size=2 ** 24)
+        self.markers = 0
+        if listen_markers:      # as rviz would: the node builds marker arrays only for a listener
+            from visualization_msgs.msg import MarkerArray
+            rospy.Subscriber("intent/markers", MarkerArray, self.on_markers, queue_size=100)
         self.k = 0
+
+    def on_markers(self, _msg):
+        self.markers += 1
 
     def on_posterior(self, msg):
         t = time.perf_counter()
@@ -221,6 +230,9 @@ def main(argv=None):
     ap.add_argument("--step", type=float, default=4.0, help="s per sweep rate (default 4)")
     ap.add_argument("--node-args", default="",
                     help="extra intent_node arguments, e.g. '_marker_rate:=0.0' (markers every frame)")
+    ap.add_argument("--listen-markers", action="store_true",
+                    help="subscribe to intent/markers as rviz does (without a listener the node "
+                         "builds no marker arrays)")
     ap.add_argument("--json", default=None, help="write the figures here")
     ap.add_argument("--force", action="store_true", help="overwrite an existing --json")
     ap.add_argument("--echo-node", action="store_true", help=argparse.SUPPRESS)
@@ -246,7 +258,7 @@ def main(argv=None):
     try:
         # peer: echo node (transport floor)
         echo = graph.start([sys.executable, __file__, "--echo-node"])
-        client = Client(frames, ds.scene.frame)
+        client = Client(frames, ds.scene.frame, a.listen_markers)
         gc.collect()
         gc.freeze()   # the measuring process too: no full GC pass inside a timed message
         client.wait_connected()
@@ -269,6 +281,7 @@ def main(argv=None):
         lat = client.collect(client.run(30.0, a.duration))
         result["intent_node_30hz"] = summary(lat)
         result["intent_node_30hz"]["node_counts"] = node_stats()
+        result["intent_node_30hz"]["marker_arrays_received"] = client.markers
         sweep = []
         best = 0.0
         for rate in [float(r) for r in a.rates.split(",") if r.strip()]:
@@ -302,7 +315,9 @@ def main(argv=None):
           f"p99 {e['p99_ms']:.3f} ms ({e['messages']} msgs, {e['missing']} missing)")
     print(f"intent_node, 30 Hz for {a.duration:.0f} s: median {n['median_ms']:.3f} ms, "
           f"p99 {n['p99_ms']:.3f} ms, max {n['max_ms']:.3f} ms ({n['messages']} msgs, "
-          f"{n['missing']} missing)")
+          f"{n['missing']} missing; marker arrays "
+          + (f"listened to: {n['marker_arrays_received']} received)" if a.listen_markers else
+             "not listened to, so not built)"))
     if "p99_ms" in e and "p99_ms" in n:
         gap = n["p99_ms"] - e["p99_ms"]
         result["p99_gap_to_echo_ms"] = gap
