@@ -537,7 +537,8 @@ class BoundContinuous:
     def _scores_one(self, f):
         """The block scores of `block_inputs`, per object, in plain floats: each block's
         piecewise-linear lookup is `_lookup` on its `_table`; blocks on the same knots and input
-        share one search (dist / dist_moved, rel_beta / rel_beta_fast)."""
+        share one search (dist / dist_moved, rel_beta / rel_beta_fast, rel_theta /
+        rel_theta_turn)."""
         m, B = self.model, self._blocks
         n = self.n
         out = [0.0] * n
