@@ -177,7 +177,8 @@ class HeadPose:
         written in plain floats around the call (six points: numpy's per-call overhead cost
         more than the arithmetic); test_bi_features checks it against the matrix form."""
         (ax, ay, az), (bx, by, bz) = face[0], face[1]
-        if (ax - bx) ** 2 + (ay - by) ** 2 + (az - bz) ** 2 < 1e-4:   # else the box is larger
+        # nose and chin 1 cm apart or more: the box is at least that large, no need to build it
+        if (ax - bx) ** 2 + (ay - by) ** 2 + (az - bz) ** 2 < 1e-4:
             xs, ys, zs = [p[0] for p in face], [p[1] for p in face], [p[2] for p in face]
             sx, sy, sz = max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs)
             if sx * sx + sy * sy + sz * sz < 1e-4:       # < 1 cm: not a face
