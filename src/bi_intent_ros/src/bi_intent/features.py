@@ -110,14 +110,30 @@ def _valid(p):
         x, y, z = float(p[0]), float(p[1]), float(p[2])
     except (TypeError, IndexError, ValueError):
         return None
-    if x != x or y != y or z != z or math.isinf(x) or math.isinf(y) or math.isinf(z):
-        return None
-    return (x, y, z)
+    if x - x == 0.0 and y - y == 0.0 and z - z == 0.0:    # False for NaN and +-inf
+        return (x, y, z)
+    return None
+
+
+_ROWS = [None, None]   # the last read-only 4 x 4 given to _rows and its rows
 
 
 def _rows(T):
-    """The first three rows of a 4 x 4 as nested float lists."""
-    return np.asarray(T, dtype=float)[:3].tolist()
+    """The first three rows of a 4 x 4 as nested float lists. The node passes the same
+    read-only array every frame (conversions.MatrixCache): its rows are kept."""
+    if T is _ROWS[0]:
+        return _ROWS[1]
+    rows = np.asarray(T, dtype=float)[:3].tolist()
+    if isinstance(T, np.ndarray) and not T.flags.writeable:
+        _ROWS[0], _ROWS[1] = T, rows
+    return rows
+
+
+def _move(p, rows):
+    """A valid keypoint (a 3-tuple of floats) moved by the 3 x 4 `rows`."""
+    (a, b, c, tx), (d, e, f, ty), (g, h, i, tz) = rows
+    x, y, z = p
+    return (a * x + b * y + c * z + tx, d * x + e * y + f * z + ty, g * x + h * y + i * z + tz)
 
 
 def _moved(p, rows):
@@ -125,9 +141,7 @@ def _moved(p, rows):
     p = _valid(p)
     if p is None or rows is None:
         return p
-    (a, b, c, tx), (d, e, f, ty), (g, h, i, tz) = rows
-    x, y, z = p
-    return (a * x + b * y + c * z + tx, d * x + e * y + f * z + ty, g * x + h * y + i * z + tz)
+    return _move(p, rows)
 
 
 def kabsch_rotation(model, points):
@@ -162,10 +176,13 @@ class HeadPose:
         receives them so), which saves moving them back for solvePnP. The solvePnP path is
         written in plain floats around the call (six points: numpy's per-call overhead cost
         more than the arithmetic); test_bi_features checks it against the matrix form."""
-        xs, ys, zs = [p[0] for p in face], [p[1] for p in face], [p[2] for p in face]
-        sx, sy, sz = max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs)
-        if sx * sx + sy * sy + sz * sz < 1e-4:       # < 1 cm: not a face
-            return None
+        (ax, ay, az), (bx, by, bz) = face[0], face[1]
+        # nose and chin 1 cm apart or more: the box is at least that large, no need to build it
+        if (ax - bx) ** 2 + (ay - by) ** 2 + (az - bz) ** 2 < 1e-4:
+            xs, ys, zs = [p[0] for p in face], [p[1] for p in face], [p[2] for p in face]
+            sx, sy, sz = max(xs) - min(xs), max(ys) - min(ys), max(zs) - min(zs)
+            if sx * sx + sy * sy + sz * sz < 1e-4:       # < 1 cm: not a face
+                return None
         if self.uses_pnp(base_T_camera):
             (r00, r01, r02, tx), (r10, r11, r12, ty), (r20, r21, r22, tz) = _rows(base_T_camera)
             fx, cx, fy, cy = self._intrinsics
@@ -187,7 +204,7 @@ class HeadPose:
                 return None
             # the model's z axis in the camera frame (Rodrigues' formula applied to e_z), then
             # in the base frame
-            ax, ay, az = float(rvec[0, 0]), float(rvec[1, 0]), float(rvec[2, 0])
+            ax, ay, az = rvec.ravel().tolist()
             th = math.sqrt(ax * ax + ay * ay + az * az)
             if th < 1e-12:
                 cz = (0.0, 0.0, 1.0)
@@ -303,7 +320,7 @@ class FeatureExtractor:
             if rows is not None:
                 if base_T_points is base_T_camera:
                     face_camera = face
-                face = [_moved(p, rows) for p in face]
+                face = [_move(p, rows) for p in face]
             d = self.head.direction(face, base_T_camera, face_camera)
             if d is None:
                 f.head_reason = "head pose failed"
@@ -423,12 +440,19 @@ class FeatureExtractor:
         wx, wy, wz = w
         if self._first is None:
             self._first = w
-        if t - still[0][0] >= FULL_WINDOW * REST_TIME_S and all(
-                (p[0] - wx) ** 2 + (p[1] - wy) ** 2 + (p[2] - wz) ** 2 <= r2 for _, p in still):
-            n = len(still)
-            self._rest = (sum(p[0] for _, p in still) / n, sum(p[1] for _, p in still) / n,
-                          sum(p[2] for _, p in still) / n)
-        elif self._rest is not None:
+        if t - still[0][0] >= FULL_WINDOW * REST_TIME_S:
+            sx = sy = sz = 0                # every sample within r of the newest: at rest there
+            for _, (px, py, pz) in still:
+                if (px - wx) ** 2 + (py - wy) ** 2 + (pz - wz) ** 2 > r2:
+                    break
+                sx += px
+                sy += py
+                sz += pz
+            else:
+                n = len(still)
+                self._rest = (sx / n, sy / n, sz / n)
+                return
+        if self._rest is not None:
             rx, ry, rz = self._rest
             if (wx - rx) ** 2 + (wy - ry) ** 2 + (wz - rz) ** 2 > LEAVE_RADIUS_M * LEAVE_RADIUS_M:
                 if self._moved >= REACH_MIN_M:
