@@ -13,7 +13,6 @@ certificate answered; the answers must agree (the run fails otherwise).
   bin/ws-env python src/hrc_demo/scripts/bench_obstacle_checks.py [--takes N] [--json OUT]
 """
 import argparse
-import json
 import pathlib
 import sys
 import time
@@ -49,7 +48,7 @@ def main(argv=None):
     peer.certificate = False
     paths = {}
     cpu = {"certificate": 0.0, "every check": 0.0}
-    checks, answered, invalid = 0, 0, 0
+    checks, invalid = 0, 0
     for take in takes:
         target = take.main_target
         other = names[(names.index(target) + 1) % len(names)]
@@ -71,7 +70,6 @@ def main(argv=None):
             spheres = list(zip(ob.spheres.centers, ob.spheres.radii))
             tp = float(t) % path.duration
             q = np.array([np.interp(tp, path.times, path.positions[:, j]) for j in range(6)])
-            cert_before = with_cert._cert
             t0 = time.process_time()
             a = with_cert.valid(path, tp, spheres, q)
             t1 = time.process_time()
@@ -83,10 +81,8 @@ def main(argv=None):
                 sys.exit(f"bench_obstacle_checks: {take.id} frame {k}: the certificate said {a}, "
                          f"the whole check {b}")
             checks += 1
-            answered += int(cert_before is not None and with_cert._cert is cert_before
-                            and with_cert._certified(path, max(int(np.searchsorted(
-                                path.times, tp, side="right")) - 1, 0), tp, spheres, q))
             invalid += int(not a)
+    answered = with_cert.certified
     out = {"takes": len(takes), "checks": checks, "invalid": invalid,
            "answered_by_certificate": answered,
            "cpu_ms_per_check": {k: 1000.0 * v / max(checks, 1) for k, v in cpu.items()}}

@@ -83,7 +83,7 @@ def test_the_certificate_never_says_valid_where_a_fresh_check_does_not(approach)
     rng = np.random.default_rng(7)
     mid = path.positions[len(path.positions) // 2]
     tcp = np.array(lib.planner.kin.link_pose(mid, "tcp")[:3, 3])
-    answered = 0
+    answered = lib.certified
     for walk in range(6):
         lib._cert = None
         centre = tcp + rng.uniform(-0.25, 0.25, 3) + [0.0, 0.0, 0.1]
@@ -92,10 +92,6 @@ def test_the_certificate_never_says_valid_where_a_fresh_check_does_not(approach)
             centre = centre + rng.normal(0.0, 0.012, 3)
             t = min(path.duration, 0.1 * step * path.duration)
             q = np.array([np.interp(t, path.times, path.positions[:, j]) for j in range(6)])
-            before = lib._cert
             got = lib.valid(path, t, [(centre, radius)], q)
-            if before is not None and lib._cert is before and got:
-                answered += lib._certified(path, max(int(np.searchsorted(
-                    path.times, t, side="right")) - 1, 0), t, [(centre, radius)], q)
             assert got == fresh(path, t, [(centre, radius)], q), (walk, step)
-    assert answered > 0
+    assert lib.certified > answered          # the certificate answered some of them

@@ -25,6 +25,7 @@ from chomp_lite.timing import time_parameterize
 from bi_robot.trajectory import JointPath, TrajectoryError
 
 from chomp_lite.failures import PlanFailure
+from chomp_lite.obstacle_budget import sphere_arrays
 from hrc_demo.executive import Plan
 from hrc_demo.retiming import retime_from_velocity
 
@@ -63,15 +64,6 @@ SCENES_KEPT = 4      # obstacle sets whose check scenes are kept (see _Checker.s
 def _sphere_key(spheres):
     """A hashable key of a sphere list's values (its identity changes with every copy)."""
     return tuple((tuple(float(v) for v in c), float(r)) for c, r in spheres)
-
-
-def _sphere_arrays(spheres):
-    """(centres (S, 3), radii (S,)) of a sphere list; ValueError unless finite, radii >= 0."""
-    centres = np.array([np.asarray(c, float).reshape(3) for c, _ in spheres], float).reshape(-1, 3)
-    radii = np.array([float(r) for _, r in spheres], float)
-    if not (np.all(np.isfinite(centres)) and np.all(np.isfinite(radii)) and np.all(radii >= 0)):
-        raise ValueError("spheres need finite centres and radii >= 0")
-    return centres, radii
 
 
 class _Checker:
@@ -187,6 +179,7 @@ class _Checker:
     CERT_SLACK = 0.02
     _cert = None            # (path, first waypoint, (centres, radii)): see valid
     certificate = True      # False: every check made (scripts/bench_obstacle_checks.py's peer)
+    certified = 0           # checks the certificate answered
 
     def valid(self, path, t_from, spheres, q_now=None):
         """Is the rest of `path` (from t_from) clear of `spheres`, leaving out those the robot
@@ -208,11 +201,12 @@ class _Checker:
         at least d - CERT_SLACK from a sphere inside its grown copy: every dense sample of the
         rest is then clear of the new spheres by min_clearance + 2 verify_resolution, and the
         robot, within one resolution of a sample and one of the path, by min_clearance: near
-        none of them, so the whole check would say valid. At 30 obstacles a second this check was 45 % of the executive node's
-        interpreter time (py-spy, the milk demo)."""
+        none of them, so the whole check would say valid. At 30 obstacles a second this check
+        was 45 % of the executive node's interpreter time (py-spy, the milk demo)."""
         times, Q = path.times, path.positions
         k = max(int(np.searchsorted(times, t_from, side="right")) - 1, 0)
         if self._certified(path, k, t_from, spheres, q_now):
+            self.certified += 1
             return True
         preempt = self.preempt
         inside = set()
@@ -253,7 +247,7 @@ class _Checker:
             if v.person_distance <= 0.0:
                 return False
         if certifiable:
-            self._cert = (path, k, _sphere_arrays(spheres))
+            self._cert = (path, k, sphere_arrays(spheres)[:2])
         return True
 
     def _certified(self, path, k, t_from, spheres, q_now):
@@ -270,7 +264,7 @@ class _Checker:
             if float(moved[0]) > self.planner.params.verify_resolution:
                 return False
         try:
-            centres, radii = _sphere_arrays(spheres)
+            centres, radii = sphere_arrays(spheres)[:2]
         except ValueError:
             return False
         ref_c, ref_r = c[2]
